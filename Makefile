@@ -1,0 +1,60 @@
+# spherex_des — the two commands a new user needs:
+#   make scenario NAME=lunar_pit   (creates .venv, installs, runs a bundled scenario)
+#   make test                      (installs the dev extras, runs lint, types and the test suite)
+
+PYTHON ?= python3
+VENV   ?= .venv
+BIN    := $(VENV)/bin
+NAME   ?= lunar_pit
+ARGS   ?=
+
+RUN_STAMP := $(VENV)/.stamp-run
+DEV_STAMP := $(VENV)/.stamp-dev
+
+.PHONY: scenario test test-slow test-all lint typecheck docs bench clean help
+
+help:
+	@echo "make scenario NAME=lunar_pit [ARGS='--seed 3']   run a bundled scenario"
+	@echo "make test                                        lint, type-check and fast tests"
+	@echo "make test-slow                                   the slow tests only"
+	@echo "make docs                                        regenerate docs/scenarios.md from the schema"
+	@echo "make bench                                       benchmarks (docs/performance.md)"
+
+$(BIN)/python:
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+
+$(RUN_STAMP): pyproject.toml | $(BIN)/python
+	$(BIN)/python -m pip install --quiet -e .
+	@touch $@
+
+$(DEV_STAMP): pyproject.toml | $(BIN)/python
+	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	@touch $@ $(RUN_STAMP)
+
+scenario: $(RUN_STAMP)
+	$(BIN)/spherex-des run $(NAME) $(ARGS)
+
+lint: $(DEV_STAMP)
+	$(BIN)/ruff check spherex_des tests benchmarks
+
+typecheck: $(DEV_STAMP)
+	$(BIN)/mypy spherex_des
+
+test: lint typecheck
+	$(BIN)/python -m pytest -m "not slow" -q
+
+test-slow: $(DEV_STAMP)
+	$(BIN)/python -m pytest -m slow -q
+
+test-all: lint typecheck
+	$(BIN)/python -m pytest -q
+
+docs: $(RUN_STAMP)
+	$(BIN)/python -m spherex_des.scenario.docs > docs/scenarios.md
+
+bench: $(DEV_STAMP)
+	$(BIN)/python -m benchmarks
+
+clean:
+	rm -rf $(VENV) build dist .pytest_cache .mypy_cache .ruff_cache

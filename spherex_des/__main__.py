@@ -1,0 +1,5 @@
+"""``python -m spherex_des`` is the ``spherex-des`` command."""
+
+from spherex_des.cli import main
+
+raise SystemExit(main())

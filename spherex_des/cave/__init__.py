@@ -1,0 +1,1 @@
+"""Cave maps and sensing: numpy occupancy grids, no simpy."""

@@ -1,0 +1,92 @@
+"""Ground-truth cave maps from a scenario's ``cave`` section."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from spherex_des.cave.grid import CaveMap, GridGeometry, paint_circles
+from spherex_des.scenario.cave import Cave
+
+
+def _geometry(cave: Cave) -> GridGeometry:
+    cols = max(1, int(round(cave.length_m / cave.resolution_m)))
+    rows = max(1, int(round(cave.width_m / cave.resolution_m)))
+    return GridGeometry(cave.resolution_m, (0.0, 0.0), (rows, cols))
+
+
+def paper_grid(cave: Cave) -> CaveMap:
+    """The paper's setup: an open rectangle (50 x 8 m at 0.01 m) with circular obstacles."""
+    geometry = _geometry(cave)
+    occupied = np.zeros(geometry.shape, dtype=bool)
+    paint_circles(occupied, geometry, [(o.x_m, o.y_m, o.radius_m) for o in cave.obstacles])
+    ceiling = np.full(geometry.shape, cave.ceiling_height_m, dtype=np.float32)
+    ex, ey = cave.entrance_xy_m
+    return CaveMap(geometry, occupied, ceiling, (ex, ey), cave.skylight_depth_m)
+
+
+def lava_tube(cave: Cave, rng: np.random.Generator) -> CaveMap:
+    """A procedural lava tube running along +x from a skylight chamber.
+
+    The centreline winds as a sum of three sinusoids (random phases, wavelengths around
+    ``bend_wavelength_m``, total amplitude ``bend_amplitude_m``); the width varies smoothly
+    between ``min_width_m`` and ``max_width_m``; boulders (``rubble_per_100m``) lie on the floor
+    away from the entrance; the skylight opens into a round collapse chamber around the entrance.
+
+    Parameters
+    ----------
+    cave : Cave
+        The scenario's ``cave`` section.
+    rng : numpy.random.Generator
+        The run's ``terrain`` stream.
+    """
+    geometry = _geometry(cave)
+    rows, cols = geometry.shape
+    res = geometry.resolution_m
+    xs = (np.arange(cols) + 0.5) * res
+    ys = (np.arange(rows) + 0.5) * res
+    ex, ey = cave.entrance_xy_m
+
+    phases = rng.uniform(0.0, 2.0 * np.pi, size=3)
+    wavelengths = cave.bend_wavelength_m * rng.uniform(0.6, 1.6, size=3)
+    weights = rng.dirichlet(np.ones(3))
+    ramp = np.clip((xs - ex) / max(cave.bend_wavelength_m / 4.0, res), 0.0, 1.0)
+    wiggle = sum(w * np.sin(2.0 * np.pi * xs / lam + ph) for w, lam, ph in zip(weights, wavelengths,
+                                                                              phases, strict=True))
+    centre = ey + cave.bend_amplitude_m * ramp * wiggle
+    w_phase = rng.uniform(0.0, 2.0 * np.pi, size=2)
+    w_lam = cave.bend_wavelength_m * rng.uniform(0.4, 1.2, size=2)
+    w_mix = 0.5 + 0.25 * (np.sin(2.0 * np.pi * xs / w_lam[0] + w_phase[0])
+                          + np.sin(2.0 * np.pi * xs / w_lam[1] + w_phase[1]))
+    width = cave.min_width_m + (cave.max_width_m - cave.min_width_m) * np.clip(w_mix, 0.0, 1.0)
+
+    occupied = np.abs(ys[:, None] - centre[None, :]) > width[None, :] / 2.0
+    occupied[:, xs < min(1.0, ex)] = True  # back wall behind the entrance
+    occupied[:, xs > cave.length_m - 1.0] = True  # end of the surveyed tube
+
+    chamber_r = max(cave.max_width_m, 6.0)
+    chamber = (xs[None, :] - ex) ** 2 + (ys[:, None] - ey) ** 2 <= chamber_r * chamber_r
+    occupied &= ~chamber
+    occupied[:, xs < 0.5] = True
+
+    n_rubble = int(round(cave.rubble_per_100m * cave.length_m / 100.0))
+    circles = [(o.x_m, o.y_m, o.radius_m) for o in cave.obstacles]
+    for _ in range(n_rubble):
+        x = float(rng.uniform(ex + chamber_r + 2.0, cave.length_m - 2.0)) if cave.length_m > ex + chamber_r + 4 \
+            else float(rng.uniform(0.0, cave.length_m))
+        col = min(cols - 1, max(0, int(x / res)))
+        half = float(width[col]) / 2.0
+        radius = float(rng.uniform(cave.rubble_min_radius_m, cave.rubble_max_radius_m))
+        offset = float(rng.uniform(-0.6, 0.6)) * half
+        circles.append((x, float(centre[col]) + offset, min(radius, 0.35 * half)))
+    paint_circles(occupied, geometry, circles)
+    ceiling = np.where(occupied, 0.0, np.interp(width, [cave.min_width_m, cave.max_width_m],
+                                                [cave.ceiling_height_m * 0.6, cave.ceiling_height_m])[None, :]
+                       * np.ones((rows, 1))).astype(np.float32)
+    return CaveMap(geometry, occupied, ceiling, (ex, ey), cave.skylight_depth_m)
+
+
+def build_cave(cave: Cave, rng: np.random.Generator) -> CaveMap:
+    """Build the ground-truth map a scenario describes."""
+    if cave.generator == "lava_tube":
+        return lava_tube(cave, rng)
+    return paper_grid(cave)

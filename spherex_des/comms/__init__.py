@@ -1,0 +1,1 @@
+"""Radio mesh: link models and routing (pure), and the SimPy transport."""

@@ -1,0 +1,1 @@
+"""Mobility and consumables: pure functions, no simpy."""

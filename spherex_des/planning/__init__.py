@@ -1,0 +1,1 @@
+"""Exploration planning: pure functions of the known map and the robots' positions."""

@@ -1,0 +1,119 @@
+"""Run directories: atomic files, a streamed event log, and a partial marker.
+
+Layout::
+
+    runs/<scenario>-<seed>-<UTC timestamp>/
+        scenario.yaml     fully resolved scenario (re-runnable)
+        events.jsonl      one JSON object per event
+        metrics.json      headline figures (see DESIGN §3)
+        timeseries.csv    figures vs simulation time
+        PARTIAL           present only while a run is going or after it was interrupted
+
+Every file is written to a temporary file in the same folder and moved into place with
+``os.replace``, so a reader never sees half a file.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import tempfile
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import IO, Any
+
+from spherex_des.events import Event
+from spherex_des.metrics import TIMESERIES_COLUMNS
+
+PARTIAL_MARKER = "PARTIAL"
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` atomically (temp file in the same folder, then ``os.replace``)."""
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        os.chmod(tmp, 0o666 & ~_umask())
+        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def default_run_dir(root: Path, scenario: str, seed: int, now: datetime | None = None) -> Path:
+    """``root/<scenario>-<seed>-<YYYYmmddTHHMMSSZ>``, with a numeric suffix if that exists."""
+    stamp = (now or datetime.now(UTC)).strftime("%Y%m%dT%H%M%SZ")
+    base = root / f"{scenario}-{seed}-{stamp}"
+    path, n = base, 1
+    while path.exists():
+        n += 1
+        path = base.with_name(f"{base.name}-{n}")
+    return path
+
+
+def timeseries_csv(rows: list[dict[str, float]]) -> str:
+    """Render time-series rows as CSV text with the standard columns."""
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=list(TIMESERIES_COLUMNS), lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: row.get(k, "") for k in TIMESERIES_COLUMNS})
+    return buf.getvalue()
+
+
+class RunWriter:
+    """Writes one run directory; also an event-log observer that streams ``events.jsonl``.
+
+    Parameters
+    ----------
+    path : Path
+        The run directory (created if missing).
+    """
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        path.mkdir(parents=True, exist_ok=True)
+        self._events_tmp = path / ".events.jsonl.tmp"
+        self._fh: IO[str] | None = None
+        atomic_write_text(path / PARTIAL_MARKER, "run in progress (or killed before it finished)\n")
+
+    def write_scenario(self, yaml_text: str) -> None:
+        """Write the resolved scenario."""
+        atomic_write_text(self.path / "scenario.yaml", yaml_text)
+
+    def __call__(self, event: Event) -> None:
+        if self._fh is None:
+            self._fh = open(self._events_tmp, "w", encoding="utf-8", newline="\n")  # noqa: SIM115
+        self._fh.write(event.to_json())
+        self._fh.write("\n")
+
+    def finish(self, metrics: dict[str, Any], rows: list[dict[str, float]], partial: bool) -> None:
+        """Move the event log into place and write metrics and time series.
+
+        A partial run keeps (and rewrites) the ``PARTIAL`` marker; a complete one removes it.
+        """
+        if self._fh is None:
+            self._fh = open(self._events_tmp, "w", encoding="utf-8", newline="\n")  # noqa: SIM115
+        self._fh.flush()
+        os.fsync(self._fh.fileno())
+        self._fh.close()
+        os.replace(self._events_tmp, self.path / "events.jsonl")
+        atomic_write_text(self.path / "timeseries.csv", timeseries_csv(rows))
+        atomic_write_text(self.path / "metrics.json", json.dumps(metrics, indent=2) + "\n")
+        marker = self.path / PARTIAL_MARKER
+        if partial:
+            atomic_write_text(marker, f"interrupted at t = {metrics.get('sim_time_s')} s; files hold the run so far\n")
+        elif marker.exists():
+            marker.unlink()

@@ -1,0 +1,41 @@
+"""``cave``: the ground-truth cave map the team explores."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from spherex_des.scenario.base import StrictModel, field
+
+
+class CircleObstacle(StrictModel):
+    """A circular obstacle (boulder or rock column) in the map frame."""
+
+    x_m: float = field(..., "Centre, along the tube", "m")
+    y_m: float = field(..., "Centre, across the tube", "m")
+    radius_m: float = field(..., "Radius", "m", gt=0.0)
+
+
+class Cave(StrictModel):
+    """Map source and geometry. The map frame has x along the tube, y across it, z up."""
+
+    generator: Literal["paper_grid", "lava_tube"] = field(
+        "paper_grid", "paper_grid: the paper's rectangular grid with circular obstacles; "
+        "lava_tube: a procedural winding tube (seeded from the terrain stream)")
+    length_m: float = field(50.0, "Length of the mapped region along x", "m", gt=0.0, le=100_000.0)
+    width_m: float = field(8.0, "Width of the mapped region along y (paper_grid: the tube width)", "m",
+                           gt=0.0, le=10_000.0)
+    resolution_m: float = field(0.01, "Grid cell size", "m", gt=0.0, le=10.0)
+    ceiling_height_m: float = field(8.0, "Tube ceiling height above the floor", "m", gt=0.0)
+    obstacles: list[CircleObstacle] = field([], "Circular obstacles placed in the map (paper_grid, lava_tube)")
+    entrance_xy_m: list[float] = field(
+        [0.5, 4.0], "Where Base 1 stands on the floor below the entrance (x, y)", "m", min_length=2, max_length=2)
+    skylight_depth_m: float = field(
+        0.0, "Height of the pit rim above the tube floor; Base 0 stands on the rim above Base 1", "m",
+        ge=0.0, le=1000.0)
+    min_width_m: float = field(4.0, "lava_tube: narrowest tube width", "m", gt=0.0)
+    max_width_m: float = field(8.0, "lava_tube: widest tube width", "m", gt=0.0)
+    bend_amplitude_m: float = field(6.0, "lava_tube: lateral amplitude of the centreline bends", "m", ge=0.0)
+    bend_wavelength_m: float = field(90.0, "lava_tube: typical distance between bends", "m", gt=0.0)
+    rubble_per_100m: float = field(6.0, "lava_tube: boulders per 100 m of tube", "1/(100 m)", ge=0.0)
+    rubble_min_radius_m: float = field(0.2, "lava_tube: smallest boulder radius", "m", gt=0.0)
+    rubble_max_radius_m: float = field(1.0, "lava_tube: largest boulder radius", "m", gt=0.0)

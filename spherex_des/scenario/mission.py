@@ -1,0 +1,16 @@
+"""``mission``: when the run ends."""
+
+from __future__ import annotations
+
+from spherex_des.scenario.base import StrictModel, field
+
+
+class Mission(StrictModel):
+    """End conditions of the mission; the first one met ends exploration."""
+
+    duration_s: float = field(86_400.0, "Hard limit on mission time", "s", gt=0.0)
+    max_iterations: int = field(20, "Planner iterations (each robot hops at most once per iteration)",
+                                ge=0, le=10_000_000)
+    coverage_target: float = field(1.0, "Stop exploring once this fraction of free floor is explored",
+                                   gt=0.0, le=1.0)
+    drain_messages: bool = field(True, "After exploration ends, keep running until the mesh is idle")

@@ -1,0 +1,20 @@
+"""``planner``: the frontier hop planner of the paper's Table III."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from spherex_des.scenario.base import StrictModel, field
+
+
+class Planner(StrictModel):
+    """How robots choose their next hop."""
+
+    mode: Literal["connected", "swarm"] = field(
+        "connected", "connected: every robot keeps a path to the base (Case I); "
+        "swarm: the team stays connected among itself but may lose the base (Case II)")
+    direction_tries: int = field(40, "Frontier points tried per robot before it passes its turn", ge=1,
+                                 le=100_000)
+    distance_step_m: float = field(0.05, "Step of the hop-distance search, longest first", "m", gt=0.0)
+    min_hop_m: float = field(0.2, "Shortest hop worth flying", "m", gt=0.0)
+    clearance_m: float = field(0.05, "Extra clearance from obstacles beyond the robot radius", "m", ge=0.0)

@@ -1,0 +1,40 @@
+# A Marius-Hills-like skylight: Base 0 on the rim 40 m above the floor, Base 1 on the pit floor,
+# and a winding lava tube with rubble running 420 m from the collapse chamber. 15 robots explore
+# it as a connected bucket brigade and send a 1 MiB scan home after every hop.
+name: lunar_pit
+description: "Marius Hills-like pit: 40 m skylight into a 420 m winding lava tube, 15 robots, Case I"
+seed: 7
+body:
+  name: moon
+cave:
+  generator: lava_tube
+  length_m: 420.0
+  width_m: 44.0
+  resolution_m: 0.1
+  ceiling_height_m: 12.0
+  entrance_xy_m: [12.0, 22.0]
+  skylight_depth_m: 40.0
+  min_width_m: 5.0
+  max_width_m: 11.0
+  bend_amplitude_m: 9.0
+  bend_wavelength_m: 110.0
+  rubble_per_100m: 8.0
+  rubble_min_radius_m: 0.3
+  rubble_max_radius_m: 1.4
+robots:
+  count: 15
+  hop_range_m: 7.0
+  vision_radius_m: 6.0
+  scan_duration_s: 30.0
+  start_spacing_m: 0.8
+comms:
+  link_model: disk
+  range_m: 20.0
+  rate_bps: 100000.0
+  data_product_bytes: 1048576
+planner:
+  mode: connected
+  distance_step_m: 0.1
+mission:
+  duration_s: 172800.0
+  max_iterations: 40

@@ -1,0 +1,34 @@
+# The paper's Case I (Fig. 8): 15 robots and a base robot in a 50 x 8 m grid of 800 x 5000
+# cells with six circular obstacles; vision 2 m, communication 5 m, hop range 7 m; every robot
+# stays connected to the base.
+name: paper_case1
+description: "Paper Case I: 15 robots + base, 50 x 8 m grid, 6 obstacles, always connected to the base"
+seed: 1
+body:
+  name: moon
+cave:
+  generator: paper_grid
+  length_m: 50.0
+  width_m: 8.0
+  resolution_m: 0.01
+  ceiling_height_m: 8.0
+  entrance_xy_m: [0.5, 4.0]
+  skylight_depth_m: 0.0
+  obstacles:
+    - {x_m: 7.0, y_m: 2.6, radius_m: 0.8}
+    - {x_m: 13.5, y_m: 5.6, radius_m: 1.1}
+    - {x_m: 20.0, y_m: 3.0, radius_m: 0.6}
+    - {x_m: 27.5, y_m: 5.0, radius_m: 1.3}
+    - {x_m: 35.0, y_m: 2.3, radius_m: 0.9}
+    - {x_m: 42.0, y_m: 5.3, radius_m: 0.7}
+robots:
+  count: 15
+  hop_range_m: 7.0
+  vision_radius_m: 2.0
+comms:
+  link_model: disk
+  range_m: 5.0
+planner:
+  mode: connected
+mission:
+  max_iterations: 20

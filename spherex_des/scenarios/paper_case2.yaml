@@ -1,0 +1,33 @@
+# The paper's Case II (Fig. 10): 6 robots explore as a swarm, keeping links among themselves
+# but free to lose the base; same grid as Case I.
+name: paper_case2
+description: "Paper Case II: 6 robots explore as a swarm that may lose the base, 50 x 8 m grid"
+seed: 1
+body:
+  name: moon
+cave:
+  generator: paper_grid
+  length_m: 50.0
+  width_m: 8.0
+  resolution_m: 0.01
+  ceiling_height_m: 8.0
+  entrance_xy_m: [0.5, 4.0]
+  skylight_depth_m: 0.0
+  obstacles:
+    - {x_m: 7.0, y_m: 2.6, radius_m: 0.8}
+    - {x_m: 13.5, y_m: 5.6, radius_m: 1.1}
+    - {x_m: 20.0, y_m: 3.0, radius_m: 0.6}
+    - {x_m: 27.5, y_m: 5.0, radius_m: 1.3}
+    - {x_m: 35.0, y_m: 2.3, radius_m: 0.9}
+    - {x_m: 42.0, y_m: 5.3, radius_m: 0.7}
+robots:
+  count: 6
+  hop_range_m: 7.0
+  vision_radius_m: 2.0
+comms:
+  link_model: disk
+  range_m: 5.0
+planner:
+  mode: swarm
+mission:
+  max_iterations: 21

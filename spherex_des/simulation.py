@@ -1,0 +1,109 @@
+"""Running one scenario: the Simulation object and the ``simulate()`` API."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+from spherex_des import __version__
+from spherex_des.events import Event, EventLog, JsonlHasher, Observer
+from spherex_des.metrics import compute_metrics, timeseries
+from spherex_des.scenario.schema import Scenario
+from spherex_des.world import World, build_world
+
+
+@dataclass
+class RunResult:
+    """The outcome of one run.
+
+    Attributes
+    ----------
+    scenario : Scenario
+        The resolved scenario (its ``seed`` is the seed used).
+    metrics : dict
+        Headline figures (see ``metrics.json``).
+    events : list of Event
+        The event log (empty when the run did not keep events in memory).
+    timeseries : list of dict
+        Rows of ``timeseries.csv``.
+    partial : bool
+        Whether the run was interrupted before its end.
+    """
+
+    scenario: Scenario
+    metrics: dict[str, Any]
+    events: list[Event] = field(default_factory=list)
+    timeseries: list[dict[str, float]] = field(default_factory=list)
+    partial: bool = False
+
+
+class Simulation:
+    """One run of a scenario with a given seed; observers see every event as it happens.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Validated scenario.
+    seed : int, optional
+        Root seed; defaults to the scenario's ``seed``.
+    keep_events : bool
+        Keep the event log in memory (needed for ``RunResult.events`` and the time series).
+    """
+
+    def __init__(self, scenario: Scenario, seed: int | None = None, keep_events: bool = True) -> None:
+        self.seed = scenario.seed if seed is None else int(seed)
+        if self.seed < 0:
+            raise ValueError("seed must be non-negative")
+        self.scenario = scenario.model_copy(update={"seed": self.seed})
+        self.log = EventLog(keep=keep_events)
+        self.hasher = JsonlHasher()
+        self.log.subscribe(self.hasher)
+        self.world: World | None = None
+        self._on_finish: list[Callable[[], None]] = []
+
+    def subscribe(self, observer: Observer) -> None:
+        """Call ``observer(event)`` for every event of the run."""
+        self.log.subscribe(observer)
+
+    def run(self, catch_interrupt: bool = False) -> RunResult:
+        """Run to the end (or to Ctrl-C when ``catch_interrupt``) and compute the metrics."""
+        t0 = time.perf_counter()
+        partial = False
+        self.world = world = build_world(self.scenario, self.seed, self.log)
+        try:
+            world.env.run(until=world.mission.finished)
+        except KeyboardInterrupt:
+            if not catch_interrupt:
+                raise
+            partial = True
+        wall = time.perf_counter() - t0
+        events = self.log.records
+        info = {
+            "scenario": self.scenario.name,
+            "seed": self.seed,
+            "wall_time_s": wall,
+            "events_processed": world.env.events_processed,
+            "event_records": len(self.log),
+            "event_log_sha256": self.hasher.hexdigest(),
+            "version": __version__,
+            "partial": partial,
+        }
+        metrics = compute_metrics(events, info)
+        if partial:
+            metrics["stop_reason"] = "interrupted"
+        return RunResult(self.scenario, metrics, events, timeseries(events), partial)
+
+
+def simulate(scenario: Scenario, seed: int | None = None) -> RunResult:
+    """Run a scenario to its end and return metrics, events and time series.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        From :func:`spherex_des.load_scenario`.
+    seed : int, optional
+        Root seed; defaults to the scenario's ``seed``.
+    """
+    return Simulation(scenario, seed).run()

@@ -1,0 +1,138 @@
+"""The mission timeline: one line per event, ``T+hh:mm:ss.s  R03  hop  ...``."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable
+
+from rich.console import Console
+from rich.progress import BarColumn, Progress, TextColumn
+from rich.text import Text
+
+from spherex_des.events import Event
+from spherex_des.units import format_mission_clock
+
+STYLE = {
+    "mission": "bold yellow",
+    "hops": "cyan",
+    "sensing": "green",
+    "comms": "magenta",
+    "faults": "bold red",
+    "relays": "blue",
+}
+
+#: Kinds left out of the default timeline (too many to read): per-link forwarding.
+QUIET_KINDS = frozenset({"msg_forwarded"})
+
+#: Which categories each ``--timeline`` choice shows.
+FILTERS: dict[str, frozenset[str]] = {
+    "all": frozenset(STYLE),
+    "hops": frozenset({"mission", "hops", "faults"}),
+    "comms": frozenset({"mission", "comms", "faults"}),
+    "faults": frozenset({"mission", "faults"}),
+    "none": frozenset(),
+}
+
+
+def _xy(p: list[float]) -> str:
+    return f"({p[0]:.1f}, {p[1]:.1f})"
+
+
+def _dur(t_s: float) -> str:
+    if t_s < 60:
+        return f"{t_s:.1f} s"
+    if t_s < 3600:
+        return f"{t_s / 60:.1f} min"
+    return f"{t_s / 3600:.2f} h"
+
+
+def _mib(n: int) -> str:
+    return f"{n / 1048576:.2f} MiB" if n >= 1048576 else f"{n / 1024:.1f} KiB"
+
+
+FORMATS: dict[str, Callable[[Event], str]] = {
+    "mission_start": lambda e: (f"mission start: {e['scenario']} seed {e['seed']}, {e['robots']} robots, "
+                                f"{e['mode']} mode, {e.get('body', '')}"),
+    "robot_deployed": lambda e: f"deployed at {_xy(e['at'])}",
+    "iteration": lambda e: f"── iteration {e['k']} done ── explored {100 * e['coverage']:.1f} %",
+    "exploration_end": lambda e: f"exploration ends: {e['reason']}",
+    "mission_end": lambda e: f"mission end: {e['reason']}",
+    "hop": lambda e: (f"{e['distance_m']:.2f} m → {_xy(e['to'])}  depth {e['depth_m']:.1f} m  "
+                      f"Δv {e['delta_v_mps']:.2f} m/s  propellant {e['propellant_left_kg']:.3f} kg"),
+    "no_hop": lambda e: f"passes: {e['reason']}",
+    "propellant_exhausted": lambda e: f"propellant exhausted ({e['propellant_left_kg']:.3f} kg left)",
+    "scan": lambda e: (f"+{e['new_cells']} cells, explored {e['explored_m2']:.1f} m² "
+                       f"({100 * e['coverage']:.1f} %)"),
+    "battery_exhausted": lambda e: "battery exhausted",
+    "msg_created": lambda e: f"msg #{e['msg']} {_mib(e['size_bytes'])} → {e['dst']}",
+    "msg_forwarded": lambda e: f"msg #{e['msg']} {e['node']} → {e['next']} in {_dur(e['duration_s'])}",
+    "msg_held": lambda e: f"msg #{e['msg']} held at {e['node']}: {e['reason']}",
+    "msg_delivered": lambda e: (f"msg #{e['msg']} from {e['src']} delivered after {_dur(e['latency_s'])} "
+                                f"({e['hops']} hops)"),
+    "msg_dropped": lambda e: f"msg #{e['msg']} DROPPED at {e['node']}: {e['reason']}",
+    "link_change": lambda e: f"links changed ({e['edges']} edges)",
+    "robot_lost": lambda e: f"ROBOT LOST: {e['cause']}",
+    "mirror_placed": lambda e: f"mirror placed at {_xy(e['at'])}",
+}
+
+
+def format_event(event: Event) -> Text:
+    """One timeline line for an event."""
+    who = f"R{event.robot:02d}" if event.robot is not None else "team"
+    fmt = FORMATS.get(event.kind)
+    body = fmt(event) if fmt else " ".join(f"{k}={v}" for k, v in event.fields.items())
+    style = STYLE[event.category]
+    line = Text()
+    line.append(format_mission_clock(event.t), style="dim")
+    line.append(f"  {who:<4}  ")
+    line.append(f"{event.kind:<16}", style=style)
+    line.append(body)
+    return line
+
+
+class TimelinePrinter:
+    """Event-log observer that prints the timeline and keeps a progress line below it.
+
+    Parameters
+    ----------
+    console : rich.console.Console
+        Where to print.
+    categories : iterable of str
+        Event categories to show.
+    robots : iterable of int, optional
+        Show only events of these robots (team events are always shown).
+    total_iterations : int
+        Progress bar length (the mission's iteration limit).
+    """
+
+    def __init__(self, console: Console, categories: Iterable[str], robots: Iterable[int] = (),
+                 total_iterations: int = 0) -> None:
+        self.console = console
+        self.categories = frozenset(categories)
+        self.robots = frozenset(robots)
+        self.progress: Progress | None = None
+        self._task = None
+        if console.is_terminal and total_iterations > 0:
+            self.progress = Progress(TextColumn("{task.description}"), BarColumn(),
+                                     TextColumn("iteration {task.completed:.0f}/{task.total:.0f}"),
+                                     console=console, transient=True)
+            self._task = self.progress.add_task("T+00:00:00.0", total=total_iterations)
+            self.progress.start()
+
+    def __call__(self, event: Event) -> None:
+        show = event.category in self.categories and (
+            not self.robots or event.robot is None or event.robot in self.robots)
+        if event.kind in QUIET_KINDS and self.categories != FILTERS["comms"]:
+            show = False  # per-link forwarding is shown only with --timeline comms
+        if show:
+            self.console.print(format_event(event), soft_wrap=True)
+        if self.progress is not None and self._task is not None:
+            update: dict[str, object] = {"description": format_mission_clock(event.t)}
+            if event.kind == "iteration":
+                update["completed"] = event["k"]
+            self.progress.update(self._task, **update)  # type: ignore[arg-type]
+
+    def close(self) -> None:
+        """Remove the progress line."""
+        if self.progress is not None:
+            self.progress.stop()
+            self.progress = None

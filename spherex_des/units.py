@@ -1,0 +1,84 @@
+"""Physical constants and unit conversions.
+
+Every physical quantity in ``spherex_des`` is carried in SI units and the unit is part of
+the name (``hop_range_m``, ``scan_duration_s``, ``tx_power_dbm``).  This module holds the
+constants and the few conversions the models share; it imports nothing from the project.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Final
+
+#: Standard gravity used in the rocket equation (``Isp * g0``), m/s^2.
+G0_MPS2: Final[float] = 9.80665
+
+#: Surface gravity of the bodies a scenario may name, m/s^2.
+BODY_GRAVITY_MPS2: Final[dict[str, float]] = {
+    "moon": 1.62,
+    "mars": 3.71,
+    "earth": 9.81,
+}
+
+#: Speed of light in vacuum, m/s.
+C_MPS: Final[float] = 299_792_458.0
+
+#: Boltzmann constant, J/K.
+K_B_JPK: Final[float] = 1.380649e-23
+
+#: Boltzmann constant in dBW/(K Hz): 10 log10(k_B).
+K_B_DBW_PER_K_HZ: Final[float] = 10.0 * math.log10(K_B_JPK)
+
+#: Joules in one watt-hour.
+J_PER_WH: Final[float] = 3600.0
+
+#: Bits in one byte.
+BITS_PER_BYTE: Final[int] = 8
+
+#: Solar constant at 1 AU, W/m^2.
+SOLAR_CONSTANT_1AU_WPM2: Final[float] = 1361.0
+
+
+def db_to_linear(value_db: float) -> float:
+    """Convert a power ratio in decibels to a linear ratio."""
+    return float(10.0 ** (value_db / 10.0))
+
+
+def linear_to_db(ratio: float) -> float:
+    """Convert a linear power ratio to decibels."""
+    return 10.0 * math.log10(ratio)
+
+
+def dbm_to_w(power_dbm: float) -> float:
+    """Convert a power in dBm to watts."""
+    return float(10.0 ** ((power_dbm - 30.0) / 10.0))
+
+
+def w_to_dbm(power_w: float) -> float:
+    """Convert a power in watts to dBm."""
+    return 10.0 * math.log10(power_w) + 30.0
+
+
+def j_to_wh(energy_j: float) -> float:
+    """Convert joules to watt-hours."""
+    return energy_j / J_PER_WH
+
+
+def wh_to_j(energy_wh: float) -> float:
+    """Convert watt-hours to joules."""
+    return energy_wh * J_PER_WH
+
+
+def format_mission_clock(t_s: float) -> str:
+    """Format a simulation time as the mission clock ``T+hh:mm:ss.s``.
+
+    Parameters
+    ----------
+    t_s : float
+        Simulation time since mission start, s.
+    """
+    tenths = int(round(t_s * 10.0))
+    hours, rem = divmod(tenths, 36_000)
+    minutes, rem = divmod(rem, 600)
+    seconds, tenth = divmod(rem, 10)
+    return f"T+{hours:02d}:{minutes:02d}:{seconds:02d}.{tenth}"

@@ -1,0 +1,124 @@
+"""build_world(): the only wiring code. Hands each part only what it needs."""
+
+from __future__ import annotations
+
+from collections.abc import Hashable
+from dataclasses import dataclass
+
+import numpy as np
+import simpy
+
+from spherex_des.agents.faults import FaultInjector
+from spherex_des.agents.mission import Mission
+from spherex_des.agents.robot import Robot
+from spherex_des.agents.team import Team
+from spherex_des.cave.generators import build_cave
+from spherex_des.cave.grid import CaveMap
+from spherex_des.cave.known import KnownMap
+from spherex_des.comms.transport import Mesh
+from spherex_des.events import EventLog
+from spherex_des.rng import RandomStreams
+from spherex_des.scenario.schema import Scenario
+
+
+class CountingEnvironment(simpy.Environment):
+    """A ``simpy.Environment`` that counts the events it processes."""
+
+    def __init__(self, initial_time: float = 0.0) -> None:
+        super().__init__(initial_time)
+        self.events_processed = 0
+
+    def step(self) -> None:
+        """Process the next event (and count it)."""
+        self.events_processed += 1
+        super().step()
+
+
+@dataclass
+class World:
+    """Everything a run is made of."""
+
+    env: CountingEnvironment
+    scenario: Scenario
+    streams: RandomStreams
+    log: EventLog
+    cave: CaveMap
+    known: KnownMap
+    mesh: Mesh
+    team: Team
+    mission: Mission
+    faults: FaultInjector
+
+
+def start_positions(cave: CaveMap, count: int, spacing_m: float, clearance_m: float,
+                    ) -> list[tuple[float, float, float]]:
+    """Free floor points on a square lattice around the entrance, nearest first (m)."""
+    ex, ey = cave.entrance_xy_m
+    found: list[tuple[float, float, float]] = []
+    ring = 1
+    while len(found) < count and ring < 10_000:
+        cand = []
+        for i in range(-ring, ring + 1):
+            for j in range(-ring, ring + 1):
+                if max(abs(i), abs(j)) != ring:
+                    continue
+                cand.append((ex + i * spacing_m, ey + j * spacing_m))
+        cand.sort(key=lambda p: ((p[0] - ex) ** 2 + (p[1] - ey) ** 2, p[0], p[1]))
+        for x, y in cand:
+            clear = all(not cave.is_rock(x + dx, y + dy)
+                        for dx, dy in ((0, 0), (clearance_m, 0), (-clearance_m, 0), (0, clearance_m),
+                                       (0, -clearance_m)))
+            if clear:
+                found.append((x, y, 0.0))
+                if len(found) == count:
+                    break
+        ring += 1
+    if len(found) < count:
+        raise ValueError(f"only {len(found)} of {count} robots fit on the floor around the entrance")
+    return found
+
+
+def build_world(scenario: Scenario, seed: int, log: EventLog) -> World:
+    """Wire a scenario into a runnable world.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Validated scenario.
+    seed : int
+        Root seed of the run's :class:`RandomStreams`.
+    log : EventLog
+        The event log every component writes to.
+    """
+    streams = RandomStreams(seed)
+    env = CountingEnvironment()
+    cave = build_cave(scenario.cave, streams["terrain"])
+    known = KnownMap(cave)
+    ex, ey = cave.entrance_xy_m
+    base1 = (ex, ey, 0.0)
+    base0 = (ex, ey, cave.skylight_depth_m)
+    robots_by_node: dict[Hashable, Robot] = {}
+
+    def draw_radio_energy(node: Hashable, duration_s: float) -> float:
+        robot = robots_by_node.get(node)
+        return robot.draw_energy(scenario.robots.radio_tx_power_w, duration_s) if robot else 0.0
+
+    fixed = (("base0", "base1"),) if scenario.comms.skylight_link else ()
+    mesh = Mesh(env, log, scenario.comms, fixed, draw_radio_energy)
+    mesh.add_node("base0", base0)
+    mesh.add_node("base1", base1)
+    team = Team(env, scenario, log, cave, known, mesh, streams["planner"], base1)
+    r = scenario.robots
+    for rid, xyz in enumerate(start_positions(cave, r.count, r.start_spacing_m, r.radius_m), start=1):
+        robot = Robot(team, rid, xyz)
+        team.robots.append(robot)
+        robots_by_node[rid] = robot
+        mesh.add_node(rid, xyz)
+    mission = Mission(env, scenario, team, seed)
+    faults = FaultInjector(env, team, scenario.faults)
+    return World(env, scenario, streams, log, cave, known, mesh, team, mission, faults)
+
+
+def node_positions(world: World) -> dict[str, list[float]]:
+    """Current positions of all mesh nodes (for snapshots), m."""
+    return {str(k): [float(v) for v in np.asarray(xyz)] for k, xyz in world.mesh.positions.items()}
