@@ -155,9 +155,9 @@ def apply_overrides(data: dict[str, Any], overrides: Iterable[str]) -> tuple[dic
             continue
         last: str | int = int(parts[-1]) if isinstance(node, list) and parts[-1].isdigit() else parts[-1]
         path.append(last)
-        if isinstance(node, dict):
+        if isinstance(node, dict):  # noqa: SIM114
             node[last] = value
-        elif isinstance(node, list) and isinstance(last, int) and last < len(node):  # noqa: SIM114
+        elif isinstance(node, list) and isinstance(last, int) and last < len(node):
             node[last] = value
         else:
             issues.append(Issue(source, key, "cannot set a key inside this value"))
