@@ -1,0 +1,20 @@
+"""``spherex-des budget hops|link|transfer``: closed-form what-if calculators.
+
+Each calculator lives in its own module and is listed in :data:`CALCULATORS`; it registers a
+sub-parser with ``add_parser(subparsers)`` that sets ``handler``.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+CALCULATORS: list[Any] = []
+
+
+def add_parser(sub: Any) -> None:
+    """Register ``budget`` and its calculators."""
+    p = sub.add_parser("budget", help="closed-form calculators (hops, link, transfer)")
+    calc = p.add_subparsers(dest="calculator", required=True, metavar="{" + ",".join(
+        ["hops", "link", "transfer"]) + "}")
+    for module in CALCULATORS:
+        module.add_parser(calc)
