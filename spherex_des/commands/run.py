@@ -56,7 +56,8 @@ def handle(args: argparse.Namespace, ctx: Context) -> int:
         if printer is not None:
             printer.close()
     writer.finish(result.metrics, result.timeseries, result.partial)
-    ctx.out.print(summary_table(result.metrics, run_dir))
+    ctx.out.print(summary_table(result.metrics, None))
+    ctx.out.print(f"run directory: {run_dir}", soft_wrap=True, markup=False)
     if result.partial:
         ctx.err.print(f"interrupted: partial run written to {run_dir}")
         return EXIT_INTERRUPTED

@@ -1,0 +1,126 @@
+"""Generate ``docs/scenarios.md`` from the schema, so the reference cannot drift.
+
+Run ``python -m spherex_des.scenario.docs > docs/scenarios.md`` (``make docs``); a test checks that
+the committed file equals the output.
+"""
+
+from __future__ import annotations
+
+import json
+import types
+import typing
+from typing import Any, Literal, get_args, get_origin
+
+from pydantic import BaseModel
+from pydantic.fields import FieldInfo
+from pydantic_core import PydanticUndefined
+
+from spherex_des.scenario.schema import Scenario
+
+
+def _type_name(annotation: Any) -> str:
+    origin = get_origin(annotation)
+    if origin is Literal:
+        return " \\| ".join(f"`{a}`" for a in get_args(annotation))
+    if origin in (typing.Union, types.UnionType):
+        return " or ".join(_type_name(a) for a in get_args(annotation))
+    if origin is list:
+        (inner,) = get_args(annotation) or (Any,)
+        return f"list of {_type_name(inner)}"
+    if annotation is type(None):
+        return "null"
+    if isinstance(annotation, type):
+        if issubclass(annotation, BaseModel):
+            return "mapping"
+        return {"float": "number", "int": "integer", "bool": "boolean", "str": "string"}.get(
+            annotation.__name__, annotation.__name__)
+    return str(annotation)
+
+
+def _default(info: FieldInfo) -> str:
+    if info.default_factory is not None:
+        value = info.default_factory()  # type: ignore[call-arg]
+    elif info.default is PydanticUndefined:
+        return "required"
+    else:
+        value = info.default
+    if isinstance(value, BaseModel):
+        return "(section)"
+    return f"`{json.dumps(value)}`"
+
+
+def _constraints(info: FieldInfo) -> str:
+    parts = []
+    for meta in info.metadata:
+        for attr, sym in (("gt", ">"), ("ge", "≥"), ("lt", "<"), ("le", "≤"), ("min_length", "min length"),
+                          ("max_length", "max length"), ("pattern", "pattern")):
+            value = getattr(meta, attr, None)
+            if value is not None:
+                parts.append(f"{sym} {value}")
+    return ", ".join(parts)
+
+
+def _nested_model(annotation: Any) -> tuple[type[BaseModel] | None, bool]:
+    """The model inside an annotation and whether it is a list of them."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation, False
+    if get_origin(annotation) is list:
+        (inner,) = get_args(annotation)
+        if isinstance(inner, type) and issubclass(inner, BaseModel):
+            return inner, True
+    return None, False
+
+
+def _rows(model: type[BaseModel], prefix: str, out: list[str], sections: list[tuple[str, type[BaseModel]]]) -> None:
+    for name, info in model.model_fields.items():
+        key = f"{prefix}{name}"
+        nested, is_list = _nested_model(info.annotation)
+        if nested is not None:
+            sections.append((f"{key}[]" if is_list else key, nested))
+            if not is_list:
+                continue
+        unit = ""
+        extra = info.json_schema_extra
+        if isinstance(extra, dict):
+            unit = str(extra.get("unit", ""))
+        meaning = (info.description or "").replace("|", "\\|")
+        constraint = _constraints(info)
+        if constraint:
+            meaning += f" ({constraint})"
+        out.append(f"| `{key}` | {_type_name(info.annotation)} | {unit} | {_default(info)} | {meaning} |")
+
+
+def render() -> str:
+    """The whole reference as Markdown."""
+    lines = [
+        "# Scenario reference",
+        "",
+        "Generated from the schema by `make docs` (`python -m spherex_des.scenario.docs`); do not edit by hand.",
+        "Every key is optional unless its default says *required*. Unknown keys, duplicate keys, NaN/inf and",
+        "values of the wrong type are errors (exit code 2). `--set KEY=VALUE` overrides use the same dotted",
+        "keys (list items by index, e.g. `faults.0.t_s`).",
+        "",
+    ]
+    sections: list[tuple[str, type[BaseModel]]] = [("", Scenario)]
+    done: set[str] = set()
+    while sections:
+        key, model = sections.pop(0)
+        if key in done:
+            continue
+        done.add(key)
+        title = key or "top level"
+        lines += [f"## `{title}`" if key else "## Top level", ""]
+        doc = (model.__doc__ or "").strip().splitlines()
+        if doc:
+            lines += [doc[0], ""]
+        lines += ["| key | type | unit | default | meaning |", "|---|---|---|---|---|"]
+        rows: list[str] = []
+        nested: list[tuple[str, type[BaseModel]]] = []
+        _rows(model, f"{key}." if key else "", rows, nested)
+        lines += [*rows, ""]
+        sections.extend(nested)
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    print(render(), end="")

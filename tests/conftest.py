@@ -1,0 +1,42 @@
+"""Shared fixtures: small scenarios that run in well under a second."""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+import pytest
+
+from spherex_des import load_scenario
+from spherex_des.scenario import Scenario
+
+REPO = Path(__file__).resolve().parent.parent
+
+#: Overrides that shrink paper_case2 to a sub-second run.
+SMALL = [
+    "cave.resolution_m=0.05",
+    "robots.count=3",
+    "mission.max_iterations=3",
+]
+
+
+@pytest.fixture
+def small_scenario() -> Scenario:
+    """paper_case2 on a coarse grid with 3 robots and 3 iterations."""
+    return load_scenario("paper_case2", SMALL)
+
+
+@pytest.fixture
+def cli_env() -> dict[str, str]:
+    """Environment for CLI subprocesses: no colour, wide terminal."""
+    env = dict(os.environ)
+    env["NO_COLOR"] = "1"
+    env["COLUMNS"] = "160"
+    env.pop("FORCE_COLOR", None)
+    return env
+
+
+def cli(*args: str) -> list[str]:
+    """Command line that runs ``spherex-des`` with this interpreter."""
+    return [sys.executable, "-m", "spherex_des", *args]

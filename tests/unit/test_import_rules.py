@@ -1,0 +1,60 @@
+"""The dependency rule of the design: pure layers never import simpy; nothing imports the leaves."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+PKG = Path(__file__).resolve().parents[2] / "spherex_des"
+PURE = ("units.py", "rng.py", "events.py", "metrics.py", "physics", "cave", "planning", "scenario")
+PURE_COMMS = ("links.py", "routing.py", "budget.py", "capacity.py", "pathloss.py")
+LEAVES = ("spherex_des.cli", "spherex_des.commands", "spherex_des.report", "spherex_des.terminal")
+
+
+def imports_of(path: Path) -> set[str]:
+    tree = ast.parse(path.read_text(), str(path))
+    names: set[str] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.module:
+            names.add(node.module)
+    return names
+
+
+def files_under(rel: str) -> list[Path]:
+    target = PKG / rel
+    return sorted(target.rglob("*.py")) if target.is_dir() else [target]
+
+
+def test_pure_layers_do_not_import_simpy() -> None:
+    offenders = []
+    for rel in PURE:
+        for path in files_under(rel):
+            if any(name == "simpy" or name.startswith("simpy.") for name in imports_of(path)):
+                offenders.append(str(path.relative_to(PKG)))
+    for name in PURE_COMMS:
+        path = PKG / "comms" / name
+        if path.exists() and "simpy" in imports_of(path):
+            offenders.append(str(path.relative_to(PKG)))
+    assert offenders == []
+
+
+def test_nothing_in_the_simulation_imports_the_leaves() -> None:
+    offenders = []
+    for path in PKG.rglob("*.py"):
+        rel = path.relative_to(PKG)
+        module = "spherex_des." + ".".join(rel.with_suffix("").parts)
+        if any(module == leaf or module.startswith(leaf + ".") for leaf in LEAVES) or rel.name == "__main__.py":
+            continue
+        bad = [n for n in imports_of(path) if any(n == leaf or n.startswith(leaf + ".") for leaf in LEAVES)]
+        if bad:
+            offenders.append((str(rel), bad))
+    assert offenders == []
+
+
+def test_matplotlib_only_in_report() -> None:
+    offenders = [str(p.relative_to(PKG)) for p in PKG.rglob("*.py")
+                 if p.relative_to(PKG).parts[0] != "report"
+                 and any(n.startswith("matplotlib") for n in imports_of(p))]
+    assert offenders == []
