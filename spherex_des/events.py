@@ -207,6 +207,11 @@ class EventLog:
         return iter(self._records)
 
     @property
+    def keeps_records(self) -> bool:
+        """Whether records are kept in memory."""
+        return self._keep
+
+    @property
     def records(self) -> list[Event]:
         """A copy of the kept records."""
         return list(self._records)

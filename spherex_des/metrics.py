@@ -93,72 +93,30 @@ class _Tally:
         return self.sent - self.delivered - self.dropped
 
 
-def compute_metrics(events: Iterable[Event], run_info: dict[str, Any]) -> dict[str, Any]:
-    """The headline figures of a run.
+class MetricsObserver:
+    """Event-log observer that folds events into the metrics and the time series as they arrive.
 
-    Parameters
-    ----------
-    events : iterable of Event
-        The run's event log.
-    run_info : dict
-        Facts about the run that are not events: ``scenario``, ``seed``, ``wall_time_s``,
-        ``events_processed``, ``event_log_sha256``, ``version`` (copied into the result).
+    Gives the same figures as :func:`compute_metrics` and :func:`timeseries` over the whole log, without
+    keeping the log in memory (long runs stream their events to disk).
     """
-    tally = _Tally()
-    sim_time = 0.0
-    stop_reason = ""
-    exploration_end = ""
-    for ev in events:
-        tally.add(ev)
-        sim_time = ev.t
+
+    def __init__(self) -> None:
+        self.tally = _Tally()
+        self.sim_time_s = 0.0
+        self.stop_reason = ""
+        self.exploration_end = ""
+        self.rows: list[dict[str, float]] = []
+
+    def __call__(self, ev: Event) -> None:
+        tally = self.tally
+        changed = tally.add(ev)
+        self.sim_time_s = ev.t
         if ev.kind == "mission_end":
-            stop_reason = ev["reason"]
+            self.stop_reason = ev["reason"]
         elif ev.kind == "exploration_end":
-            exploration_end = ev["reason"]
-    lat = tally.latencies
-    out: dict[str, Any] = {
-        "scenario": run_info.get("scenario"),
-        "seed": run_info.get("seed"),
-        "sim_time_s": sim_time,
-        "wall_time_s": run_info.get("wall_time_s"),
-        "events_processed": run_info.get("events_processed"),
-        "event_records": run_info.get("event_records"),
-        "event_log_sha256": run_info.get("event_log_sha256"),
-        "coverage_fraction": tally.coverage,
-        "explored_area_m2": tally.explored_m2,
-        "max_depth_m": tally.max_depth,
-        "hops": tally.hops,
-        "hop_distance_m": tally.hop_distance,
-        "iterations": tally.iterations,
-        "propellant_used_kg": tally.propellant,
-        "energy_used_wh": tally.energy,
-        "messages_sent": tally.sent,
-        "messages_delivered": tally.delivered,
-        "messages_dropped": tally.dropped,
-        "messages_in_flight": tally.in_flight,
-        "bytes_generated": tally.bytes_generated,
-        "bytes_delivered": tally.bytes_delivered,
-        "bytes_dropped": tally.bytes_dropped,
-        "bytes_in_flight": tally.bytes_generated - tally.bytes_delivered - tally.bytes_dropped,
-        "latency_s": {"p50": percentile(lat, 50), "p95": percentile(lat, 95), "max": max(lat) if lat else None},
-        "mirrors_deployed": tally.mirrors,
-        "robots": tally.robots,
-        "robots_lost": tally.lost,
-        "exploration_end": exploration_end,
-        "stop_reason": stop_reason,
-        "partial": bool(run_info.get("partial", False)),
-        "version": run_info.get("version"),
-    }
-    return out
-
-
-def timeseries(events: Iterable[Event]) -> list[dict[str, float]]:
-    """One row per simulation time at which a headline figure changed (last state at that time)."""
-    tally = _Tally()
-    rows: list[dict[str, float]] = []
-    for ev in events:
-        if not tally.add(ev):
-            continue
+            self.exploration_end = ev["reason"]
+        if not changed:
+            return
         row = {
             "t_s": ev.t,
             "coverage_fraction": tally.coverage,
@@ -173,8 +131,72 @@ def timeseries(events: Iterable[Event]) -> list[dict[str, float]]:
             "messages_in_flight": tally.in_flight,
             "robots_alive": tally.robots - tally.lost,
         }
-        if rows and rows[-1]["t_s"] == ev.t:
-            rows[-1] = row
+        if self.rows and self.rows[-1]["t_s"] == ev.t:
+            self.rows[-1] = row
         else:
-            rows.append(row)
-    return rows
+            self.rows.append(row)
+
+    def metrics(self, run_info: dict[str, Any]) -> dict[str, Any]:
+        """The headline figures; ``run_info`` supplies the facts that are not events (see
+        :func:`compute_metrics`)."""
+        tally = self.tally
+        lat = tally.latencies
+        return {
+            "scenario": run_info.get("scenario"),
+            "seed": run_info.get("seed"),
+            "sim_time_s": self.sim_time_s,
+            "wall_time_s": run_info.get("wall_time_s"),
+            "events_processed": run_info.get("events_processed"),
+            "event_records": run_info.get("event_records"),
+            "event_log_sha256": run_info.get("event_log_sha256"),
+            "coverage_fraction": tally.coverage,
+            "explored_area_m2": tally.explored_m2,
+            "max_depth_m": tally.max_depth,
+            "hops": tally.hops,
+            "hop_distance_m": tally.hop_distance,
+            "iterations": tally.iterations,
+            "propellant_used_kg": tally.propellant,
+            "energy_used_wh": tally.energy,
+            "messages_sent": tally.sent,
+            "messages_delivered": tally.delivered,
+            "messages_dropped": tally.dropped,
+            "messages_in_flight": tally.in_flight,
+            "bytes_generated": tally.bytes_generated,
+            "bytes_delivered": tally.bytes_delivered,
+            "bytes_dropped": tally.bytes_dropped,
+            "bytes_in_flight": tally.bytes_generated - tally.bytes_delivered - tally.bytes_dropped,
+            "latency_s": {"p50": percentile(lat, 50), "p95": percentile(lat, 95),
+                          "max": max(lat) if lat else None},
+            "mirrors_deployed": tally.mirrors,
+            "robots": tally.robots,
+            "robots_lost": tally.lost,
+            "exploration_end": self.exploration_end,
+            "stop_reason": self.stop_reason,
+            "partial": bool(run_info.get("partial", False)),
+            "version": run_info.get("version"),
+        }
+
+
+def compute_metrics(events: Iterable[Event], run_info: dict[str, Any]) -> dict[str, Any]:
+    """The headline figures of a run.
+
+    Parameters
+    ----------
+    events : iterable of Event
+        The run's event log.
+    run_info : dict
+        Facts about the run that are not events: ``scenario``, ``seed``, ``wall_time_s``,
+        ``events_processed``, ``event_log_sha256``, ``version`` (copied into the result).
+    """
+    observer = MetricsObserver()
+    for ev in events:
+        observer(ev)
+    return observer.metrics(run_info)
+
+
+def timeseries(events: Iterable[Event]) -> list[dict[str, float]]:
+    """One row per simulation time at which a headline figure changed (last state at that time)."""
+    observer = MetricsObserver()
+    for ev in events:
+        observer(ev)
+    return observer.rows

@@ -9,7 +9,8 @@ from typing import Any
 
 from spherex_des import __version__
 from spherex_des.events import Event, EventLog, JsonlHasher, Observer
-from spherex_des.metrics import compute_metrics, timeseries
+from spherex_des.invariants import InvariantMonitor
+from spherex_des.metrics import MetricsObserver
 from spherex_des.scenario.schema import Scenario
 from spherex_des.world import World, build_world
 
@@ -60,6 +61,10 @@ class Simulation:
         self.log = EventLog(keep=keep_events)
         self.hasher = JsonlHasher()
         self.log.subscribe(self.hasher)
+        self.invariants = InvariantMonitor()
+        self.log.subscribe(self.invariants)
+        self.tally = MetricsObserver()
+        self.log.subscribe(self.tally)
         self.world: World | None = None
         self._on_finish: list[Callable[[], None]] = []
 
@@ -79,7 +84,6 @@ class Simulation:
                 raise
             partial = True
         wall = time.perf_counter() - t0
-        events = self.log.records
         info = {
             "scenario": self.scenario.name,
             "seed": self.seed,
@@ -90,10 +94,11 @@ class Simulation:
             "version": __version__,
             "partial": partial,
         }
-        metrics = compute_metrics(events, info)
+        metrics = self.tally.metrics(info)
+        self.invariants.check_end(metrics)
         if partial:
             metrics["stop_reason"] = "interrupted"
-        return RunResult(self.scenario, metrics, events, timeseries(events), partial)
+        return RunResult(self.scenario, metrics, self.log.records, self.tally.rows, partial)
 
 
 def simulate(scenario: Scenario, seed: int | None = None) -> RunResult:

@@ -86,7 +86,12 @@ def parse_yaml(text: str | bytes, source: str) -> tuple[Any, dict[Path, int]]:
                                        line)]) from None
     if len(text) > MAX_FILE_BYTES:
         raise ScenarioError([Issue(source, "", f"text is {len(text)} characters; the limit is {MAX_FILE_BYTES}")])
-    loader = yaml.SafeLoader(text)
+    try:
+        loader = yaml.SafeLoader(text)
+    except yaml.reader.ReaderError as exc:
+        line = text[: exc.position].count("\n") + 1
+        raise ScenarioError([Issue(source, "", f"unacceptable character {exc.character!r} in YAML text",
+                                   line)]) from None
     try:
         node = loader.get_single_node()
         if node is None:

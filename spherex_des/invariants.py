@@ -1,0 +1,110 @@
+"""Run invariants, checked as events arrive (an event-log observer) and again at the end.
+
+- every message is in exactly one state: in flight, delivered or dropped; nothing happens to a message
+  after it was delivered or dropped, and no message is delivered or dropped that was never created;
+- bytes generated = bytes delivered + bytes dropped + bytes in flight, at every moment;
+- propellant and battery energy never go negative;
+- a lost robot does nothing any more (no hop, scan, new message or transmission of its own).
+
+A violation raises :class:`InvariantError` at the event that breaks it: the run fails loudly.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Final
+
+from spherex_des.events import Event
+
+#: Kinds a robot emits only by acting; a lost robot must not emit them.
+ACTIVE_KINDS: Final[frozenset[str]] = frozenset({"hop", "scan", "msg_created", "msg_forwarded", "no_hop"})
+
+
+class InvariantError(AssertionError):
+    """A run broke one of its invariants (a bug in the simulator, not bad input)."""
+
+
+@dataclass
+class InvariantMonitor:
+    """Observer that checks the invariants on every event.
+
+    Attributes
+    ----------
+    state : dict
+        ``message id -> "in_flight" | "delivered" | "dropped"``.
+    """
+
+    state: dict[int, str] = field(default_factory=dict)
+    size: dict[int, int] = field(default_factory=dict)
+    lost: set[int] = field(default_factory=set)
+    bytes_generated: int = 0
+    bytes_delivered: int = 0
+    bytes_dropped: int = 0
+
+    def _fail(self, event: Event, what: str) -> None:
+        raise InvariantError(f"t={event.t}: {event.kind} (robot {event.robot}): {what}")
+
+    def __call__(self, event: Event) -> None:
+        kind = event.kind
+        if event.robot in self.lost and kind in ACTIVE_KINDS and not (
+                kind == "msg_forwarded" and event.get("node") != str(event.robot)):
+            self._fail(event, "a lost robot acted")
+        if kind == "robot_lost" and event.robot is not None:
+            self.lost.add(event.robot)
+        elif kind == "msg_created":
+            msg = int(event["msg"])
+            if msg in self.state:
+                self._fail(event, f"message {msg} created twice")
+            self.state[msg] = "in_flight"
+            self.size[msg] = int(event["size_bytes"])
+            self.bytes_generated += self.size[msg]
+        elif kind in ("msg_delivered", "msg_dropped"):
+            msg = int(event["msg"])
+            if self.state.get(msg) != "in_flight":
+                self._fail(event, f"message {msg} is {self.state.get(msg, 'unknown')}, not in flight")
+            if int(event["size_bytes"]) != self.size[msg]:
+                self._fail(event, f"message {msg} changed size")
+            if kind == "msg_delivered":
+                self.state[msg] = "delivered"
+                self.bytes_delivered += self.size[msg]
+            else:
+                self.state[msg] = "dropped"
+                self.bytes_dropped += self.size[msg]
+        elif kind in ("msg_forwarded", "msg_held") and self.state.get(int(event["msg"])) != "in_flight":
+            self._fail(event, f"message {event['msg']} moved while not in flight")
+        for name in ("propellant_left_kg", "energy_left_wh"):
+            value = event.get(name)
+            if value is not None and value < 0.0:
+                self._fail(event, f"{name} = {value} < 0")
+        if self.bytes_in_flight < 0:
+            self._fail(event, "more bytes delivered or dropped than generated")
+
+    @property
+    def bytes_in_flight(self) -> int:
+        """Bytes of messages neither delivered nor dropped."""
+        return sum(self.size[m] for m, s in self.state.items() if s == "in_flight")
+
+    def summary(self) -> dict[str, int]:
+        """Message and byte counts by state (for the final check and the metrics)."""
+        counts = {"in_flight": 0, "delivered": 0, "dropped": 0}
+        for s in self.state.values():
+            counts[s] += 1
+        return {
+            "messages_in_flight": counts["in_flight"],
+            "messages_delivered": counts["delivered"],
+            "messages_dropped": counts["dropped"],
+            "bytes_generated": self.bytes_generated,
+            "bytes_delivered": self.bytes_delivered,
+            "bytes_dropped": self.bytes_dropped,
+            "bytes_in_flight": self.bytes_in_flight,
+        }
+
+    def check_end(self, metrics: dict[str, object]) -> None:
+        """At the end of a run: the metrics must agree with the monitor's own bookkeeping."""
+        summary = self.summary()
+        if summary["bytes_generated"] != summary["bytes_delivered"] + summary["bytes_dropped"] + \
+                summary["bytes_in_flight"]:
+            raise InvariantError("bytes generated != delivered + dropped + in flight")
+        for key, value in summary.items():
+            if key in metrics and metrics[key] != value:
+                raise InvariantError(f"metrics {key} = {metrics[key]} but the log says {value}")
