@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from typing import Any
 
 from spherex_des.events import Event
@@ -100,12 +100,14 @@ class MetricsObserver:
     keeping the log in memory (long runs stream their events to disk).
     """
 
-    def __init__(self) -> None:
+    def __init__(self, row_sink: Callable[[dict[str, float]], None] | None = None) -> None:
         self.tally = _Tally()
         self.sim_time_s = 0.0
         self.stop_reason = ""
         self.exploration_end = ""
         self.rows: list[dict[str, float]] = []
+        self._sink = row_sink
+        self._pending: dict[str, float] | None = None
 
     def __call__(self, ev: Event) -> None:
         tally = self.tally
@@ -131,10 +133,23 @@ class MetricsObserver:
             "messages_in_flight": tally.in_flight,
             "robots_alive": tally.robots - tally.lost,
         }
-        if self.rows and self.rows[-1]["t_s"] == ev.t:
-            self.rows[-1] = row
+        if self._pending is not None and self._pending["t_s"] != ev.t:
+            self._flush()
+        self._pending = row
+
+    def _flush(self) -> None:
+        if self._pending is None:
+            return
+        if self._sink is None:
+            self.rows.append(self._pending)
         else:
-            self.rows.append(row)
+            self._sink(self._pending)
+        self._pending = None
+
+    def finish(self) -> list[dict[str, float]]:
+        """Flush the last row; return the kept rows (empty when rows go to a sink)."""
+        self._flush()
+        return self.rows
 
     def metrics(self, run_info: dict[str, Any]) -> dict[str, Any]:
         """The headline figures; ``run_info`` supplies the facts that are not events (see
@@ -199,4 +214,4 @@ def timeseries(events: Iterable[Event]) -> list[dict[str, float]]:
     observer = MetricsObserver()
     for ev in events:
         observer(ev)
-    return observer.rows
+    return observer.finish()

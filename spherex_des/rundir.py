@@ -86,7 +86,10 @@ class RunWriter:
         self.path = path
         path.mkdir(parents=True, exist_ok=True)
         self._events_tmp = path / ".events.jsonl.tmp"
+        self._series_tmp = path / ".timeseries.csv.tmp"
         self._fh: IO[str] | None = None
+        self._series: Any = None
+        self._series_fh: IO[str] | None = None
         atomic_write_text(path / PARTIAL_MARKER, "run in progress (or killed before it finished)\n")
 
     def write_scenario(self, yaml_text: str) -> None:
@@ -99,10 +102,19 @@ class RunWriter:
         self._fh.write(event.to_json())
         self._fh.write("\n")
 
+    def timeseries_row(self, row: dict[str, float]) -> None:
+        """Stream one time-series row to disk (for runs that do not keep rows in memory)."""
+        if self._series is None:
+            self._series_fh = open(self._series_tmp, "w", encoding="utf-8", newline="")  # noqa: SIM115
+            self._series = csv.DictWriter(self._series_fh, fieldnames=list(TIMESERIES_COLUMNS), lineterminator="\n")
+            self._series.writeheader()
+        self._series.writerow({k: row.get(k, "") for k in TIMESERIES_COLUMNS})
+
     def finish(self, metrics: dict[str, Any], rows: list[dict[str, float]], partial: bool) -> None:
         """Move the event log into place and write metrics and time series.
 
-        A partial run keeps (and rewrites) the ``PARTIAL`` marker; a complete one removes it.
+        Rows streamed with :meth:`timeseries_row` come first, then ``rows``.  A partial run keeps (and
+        rewrites) the ``PARTIAL`` marker; a complete one removes it.
         """
         if self._fh is None:
             self._fh = open(self._events_tmp, "w", encoding="utf-8", newline="\n")  # noqa: SIM115
@@ -110,7 +122,15 @@ class RunWriter:
         os.fsync(self._fh.fileno())
         self._fh.close()
         os.replace(self._events_tmp, self.path / "events.jsonl")
-        atomic_write_text(self.path / "timeseries.csv", timeseries_csv(rows))
+        if self._series_fh is not None:
+            for row in rows:
+                self.timeseries_row(row)
+            self._series_fh.flush()
+            os.fsync(self._series_fh.fileno())
+            self._series_fh.close()
+            os.replace(self._series_tmp, self.path / "timeseries.csv")
+        else:
+            atomic_write_text(self.path / "timeseries.csv", timeseries_csv(rows))
         atomic_write_text(self.path / "metrics.json", json.dumps(metrics, indent=2) + "\n")
         marker = self.path / PARTIAL_MARKER
         if partial:

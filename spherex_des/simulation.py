@@ -50,10 +50,13 @@ class Simulation:
     seed : int, optional
         Root seed; defaults to the scenario's ``seed``.
     keep_events : bool
-        Keep the event log in memory (needed for ``RunResult.events`` and the time series).
+        Keep the event log in memory (``RunResult.events``); metrics do not need it.
+    timeseries_sink : callable, optional
+        Receives time-series rows as they are final instead of keeping them in memory.
     """
 
-    def __init__(self, scenario: Scenario, seed: int | None = None, keep_events: bool = True) -> None:
+    def __init__(self, scenario: Scenario, seed: int | None = None, keep_events: bool = True,
+                 timeseries_sink: Callable[[dict[str, float]], None] | None = None) -> None:
         self.seed = scenario.seed if seed is None else int(seed)
         if self.seed < 0:
             raise ValueError("seed must be non-negative")
@@ -63,10 +66,9 @@ class Simulation:
         self.log.subscribe(self.hasher)
         self.invariants = InvariantMonitor()
         self.log.subscribe(self.invariants)
-        self.tally = MetricsObserver()
+        self.tally = MetricsObserver(timeseries_sink)
         self.log.subscribe(self.tally)
         self.world: World | None = None
-        self._on_finish: list[Callable[[], None]] = []
 
     def subscribe(self, observer: Observer) -> None:
         """Call ``observer(event)`` for every event of the run."""
@@ -98,7 +100,7 @@ class Simulation:
         self.invariants.check_end(metrics)
         if partial:
             metrics["stop_reason"] = "interrupted"
-        return RunResult(self.scenario, metrics, self.log.records, self.tally.rows, partial)
+        return RunResult(self.scenario, metrics, self.log.records, self.tally.finish(), partial)
 
 
 def simulate(scenario: Scenario, seed: int | None = None) -> RunResult:

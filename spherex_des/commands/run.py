@@ -21,6 +21,10 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--seed", type=int, default=None, help="root seed (default: the scenario's seed)")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a scenario key, e.g. --set robots.count=20 (repeatable)")
+    p.add_argument("--fault", dest="faults", action="append", default=[], metavar="KIND[:key=value,...]",
+                   help="add a fault, e.g. --fault robot_loss:robot=3,t=600 (repeatable)")
+    p.add_argument("--stream", action="store_true",
+                   help="stream the event log to disk without keeping it in memory (long runs)")
     p.add_argument("--out", type=Path, default=None, metavar="DIR",
                    help="run directory (default runs/<scenario>-<seed>-<timestamp>)")
     p.add_argument("--quiet", action="store_true", help="print only the summary table")
@@ -33,17 +37,19 @@ def add_parser(sub: Any) -> None:
 
 def handle(args: argparse.Namespace, ctx: Context) -> int:
     """Run and write the run directory; exit 130 (with a partial directory) on Ctrl-C."""
-    scenario = load_scenario(args.scenario, args.overrides)
+    scenario = load_scenario(args.scenario, args.overrides, args.faults)
     if args.seed is not None and args.seed < 0:
         raise bad_input("--seed", "seed must be a non-negative integer")
-    sim = Simulation(scenario, args.seed)
-    run_dir = args.out if args.out is not None else default_run_dir(Path("runs"), scenario.name, sim.seed)
+    seed = scenario.seed if args.seed is None else args.seed
+    run_dir = args.out if args.out is not None else default_run_dir(Path("runs"), scenario.name, seed)
     if run_dir.exists() and not run_dir.is_dir():
         raise bad_input("--out", f"{run_dir} exists and is not a directory")
     try:
         writer = RunWriter(run_dir)
     except OSError as exc:
         raise bad_input("--out", f"cannot create run directory {run_dir}: {exc.strerror}") from None
+    sim = Simulation(scenario, seed, keep_events=not args.stream,
+                     timeseries_sink=writer.timeseries_row if args.stream else None)
     writer.write_scenario(dump_scenario(sim.scenario))
     sim.subscribe(writer)
     printer = None

@@ -15,11 +15,13 @@ def add_parser(sub: Any) -> None:
     p.add_argument("scenario", metavar="NAME_OR_PATH")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a key before validating (repeatable)")
+    p.add_argument("--fault", dest="faults", action="append", default=[], metavar="KIND[:key=value,...]",
+                   help="add a fault before validating (repeatable)")
     p.set_defaults(handler=handle)
 
 
 def handle(args: argparse.Namespace, ctx: Context) -> int:
     """Validate; print ``ok``."""
-    load_scenario(args.scenario, args.overrides)
+    load_scenario(args.scenario, args.overrides, args.faults)
     ctx.out.print("ok")
     return EXIT_OK

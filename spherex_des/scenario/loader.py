@@ -13,6 +13,7 @@ from pydantic import BaseModel, ValidationError
 
 from spherex_des.scenario.checks import semantic_issues
 from spherex_des.scenario.errors import Issue, ScenarioError
+from spherex_des.scenario.faultspec import fault_sources
 from spherex_des.scenario.schema import Scenario
 from spherex_des.scenario.yamlio import Path, parse_scalar, parse_yaml
 
@@ -74,6 +75,15 @@ def _line_for(loc: Sequence[str | int], lines: Mapping[Path, int]) -> int | None
     return None
 
 
+def _origin(loc: Sequence[str | int], sources: Mapping[Path, str], default: str) -> str:
+    """Where the value at ``loc`` came from: the longest overridden prefix, else the file."""
+    for end in range(len(loc), 0, -1):
+        origin = sources.get(tuple(loc[:end]))
+        if origin is not None:
+            return origin
+    return default
+
+
 def _describe(value: Any) -> str:
     text = repr(value)
     return text if len(text) <= 60 else text[:57] + "..."
@@ -97,12 +107,7 @@ def validation_issues(exc: ValidationError, source: str, lines: Mapping[Path, in
             message = "required key is missing"
         else:
             message = f"{err['msg']} (got {_describe(err.get('input'))})"
-        origin = source
-        if sources:
-            for end in range(len(loc), 0, -1):
-                if tuple(loc[:end]) in sources:
-                    origin = sources[tuple(loc[:end])]
-                    break
+        origin = _origin(loc, sources or {}, source)
         line = None if origin != source else _line_for(loc, lines)
         issues.append(Issue(origin, path, message, line))
     return issues
@@ -169,7 +174,7 @@ def apply_overrides(data: dict[str, Any], overrides: Iterable[str]) -> tuple[dic
 
 
 def scenario_from_data(data: Any, source: str, lines: Mapping[Path, int] | None = None,
-                       overrides: Iterable[str] = ()) -> Scenario:
+                       overrides: Iterable[str] = (), faults: Iterable[str] = ()) -> Scenario:
     """Validate raw scenario data (with overrides) into a :class:`Scenario`.
 
     Raises
@@ -184,6 +189,8 @@ def scenario_from_data(data: Any, source: str, lines: Mapping[Path, int] | None 
         raise ScenarioError([Issue(source, "", f"a scenario must be a mapping of keys, got {type(data).__name__}",
                                    1)])
     data, sources = apply_overrides(data, overrides)
+    data, fault_origin = fault_sources(data, faults)
+    sources.update(fault_origin)
     try:
         scenario = Scenario.model_validate(data)
     except ValidationError as exc:
@@ -193,13 +200,14 @@ def scenario_from_data(data: Any, source: str, lines: Mapping[Path, int] | None 
         resolved = []
         for path, message in issues:
             loc = tuple(int(p) if p.isdigit() else p for p in path.split(".")) if path else ()
-            origin = sources.get(loc, source)
+            origin = _origin(loc, sources, source)
             resolved.append(Issue(origin, path, message, _line_for(loc, lines) if origin == source else None))
         raise ScenarioError(resolved)
     return scenario
 
 
-def load_scenario(name_or_path: str | FsPath, overrides: Iterable[str] | None = None) -> Scenario:
+def load_scenario(name_or_path: str | FsPath, overrides: Iterable[str] | None = None,
+                  faults: Iterable[str] | None = None) -> Scenario:
     """Load, override and validate a scenario.
 
     Parameters
@@ -208,6 +216,8 @@ def load_scenario(name_or_path: str | FsPath, overrides: Iterable[str] | None = 
         A bundled scenario name (``lunar_pit``) or a path to a YAML file.
     overrides : iterable of str, optional
         ``KEY=VALUE`` strings as given to ``--set`` (``robots.count=20``).
+    faults : iterable of str, optional
+        ``KIND[:key=value,...]`` strings as given to ``--fault`` (``robot_loss:robot=3,t=600``).
 
     Raises
     ------
@@ -221,7 +231,7 @@ def load_scenario(name_or_path: str | FsPath, overrides: Iterable[str] | None = 
     except OSError as exc:
         raise ScenarioError([Issue(source, "", f"cannot read file: {exc.strerror}")]) from None
     data, lines = parse_yaml(raw, source)
-    return scenario_from_data(data, source, lines, overrides or ())
+    return scenario_from_data(data, source, lines, overrides or (), faults or ())
 
 
 def dump_scenario(scenario: Scenario) -> str:

@@ -93,3 +93,32 @@ def test_out_is_a_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> No
     target.write_text("x")
     assert main(["run", "paper_case2", *SMALL_ARGS, "--quiet", "--out", str(target)]) == 2
     assert "is not a directory" in capsys.readouterr().err
+
+
+def test_fault_option_adds_a_validated_fault(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "f"
+    assert main(["run", "paper_case2", *SMALL_ARGS, "--quiet", "--out", str(out),
+                 "--fault", "robot_loss:robot=2,t=30"]) == 0
+    records = [json.loads(line) for line in (out / "events.jsonl").read_text().splitlines()]
+    lost = [r for r in records if r["kind"] == "robot_lost"]
+    assert [(r["t"], r["robot"], r["cause"]) for r in lost] == [(30.0, 2, "robot_loss")]
+    resolved = yaml.safe_load((out / "scenario.yaml").read_text())
+    assert resolved["faults"] == [{"kind": "robot_loss", "robot": 2, "t_s": 30}]
+    capsys.readouterr()
+    assert main(["validate", "paper_case2", "--fault", "robot_loss:robot=2,t=-5", "--fault", "melt:x=1"]) == 2
+    err = capsys.readouterr().err
+    assert "--fault robot_loss:robot=2,t=-5: faults.0.t_s: Input should be greater than or equal to 0" in err
+    assert "--fault melt:x=1: faults.1.kind:" in err
+    assert main(["validate", "paper_case2", "--fault", "robot_loss:robot"]) == 2
+    assert "expected key=value" in capsys.readouterr().err
+
+
+def test_streamed_run_gives_the_same_files(tmp_path: Path) -> None:
+    a, b = tmp_path / "kept", tmp_path / "streamed"
+    assert main(["run", "paper_case2", *SMALL_ARGS, "--quiet", "--out", str(a)]) == 0
+    assert main(["run", "paper_case2", *SMALL_ARGS, "--quiet", "--stream", "--out", str(b)]) == 0
+    assert (a / "events.jsonl").read_bytes() == (b / "events.jsonl").read_bytes()
+    assert (a / "timeseries.csv").read_bytes() == (b / "timeseries.csv").read_bytes()
+    ma, mb = (json.loads((d / "metrics.json").read_text()) for d in (a, b))
+    ma.pop("wall_time_s"), mb.pop("wall_time_s")
+    assert ma == mb
