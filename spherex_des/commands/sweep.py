@@ -1,0 +1,146 @@
+"""``spherex-des sweep SPEC.yaml``: many runs on a serial loop, a process pool or Dask, aggregated.
+
+Exit codes: 0 every run succeeded; 1 the sweep finished but some runs failed (their errors are in
+``runs.csv`` and ``results.sqlite``); 2 bad input; 130 interrupted (resume with ``--resume``).
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from rich.table import Table
+
+from spherex_des.commands.context import EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_OK, Context, bad_input
+from spherex_des.sweep.dask_cluster import DaskExecutor
+from spherex_des.sweep.executor import Executor
+from spherex_des.sweep.export import PARQUET_HINT, parquet_available
+from spherex_des.sweep.process_pool import ProcessExecutor
+from spherex_des.sweep.progress import SweepProgress
+from spherex_des.sweep.runner import AGGREGATE_CSV, RUNS_CSV, STORE_NAME, SweepReport, run_sweep
+from spherex_des.sweep.serial import SerialExecutor
+from spherex_des.sweep.spec import RunTask, SweepSpec, load_spec
+from spherex_des.sweep.worker import STATUS_OK, RunOutcome
+
+EXECUTORS = ("serial", "process", "dask")
+#: Metrics shown in the printed table (all of them are in aggregate.csv).
+SHOWN_METRICS = 4
+
+
+def add_parser(sub: Any) -> None:
+    """Register the subcommand."""
+    p = sub.add_parser("sweep", help="many runs of a sweep spec (serial, process pool or Dask), aggregated")
+    p.add_argument("spec", metavar="SPEC.yaml", help="sweep spec file (or a bundled spec name: fig9, bandwidth)")
+    p.add_argument("--executor", choices=EXECUTORS, default=None,
+                   help="where runs execute (default process; dask with --scheduler)")
+    p.add_argument("--workers", type=int, default=None, metavar="N",
+                   help="worker processes (default: the number of CPUs)")
+    p.add_argument("--scheduler", default=None, metavar="ADDR",
+                   help="Dask scheduler address (tcp://host:8786); implies --executor dask. "
+                        "Without it, dask starts a LocalCluster on 127.0.0.1")
+    p.add_argument("--out", type=Path, default=None, metavar="DIR", help="sweep directory (default runs/sweep-<name>)")
+    p.add_argument("--resume", action="store_true", help="continue the sweep in DIR: run only the missing runs")
+    p.add_argument("--retries", type=int, default=2, metavar="N",
+                   help="times a run is resubmitted after its worker process died (default 2)")
+    p.add_argument("--parquet", action="store_true", help="also write runs.parquet and aggregate.parquet (pyarrow)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar and no table")
+    p.set_defaults(handler=handle)
+
+
+def make_executor(args: argparse.Namespace, spec: SweepSpec) -> Executor:
+    """The executor the arguments ask for."""
+    if args.executor == "serial":
+        return SerialExecutor()
+    if args.executor == "process":
+        return ProcessExecutor(args.workers, args.retries)
+    return DaskExecutor(args.workers, args.scheduler, args.retries, label=spec.name)
+
+
+def _fmt(value: Any) -> str:
+    if value is None:
+        return "—"
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    return str(value)
+
+
+def aggregate_table(spec: SweepSpec, table: list[dict[str, Any]]) -> Table:
+    """The aggregate as a rich table: mean ± 95 % half-width of the first metrics."""
+    metrics = list(spec.metrics[:SHOWN_METRICS])
+    out = Table(title=f"sweep {spec.name}: mean ± 95 % interval over replications", title_style="bold")
+    for key in spec.parameter_keys:
+        out.add_column(key, style="bold")
+    out.add_column("ok", justify="right")
+    out.add_column("failed", justify="right")
+    for metric in metrics:
+        out.add_column(metric, justify="right")
+    for row in table:
+        cells = [_fmt(row[k]) for k in spec.parameter_keys] + [str(row["ok"]), str(row["failed"])]
+        for metric in metrics:
+            mean, hi = row[f"{metric}_mean"], row[f"{metric}_ci95_hi"]
+            cells.append(_fmt(mean) if hi is None or mean is None else f"{_fmt(mean)} ± {_fmt(hi - mean)}")
+        out.add_row(*cells)
+    return out
+
+
+def handle(args: argparse.Namespace, ctx: Context) -> int:
+    """Run the sweep; 0 when every run succeeded, 1 when some failed, 130 on Ctrl-C."""
+    if args.workers is not None and args.workers < 1:
+        raise bad_input("--workers", "must be a positive integer")
+    if args.retries < 0:
+        raise bad_input("--retries", "must be zero or more")
+    if args.scheduler is not None and args.executor not in (None, "dask"):
+        raise bad_input("--scheduler", "only used with --executor dask")
+    if args.executor is None:
+        args.executor = "dask" if args.scheduler is not None else "process"
+    if args.parquet and not parquet_available():
+        raise bad_input("--parquet", PARQUET_HINT.replace("; the CSV files are written", ""))
+    spec = load_spec(args.spec)
+    out: Path = args.out if args.out is not None else Path("runs") / f"sweep-{spec.name}"
+    try:
+        spec_text = Path(args.spec).read_text(encoding="utf-8") if Path(args.spec).is_file() else None
+    except (OSError, UnicodeDecodeError):
+        spec_text = None
+    executor = make_executor(args, spec)
+    progress: SweepProgress | None = None
+
+    def shown(task: RunTask, outcome: RunOutcome) -> None:
+        if progress is not None:
+            progress.advance(outcome.status == STATUS_OK)
+
+    report: SweepReport | None = None
+    try:
+        if args.quiet:
+            report = run_sweep(spec, out, executor, args.resume, spec_text, args.parquet, shown)
+        else:
+            ctx.out.print(f"sweep {spec.name}: {len(spec.points)} points x {spec.replications} replications = "
+                          f"{spec.n_runs} runs on {executor.name}; results in {out}")
+            already = _already(out) if args.resume else (0, 0)
+            with SweepProgress(ctx.out, spec.n_runs, *already) as progress:
+                report = run_sweep(spec, out, executor, args.resume, spec_text, args.parquet, shown)
+    except KeyboardInterrupt:
+        ctx.err.print(f"interrupted: the runs finished so far are stored in {out / STORE_NAME}; "
+                      f"continue with: spherex-des sweep {args.spec} --out {out} --resume")
+        return EXIT_INTERRUPTED
+    if not args.quiet:
+        ctx.out.print(aggregate_table(spec, report.table))
+    ok = report.stored - report.failed
+    ctx.out.print(f"{report.stored}/{report.total} runs stored ({report.skipped} from before, {report.ran} now): "
+                  f"{ok} ok, {report.failed} failed. Tables: {out / RUNS_CSV}, {out / AGGREGATE_CSV}")
+    if report.failed:
+        ctx.err.print(f"{report.failed} run(s) failed; their errors are in the error column of {out / RUNS_CSV}")
+        return EXIT_INTERNAL
+    return EXIT_OK
+
+
+def _already(out: Path) -> tuple[int, int]:
+    """Runs and failed runs already stored in ``out`` (0, 0 when there is no store yet)."""
+    path = out / STORE_NAME
+    if not path.is_file():
+        return 0, 0
+    from spherex_des.sweep.store import ResultStore
+
+    with ResultStore(path) as store:
+        rows = store.rows()
+    return len(rows), sum(1 for r in rows if r.status != STATUS_OK)

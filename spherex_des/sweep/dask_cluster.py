@@ -1,0 +1,93 @@
+"""The Dask executor: runs as ``dask.distributed`` tasks, on a LocalCluster or a running cluster.
+
+Each run is submitted with its own key (``spherex-<sweep>-<token>-<index>``, ``pure=False``), so
+identical arguments are never merged into one task. A worker that dies mid-run makes the scheduler
+reschedule its tasks on another worker (up to ``retries`` deaths per task, the scheduler's
+``allowed-failures``); a task that still cannot finish comes back as
+:class:`distributed.KilledWorker` and is recorded as a failed run, the sweep goes on.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import uuid
+from collections.abc import Sequence
+from typing import Any
+
+from spherex_des.sweep.executor import OutcomeSink, RunFunction
+from spherex_des.sweep.spec import RunTask
+from spherex_des.sweep.worker import RunOutcome, execute_run, failed_outcome
+
+
+class DaskExecutor:
+    """Run tasks on a Dask cluster.
+
+    Parameters
+    ----------
+    workers : int, optional
+        Worker processes of the LocalCluster (default: the number of CPUs); ignored with ``scheduler``.
+    scheduler : str, optional
+        Address of a running scheduler (``tcp://host:8786``); without it a LocalCluster bound to
+        127.0.0.1 is started for the sweep and closed after it.
+    retries : int
+        Worker deaths a run survives (and task retries on errors outside the run).
+    label : str
+        Readable part of the task keys.
+    fn : callable
+        The run function (top-level, importable on the workers).
+    """
+
+    name = "dask"
+
+    def __init__(self, workers: int | None = None, scheduler: str | None = None, retries: int = 2,
+                 label: str = "sweep", fn: RunFunction = execute_run) -> None:
+        self.workers = max(1, workers or os.cpu_count() or 1)
+        self.scheduler = scheduler
+        self.retries = retries
+        self.label = "".join(c if c.isalnum() else "-" for c in label) or "sweep"
+        self.fn = fn
+        self.client: Any = None
+
+    def _connect(self) -> tuple[Any, Any]:
+        import dask
+        from distributed import Client, LocalCluster
+
+        if self.scheduler is not None:
+            return None, Client(self.scheduler, timeout="20s")  # type: ignore[no-untyped-call]
+        with dask.config.set({"distributed.scheduler.allowed-failures": self.retries}):
+            cluster = LocalCluster(  # type: ignore[no-untyped-call]
+                n_workers=self.workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                dashboard_address=None, silence_logs=logging.ERROR)
+        return cluster, Client(cluster)  # type: ignore[no-untyped-call]
+
+    def run(self, tasks: Sequence[RunTask], on_outcome: OutcomeSink) -> None:
+        """Submit every task, deliver outcomes as they complete, close what was started."""
+        from distributed import as_completed
+
+        cluster, client = self._connect()
+        self.client = client
+        token = uuid.uuid4().hex[:8]
+        futures: dict[str, tuple[Any, RunTask]] = {}
+        try:
+            for task in tasks:
+                key = f"spherex-{self.label}-{token}-{task.index}"
+                fut = client.submit(self.fn, task, key=key, pure=False, retries=self.retries)
+                futures[fut.key] = (fut, task)
+            for fut in as_completed([f for f, _ in futures.values()]):  # type: ignore[no-untyped-call]
+                task = futures.pop(fut.key)[1]
+                try:
+                    outcome: RunOutcome = fut.result()
+                except Exception as exc:  # KilledWorker, or a fault outside the run itself
+                    outcome = failed_outcome(task.index, f"{type(exc).__name__}: {exc}")
+                fut.release()
+                on_outcome(outcome)
+        except BaseException:
+            if futures:
+                client.cancel([f for f, _ in futures.values()], force=True)
+            raise
+        finally:
+            self.client = None
+            client.close()
+            if cluster is not None:
+                cluster.close()

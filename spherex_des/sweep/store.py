@@ -1,0 +1,126 @@
+"""The results store: one SQLite file per sweep, one row per run, written as results arrive.
+
+Each outcome is committed in its own transaction, so a sweep killed at any moment leaves a
+consistent file holding every run that finished; ``--resume`` reads the stored run indices and
+submits only the others. The run index is the primary key: a run can be stored once only.
+"""
+
+from __future__ import annotations
+
+import json
+import sqlite3
+from dataclasses import dataclass
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+from spherex_des.sweep.spec import RunTask
+from spherex_des.sweep.worker import RunOutcome
+
+SCHEMA_VERSION = "1"
+
+_SCHEMA = """
+CREATE TABLE IF NOT EXISTS meta (
+    key TEXT PRIMARY KEY,
+    value TEXT NOT NULL
+);
+CREATE TABLE IF NOT EXISTS runs (
+    run_index INTEGER PRIMARY KEY,
+    point INTEGER NOT NULL,
+    replication INTEGER NOT NULL,
+    seed INTEGER NOT NULL,
+    parameters TEXT NOT NULL,
+    status TEXT NOT NULL CHECK (status IN ('ok', 'failed')),
+    metrics TEXT,
+    wall_time_s REAL NOT NULL,
+    error TEXT,
+    worker TEXT NOT NULL,
+    finished_at TEXT NOT NULL
+);
+"""
+
+
+@dataclass(frozen=True)
+class RunRow:
+    """One stored run."""
+
+    index: int
+    point: int
+    replication: int
+    seed: int
+    parameters: dict[str, Any]
+    status: str
+    metrics: dict[str, Any] | None
+    wall_time_s: float
+    error: str | None
+    worker: str
+    finished_at: str
+
+
+class ResultStore:
+    """The ``results.sqlite`` file of a sweep directory.
+
+    Parameters
+    ----------
+    path : Path
+        The SQLite file (created with its tables when missing).
+    """
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        self._db = sqlite3.connect(path, isolation_level=None, timeout=30.0)
+        self._db.execute("PRAGMA journal_mode=WAL")
+        self._db.execute("PRAGMA synchronous=NORMAL")
+        self._db.executescript(_SCHEMA)
+        if self.get_meta("schema_version") is None:
+            self.set_meta("schema_version", SCHEMA_VERSION)
+
+    def close(self) -> None:
+        """Checkpoint and close the database."""
+        self._db.execute("PRAGMA wal_checkpoint(TRUNCATE)")
+        self._db.close()
+
+    def __enter__(self) -> ResultStore:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def get_meta(self, key: str) -> str | None:
+        """A value of the ``meta`` table (spec fingerprint, spec text...)."""
+        row = self._db.execute("SELECT value FROM meta WHERE key = ?", (key,)).fetchone()
+        return None if row is None else str(row[0])
+
+    def set_meta(self, key: str, value: str) -> None:
+        """Set a value of the ``meta`` table."""
+        self._db.execute("INSERT OR REPLACE INTO meta (key, value) VALUES (?, ?)", (key, value))
+
+    def record(self, task: RunTask, outcome: RunOutcome) -> bool:
+        """Store one run's outcome; returns False (and stores nothing) if that run is already stored."""
+        metrics = None if outcome.metrics is None else json.dumps(outcome.metrics, sort_keys=True)
+        cursor = self._db.execute(
+            "INSERT OR IGNORE INTO runs (run_index, point, replication, seed, parameters, status, metrics, "
+            "wall_time_s, error, worker, finished_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+            (task.index, task.point, task.replication, task.seed, json.dumps(task.parameters, sort_keys=True),
+             outcome.status, metrics, outcome.wall_time_s, outcome.error, outcome.worker,
+             datetime.now(UTC).isoformat(timespec="seconds")))
+        return cursor.rowcount == 1
+
+    def stored_indices(self) -> set[int]:
+        """Indices of every stored run (finished or failed)."""
+        return {int(r[0]) for r in self._db.execute("SELECT run_index FROM runs")}
+
+    def count(self) -> int:
+        """Number of stored runs."""
+        return int(self._db.execute("SELECT COUNT(*) FROM runs").fetchone()[0])
+
+    def rows(self) -> list[RunRow]:
+        """Every stored run, in run-index order."""
+        out = []
+        for r in self._db.execute(
+                "SELECT run_index, point, replication, seed, parameters, status, metrics, wall_time_s, error, "
+                "worker, finished_at FROM runs ORDER BY run_index"):
+            out.append(RunRow(int(r[0]), int(r[1]), int(r[2]), int(r[3]), json.loads(r[4]), str(r[5]),
+                              None if r[6] is None else json.loads(r[6]), float(r[7]), r[8], str(r[9]),
+                              str(r[10])))
+        return out
