@@ -5,6 +5,6 @@ parser default; ``handle(args, ctx)`` returns the exit code.  :data:`COMMANDS` l
 order ``--help`` shows.
 """
 
-from spherex_des.commands import budget, list_cmd, run, validate
+from spherex_des.commands import budget, compare, list_cmd, report, run, validate
 
-COMMANDS = [run, validate, list_cmd, budget]
+COMMANDS = [run, validate, list_cmd, budget, report, compare]

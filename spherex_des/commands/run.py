@@ -10,6 +10,7 @@ from spherex_des.commands.context import EXIT_INTERRUPTED, EXIT_OK, Context, bad
 from spherex_des.rundir import RunWriter, default_run_dir
 from spherex_des.scenario import dump_scenario, load_scenario
 from spherex_des.simulation import Simulation
+from spherex_des.terminal.live import LivePanel
 from spherex_des.terminal.summary import summary_table
 from spherex_des.terminal.timeline import FILTERS, TimelinePrinter
 
@@ -28,6 +29,11 @@ def add_parser(sub: Any) -> None:
                    help="which events the timeline shows (default all)")
     p.add_argument("--robot", dest="robots", type=int, action="append", default=[], metavar="ID",
                    help="show only this robot's events in the timeline (repeatable)")
+    p.add_argument("--plain", action="store_true",
+                   help="plain timeline lines even on a terminal (no live panel)")
+    p.add_argument("--plots", action="store_true",
+                   help="after the run, write the pictures and report.html into the run directory")
+    p.add_argument("--gif", action="store_true", help="with --plots: also write map.gif (Pillow)")
     p.set_defaults(handler=handle)
 
 
@@ -36,6 +42,11 @@ def handle(args: argparse.Namespace, ctx: Context) -> int:
     scenario = load_scenario(args.scenario, args.overrides)
     if args.seed is not None and args.seed < 0:
         raise bad_input("--seed", "seed must be a non-negative integer")
+    bad_ids = [rid for rid in args.robots if not 1 <= rid <= scenario.robots.count]
+    if bad_ids:
+        raise bad_input("--robot", f"no robot {bad_ids[0]}: ids run from 1 to {scenario.robots.count}")
+    if args.gif and not args.plots:
+        raise bad_input("--gif", "the animation is written with the plots: add --plots")
     sim = Simulation(scenario, args.seed)
     run_dir = args.out if args.out is not None else default_run_dir(Path("runs"), scenario.name, sim.seed)
     if run_dir.exists() and not run_dir.is_dir():
@@ -46,9 +57,14 @@ def handle(args: argparse.Namespace, ctx: Context) -> int:
         raise bad_input("--out", f"cannot create run directory {run_dir}: {exc.strerror}") from None
     writer.write_scenario(dump_scenario(sim.scenario))
     sim.subscribe(writer)
-    printer = None
-    if not args.quiet and args.timeline != "none":
+    printer: TimelinePrinter | LivePanel | None = None
+    if args.quiet:
+        pass
+    elif ctx.out.is_terminal and not ctx.out.is_dumb_terminal and not args.plain:
+        printer = LivePanel(ctx.out, sim.scenario, FILTERS[args.timeline], args.robots)
+    elif args.timeline != "none":
         printer = TimelinePrinter(ctx.out, FILTERS[args.timeline], args.robots, scenario.mission.max_iterations)
+    if printer is not None:
         sim.subscribe(printer)
     try:
         result = sim.run(catch_interrupt=True)
@@ -57,6 +73,10 @@ def handle(args: argparse.Namespace, ctx: Context) -> int:
             printer.close()
     writer.finish(result.metrics, result.timeseries, result.partial)
     ctx.out.print(summary_table(result.metrics, run_dir))
+    if args.plots:
+        from spherex_des.commands.report import write_and_list
+
+        write_and_list(run_dir, None, args.gif, ctx)
     if result.partial:
         ctx.err.print(f"interrupted: partial run written to {run_dir}")
         return EXIT_INTERRUPTED

@@ -89,6 +89,19 @@ def format_event(event: Event) -> Text:
     return line
 
 
+def shows(event: Event, categories: frozenset[str], robots: frozenset[int]) -> bool:
+    """Whether the timeline filter (categories, robot ids) lets ``event`` through.
+
+    Team events (``robot`` is ``None``) pass any robot filter; per-link forwarding
+    (:data:`QUIET_KINDS`) is shown only with ``--timeline comms``.
+    """
+    if event.category not in categories:
+        return False
+    if robots and event.robot is not None and event.robot not in robots:
+        return False
+    return not (event.kind in QUIET_KINDS and categories != FILTERS["comms"])
+
+
 class TimelinePrinter:
     """Event-log observer that prints the timeline and keeps a progress line below it.
 
@@ -119,11 +132,7 @@ class TimelinePrinter:
             self.progress.start()
 
     def __call__(self, event: Event) -> None:
-        show = event.category in self.categories and (
-            not self.robots or event.robot is None or event.robot in self.robots)
-        if event.kind in QUIET_KINDS and self.categories != FILTERS["comms"]:
-            show = False  # per-link forwarding is shown only with --timeline comms
-        if show:
+        if shows(event, self.categories, self.robots):
             self.console.print(format_event(event), soft_wrap=True)
         if self.progress is not None and self._task is not None:
             update: dict[str, object] = {"description": format_mission_clock(event.t)}

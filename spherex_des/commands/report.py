@@ -1,0 +1,58 @@
+"""``spherex-des report RUN_DIR``: pictures and a self-contained ``report.html`` from a run's files."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from spherex_des.commands.context import EXIT_OK, Context, bad_input
+
+
+def parse_iterations(text: str | None) -> list[int] | None:
+    """``"0,2,5,10"`` → ``[0, 2, 5, 10]``; ``None`` stays ``None``."""
+    if text is None:
+        return None
+    try:
+        values = [int(part) for part in text.split(",") if part.strip()]
+    except ValueError:
+        raise bad_input("--map-iterations", f"expected comma-separated iteration numbers, got {text!r}") from None
+    if not values or any(v < 0 for v in values):
+        raise bad_input("--map-iterations", "give one or more non-negative iteration numbers")
+    return sorted(set(values))
+
+
+def add_parser(sub: Any) -> None:
+    """Register the subcommand."""
+    p = sub.add_parser("report", help="plots and an HTML report from a run directory's files")
+    p.add_argument("run_dir", metavar="RUN_DIR", type=Path, help="a run directory written by `run`")
+    p.add_argument("--map-iterations", default=None, metavar="K,K,...",
+                   help="iterations shown on the map panels (default: six spread over the run, like Fig. 8)")
+    p.add_argument("--gif", action="store_true", help="also write map.gif, one frame per iteration (Pillow)")
+    p.set_defaults(handler=handle)
+
+
+def write_and_list(run_dir: Path, iterations: list[int] | None, gif: bool, ctx: Context) -> None:
+    """Write the report of ``run_dir`` and print what was written (shared with ``run --plots``)."""
+    from spherex_des.report.build import write_report
+
+    files = write_report(run_dir, iterations, gif)
+    for path in [*files.pictures, *([files.gif] if files.gif else []), files.html]:
+        ctx.out.print(f"wrote {path}")
+
+
+def handle(args: argparse.Namespace, ctx: Context) -> int:
+    """Write the report files into the run directory."""
+    from spherex_des.report.rundata import is_run_dir
+    from spherex_des.report.sweep import is_sweep_dir
+
+    run_dir: Path = args.run_dir
+    iterations = parse_iterations(args.map_iterations)
+    if not run_dir.is_dir():
+        raise bad_input(str(run_dir), "no such directory")
+    if is_sweep_dir(run_dir):
+        raise bad_input(str(run_dir), "sweep reports are not available yet")
+    if not is_run_dir(run_dir):
+        raise bad_input(str(run_dir), "not a run directory (no events.jsonl)")
+    write_and_list(run_dir, iterations, args.gif, ctx)
+    return EXIT_OK

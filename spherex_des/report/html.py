@@ -1,0 +1,80 @@
+"""``report.html``: one self-contained page (images embedded as data URIs, no external file)."""
+
+from __future__ import annotations
+
+import base64
+from collections.abc import Sequence
+from html import escape
+from pathlib import Path
+from typing import Any
+
+from spherex_des.report.rundata import RunData
+
+_CSS = """
+body{font-family:system-ui,sans-serif;margin:2em auto;max-width:1150px;color:#222}
+h1{font-size:1.5em}h2{font-size:1.2em;border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:1.6em}
+table{border-collapse:collapse}td,th{padding:.2em .8em;border-bottom:1px solid #eee;text-align:left}
+td.num{text-align:right;font-variant-numeric:tabular-nums}
+pre{background:#f6f6f6;padding:1em;overflow:auto;font-size:.85em}
+img{max-width:100%;border:1px solid #ddd;margin:.5em 0}.partial{color:#b00;font-weight:bold}
+"""
+
+
+def flatten(metrics: dict[str, Any], prefix: str = "") -> dict[str, Any]:
+    """``{"latency_s": {"p50": 1}}`` → ``{"latency_s.p50": 1}``."""
+    out: dict[str, Any] = {}
+    for key, value in metrics.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict):
+            out.update(flatten(value, f"{name}."))
+        else:
+            out[name] = value
+    return out
+
+
+def _fmt(value: Any) -> str:
+    if isinstance(value, float):
+        return f"{value:,.6g}"
+    if isinstance(value, int) and not isinstance(value, bool):
+        return f"{value:,}"
+    return "—" if value is None else str(value)
+
+
+def data_uri(png: Path) -> str:
+    """The PNG as a ``data:image/png;base64,...`` URI."""
+    return "data:image/png;base64," + base64.b64encode(png.read_bytes()).decode("ascii")
+
+
+def render_html(run: RunData, images: Sequence[tuple[str, Path]], faults: Sequence[tuple[float, str, str]]) -> str:
+    """The report page of a run: headline metrics, stop and fault reasons, pictures, resolved YAML."""
+    m = run.metrics
+    parts = [
+        "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>",
+        f"<title>{escape(run.label)} — spherex-des report</title><style>{_CSS}</style></head><body>",
+        f"<h1>{escape(run.scenario.name)} (seed {run.seed})</h1>",
+        f"<p>{escape(run.scenario.description)}</p>",
+    ]
+    if run.partial:
+        parts.append("<p class='partial'>PARTIAL run: interrupted before its end; figures cover the run so far.</p>")
+    parts.append(f"<p><b>Stop reason:</b> {escape(str(m.get('stop_reason', '')))}</p>")
+    parts.append("<h2>Headline metrics</h2><table>")
+    for key, value in flatten(m).items():
+        cls = " class='num'" if isinstance(value, int | float) and not isinstance(value, bool) else ""
+        parts.append(f"<tr><th>{escape(key)}</th><td{cls}>{escape(_fmt(value))}</td></tr>")
+    parts.append("</table>")
+    parts.append("<h2>Faults and stop reasons</h2>")
+    if faults:
+        parts.append("<table><tr><th>t (s)</th><th>who</th><th>what</th></tr>")
+        for t, who, what in faults:
+            parts.append(f"<tr><td class='num'>{t:,.1f}</td><td>{escape(who)}</td><td>{escape(what)}</td></tr>")
+        parts.append("</table>")
+    else:
+        parts.append("<p>none</p>")
+    parts.append("<h2>Pictures</h2>")
+    for caption, png in images:
+        parts.append(f"<figure><img alt='{escape(caption)}' src='{data_uri(png)}'>"
+                     f"<figcaption>{escape(caption)}</figcaption></figure>")
+    parts.append("<h2>Scenario (resolved)</h2>")
+    parts.append(f"<pre>{escape(run.scenario_yaml)}</pre>")
+    parts.append("</body></html>\n")
+    return "\n".join(parts)

@@ -1,0 +1,47 @@
+"""The ``compare`` table: metrics of several runs side by side, differences against the first."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+from rich.table import Table
+
+from spherex_des.report.differences import MetricRow, relative_change
+
+
+def _value(value: Any) -> str:
+    if value is None:
+        return "—"
+    if isinstance(value, float):
+        return f"{value:,.6g}"
+    if isinstance(value, int) and not isinstance(value, bool):
+        return f"{value:,}"
+    text = str(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+def _delta(delta: float | None, base: Any) -> str:
+    if delta is None:
+        return ""
+    if delta == 0.0:
+        return " (=)"
+    rel = relative_change(delta, base)
+    pct = f", {100 * rel:+.1f} %" if rel is not None else ""
+    return f" ({delta:+,.6g}{pct})"
+
+
+def compare_table(rows: Sequence[MetricRow], names: Sequence[str], changed_only: bool = False) -> Table:
+    """A rich table: one row per metric, one column per run; changed rows marked ``*``."""
+    table = Table(title="Run comparison (differences against the first run)", title_style="bold")
+    table.add_column("", width=1)
+    table.add_column("metric", style="bold")
+    for name in names:
+        table.add_column(name, justify="right")
+    for row in rows:
+        if changed_only and not row.changed:
+            continue
+        cells = [_value(row.values[0])]
+        cells += [_value(v) + _delta(d, row.values[0]) for v, d in zip(row.values[1:], row.deltas[1:], strict=True)]
+        table.add_row("*" if row.changed else "", row.key, *cells, style="yellow" if row.changed else None)
+    return table

@@ -1,0 +1,85 @@
+"""The live panel: its figures agree with the run's metrics; it renders on a terminal; NO_COLOR holds."""
+
+from __future__ import annotations
+
+import io
+import re
+
+import pytest
+from rich.console import Console
+
+from spherex_des import load_scenario
+from spherex_des.simulation import Simulation
+from spherex_des.terminal.live import LivePanel, PanelState
+from spherex_des.terminal.timeline import FILTERS, shows
+
+SMALL = ["cave.resolution_m=0.05", "robots.count=3", "mission.max_iterations=3"]
+
+
+@pytest.fixture(scope="module")
+def result():  # type: ignore[no-untyped-def]
+    return Simulation(load_scenario("paper_case2", SMALL)).run()
+
+
+def test_panel_state_agrees_with_the_metrics(result) -> None:  # type: ignore[no-untyped-def]
+    state = PanelState(result.scenario)
+    for ev in result.events:
+        state.add(ev)
+    m = result.metrics
+    assert state.coverage == m["coverage_fraction"]
+    assert state.max_depth_m == m["max_depth_m"]
+    assert state.alive == m["robots"] - m["robots_lost"]
+    assert state.in_flight == m["messages_in_flight"]
+    assert state.iteration == m["iterations"]
+    used = sum(result.scenario.robots.battery_wh - g.battery_wh for g in state.robots.values())
+    assert used == pytest.approx(m["energy_used_wh"], rel=1e-12)
+    assert state.progress() == (1.0, "mission ended")
+
+
+def test_progress_tracks_the_nearest_end_condition() -> None:
+    scen = load_scenario("paper_case2", ["mission.max_iterations=4", "mission.duration_s=1000"])
+    state = PanelState(scen)
+    state.t_s, state.iteration = 100.0, 1
+    assert state.progress() == (0.25, "iteration limit")
+    state.t_s = 500.0
+    assert state.progress() == (0.5, "time limit")
+
+
+def _panel_output(result, env: dict[str, str] | None = None) -> str:  # type: ignore[no-untyped-def]
+    buf = io.StringIO()
+    console = Console(file=buf, force_terminal=True, width=140, color_system="truecolor", _environ=env or {})
+    panel = LivePanel(console, result.scenario, FILTERS["all"], refresh_s=0.0)
+    for ev in result.events:
+        panel(ev)
+    panel.close()
+    return buf.getvalue()
+
+
+def test_live_panel_draws_gauges_timeline_and_progress(result) -> None:  # type: ignore[no-untyped-def]
+    out = re.sub(r"\x1b\[[0-9;?]*[A-Za-z]", "", _panel_output(result))
+    last = out[out.rfind("paper_case2 (seed 1)"):]
+    in_flight = result.metrics["messages_in_flight"]
+    for text in ("robots alive 3/3", f"messages in flight {in_flight}", "R01", "R03", "timeline", "mission_end",
+                 "100.0 % of the way to the mission ended", "kg", "Wh"):
+        assert text in last
+
+
+def test_no_color_leaves_no_colour_codes(result) -> None:  # type: ignore[no-untyped-def]
+    coloured = _panel_output(result)
+    assert re.search(r"\x1b\[[0-9;]*3[0-9](;|m)", coloured)  # colour is on by default
+    plain = _panel_output(result, {"NO_COLOR": "1"})
+    assert not re.search(r"\x1b\[[0-9;]*(3[0-9]|4[0-9]|9[0-7]|38;|48;)[0-9;]*m", plain)
+
+
+def test_timeline_filters() -> None:
+    from spherex_des.events import Event
+
+    hop = Event(1.0, "hop", 2, {})
+    team = Event(1.0, "iteration", None, {"k": 1})
+    fwd = Event(1.0, "msg_forwarded", 2, {})
+    assert shows(hop, FILTERS["hops"], frozenset({2}))
+    assert not shows(hop, FILTERS["hops"], frozenset({3}))
+    assert shows(team, FILTERS["hops"], frozenset({3}))
+    assert not shows(hop, FILTERS["comms"], frozenset())
+    assert shows(fwd, FILTERS["comms"], frozenset()) and not shows(fwd, FILTERS["all"], frozenset())
+    assert not shows(team, FILTERS["none"], frozenset())
