@@ -19,11 +19,12 @@ from spherex_des.scenario import Scenario
 
 def write_gif(path: Path, truth: CaveMap, snapshots: Sequence[StateGrid], marks: Sequence[tuple[str, float]],
               stride: int, scenario: Scenario, tracks: dict[int, RobotTrack], events: Sequence[Event],
-              label: str, frame_ms: int = 600) -> Path:
+              label: str, frame_ms: int = 600, x_view_m: tuple[float, float] | None = None) -> Path:
     """Render one map frame per snapshot and write them as a looping GIF."""
     frames: list[Image.Image] = []
     for state, mark in zip(snapshots, marks, strict=True):
-        fig = map_figure(truth, [state], [mark], stride, scenario, tracks, events, label, title="Map")
+        fig = map_figure(truth, [state], [mark], stride, scenario, tracks, events, label, title="Map",
+                         x_view_m=x_view_m)
         buf = io.BytesIO()
         fig.savefig(buf, dpi=DPI // 2 + 20, format="png")
         buf.seek(0)

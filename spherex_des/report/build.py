@@ -9,7 +9,7 @@ from pathlib import Path
 from spherex_des.report.explored import ground_truth, replay_snapshots
 from spherex_des.report.figures import consumables_figure, latency_figure, progress_figure, utilisation_figure
 from spherex_des.report.html import render_html
-from spherex_des.report.maps import display_stride, map_figure
+from spherex_des.report.maps import display_stride, explored_extent_x, map_figure
 from spherex_des.report.replay import (
     deliveries,
     faults_and_stops,
@@ -91,11 +91,12 @@ def write_run_report(run: RunData, iterations: Sequence[int] | None, gif: bool, 
     by_time = dict(zip(all_times, snaps, strict=True))
     files = ReportFiles()
     label = run.label
+    view = explored_extent_x(truth, by_time[end_s], stride, tracks)
     figs = {
         "map_snapshots.png": map_figure(truth, [by_time[t] for _, t in marks], marks, stride, run.scenario, tracks,
-                                        events, label),
+                                        events, label, x_view_m=view),
         "map_final.png": map_figure(truth, [by_time[end_s]], [final], stride, run.scenario, tracks, events, label,
-                                    title="Final map"),
+                                    title="Final map", x_view_m=view),
         "progress.png": progress_figure(run.timeseries, label),
         "consumables.png": consumables_figure(tracks, end_s, label),
         "latency.png": latency_figure(*deliveries(events), label),
@@ -107,8 +108,10 @@ def write_run_report(run: RunData, iterations: Sequence[int] | None, gif: bool, 
         from spherex_des.report.animation import write_gif
 
         files.gif = write_gif(out / "map.gif", truth, [by_time[t] for _, t in anim_marks], anim_marks, stride,
-                              run.scenario, tracks, events, label)
+                              run.scenario, tracks, events, label, x_view_m=view)
     captions = [(caption, out / name) for name, caption in PICTURES]
+    if files.gif is not None:
+        captions.append(("Map over the mission (animation)", files.gif))
     files.html = out / "report.html"
     atomic_write_text(files.html, render_html(run, captions, faults_and_stops(events)))
     return files

@@ -6,6 +6,7 @@ from collections.abc import Sequence
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
 from spherex_des.report.replay import RadioLoad, RobotTrack, node_label
 from spherex_des.report.style import new_figure, titled
@@ -87,6 +88,7 @@ def latency_figure(latencies_s: Sequence[float], hops: Sequence[int], label: str
     ax1.set_ylabel("fraction of delivered messages")
     ax1.set_ylim(0.0, 1.02)
     ax1.grid(alpha=0.3)
+    ax2.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax2.set_xlabel("hops travelled")
     ax2.set_ylabel("delivery latency (s)")
     ax2.grid(alpha=0.3)

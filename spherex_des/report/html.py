@@ -40,9 +40,10 @@ def _fmt(value: Any) -> str:
     return "—" if value is None else str(value)
 
 
-def data_uri(png: Path) -> str:
-    """The PNG as a ``data:image/png;base64,...`` URI."""
-    return "data:image/png;base64," + base64.b64encode(png.read_bytes()).decode("ascii")
+def data_uri(image: Path) -> str:
+    """A PNG or GIF file as a ``data:image/...;base64,...`` URI."""
+    mime = "image/gif" if image.suffix.lower() == ".gif" else "image/png"
+    return f"data:{mime};base64," + base64.b64encode(image.read_bytes()).decode("ascii")
 
 
 def render_html(run: RunData, images: Sequence[tuple[str, Path]], faults: Sequence[tuple[float, str, str]]) -> str:

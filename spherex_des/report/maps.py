@@ -47,8 +47,29 @@ def mirror_points(events: Sequence[Event], t_s: float) -> list[tuple[float, floa
             if ev.kind == "mirror_placed" and ev.t <= t_s]
 
 
+def explored_extent_x(truth: CaveMap, state: StateGrid, stride: int, tracks: dict[int, RobotTrack],
+                      ) -> tuple[float, float] | None:
+    """An x range (m) framing the sensed cells and the robots, or ``None`` when that is most of the map.
+
+    Long tubes explored only near the entrance are shown cropped to what the team has seen, with a
+    margin of 10 % of the map length (at least 5 m).
+    """
+    g = truth.geometry
+    x0 = g.origin_xy_m[0]
+    length = g.shape[1] * g.resolution_m
+    cols = np.flatnonzero((state != 0).any(axis=0))
+    xs = [x0 + (c * stride + 0.5) * g.resolution_m for c in cols[[0, -1]]] if cols.size else []
+    xs += [p[0] for tr in tracks.values() for _, p in tr.moves]
+    if not xs:
+        return None
+    margin = max(5.0, 0.1 * length)
+    lo, hi = max(x0, min(xs) - margin), min(x0 + length, max(xs) + margin)
+    return (lo, hi) if hi - lo < 0.7 * length else None
+
+
 def draw_map(ax: Axes, truth: CaveMap, state: StateGrid, stride: int, scenario: Scenario,
-             tracks: dict[int, RobotTrack], events: Sequence[Event], t_s: float, subtitle: str) -> None:
+             tracks: dict[int, RobotTrack], events: Sequence[Event], t_s: float, subtitle: str,
+             x_view_m: tuple[float, float] | None = None) -> None:
     """Draw the map at ``t_s`` on ``ax``: cells, links coloured by quality, robots, base, mirrors."""
     g = truth.geometry
     x0, y0 = g.origin_xy_m
@@ -82,7 +103,7 @@ def draw_map(ax: Axes, truth: CaveMap, state: StateGrid, stride: int, scenario: 
         ax.scatter(arr[:, 0], arr[:, 1], s=30, marker="x", c="red", zorder=6, label="robot lost")
     bx, by, _ = base_positions(scenario)["base1"]
     ax.scatter([bx], [by], s=40, c="red", zorder=7, label="base")
-    ax.set_xlim(extent[0], extent[1])
+    ax.set_xlim(*(x_view_m or (extent[0], extent[1])))
     ax.set_ylim(extent[2], extent[3])
     ax.set_ylabel("y (m)")
     ax.set_title(subtitle, fontsize=9, loc="left")
@@ -90,22 +111,27 @@ def draw_map(ax: Axes, truth: CaveMap, state: StateGrid, stride: int, scenario: 
 
 def map_figure(truth: CaveMap, snapshots: Sequence[StateGrid], marks: Sequence[tuple[str, float]], stride: int,
                scenario: Scenario, tracks: dict[int, RobotTrack], events: Sequence[Event], label: str,
-               title: str = "Explored map") -> Figure:
-    """One panel per snapshot, stacked (like the paper's Fig. 8/10), with a shared link colour bar."""
+               title: str = "Explored map", x_view_m: tuple[float, float] | None = None) -> Figure:
+    """One panel per snapshot, stacked (like the paper's Fig. 8/10), with a shared link colour bar.
+
+    ``x_view_m`` crops every panel to that x range, m (see :func:`explored_extent_x`).
+    """
     g = truth.geometry
-    aspect = g.shape[0] / max(1, g.shape[1])
+    shown_m = (x_view_m[1] - x_view_m[0]) if x_view_m else g.shape[1] * g.resolution_m
+    aspect = g.shape[0] * g.resolution_m / max(shown_m, g.resolution_m)
     width = 11.0
     panel_h = min(4.0, max(0.9, width * aspect)) + 0.45
     fig = new_figure(width, panel_h * len(snapshots) + 0.9)
     axes = fig.subplots(len(snapshots), 1, squeeze=False)[:, 0]
     for ax, state, (name, t) in zip(axes, snapshots, marks, strict=True):
-        draw_map(ax, truth, state, stride, scenario, tracks, events, t, f"{name}, t = {t:,.0f} s")
+        draw_map(ax, truth, state, stride, scenario, tracks, events, t, f"{name}, t = {t:,.0f} s", x_view_m)
     axes[-1].set_xlabel("x along the tube (m)")
     handles, _names = axes[-1].get_legend_handles_labels()
     handles += [Patch(color=CELL_COLOURS(i), label=n) for i, n in
                 enumerate(["unknown", "explored", "rock (unseen)", "rock (sensed)"])]
     fig.legend(handles=handles, loc="outside lower center", ncol=min(8, len(handles)), fontsize=8)
     sm = ScalarMappable(norm=Normalize(0.0, 1.0), cmap=LINK_CMAP)
-    fig.colorbar(sm, ax=list(axes), label="link quality (1 − d/range)", shrink=0.8, pad=0.01)
+    fig.colorbar(sm, ax=list(axes), label="link quality (1 − d/range)", location="bottom", shrink=0.45,
+                 fraction=0.25 / (panel_h * len(snapshots) + 0.9), aspect=40, pad=0.01)
     fig.suptitle(titled(title, label))
     return fig

@@ -115,3 +115,21 @@ def test_compare_lists_exactly_the_changed_metrics() -> None:
     assert relative_change(2.0, 10) == pytest.approx(0.2)
     assert relative_change(2.0, 0) is None
     assert not math.isnan(rows["seed"].deltas[1] or 0.0) and not rows["seed"].changed
+
+
+def test_long_maps_are_cropped_to_what_was_seen() -> None:
+    import numpy as np
+
+    from spherex_des.report.explored import ground_truth
+    from spherex_des.report.maps import cell_classes, explored_extent_x
+
+    scen = load_scenario("paper_case2", ["cave.resolution_m=0.1", "cave.length_m=200"])
+    truth = ground_truth(scen)
+    state = np.zeros(truth.geometry.shape, dtype=np.uint8)
+    state[:, 0:100] = 1  # first 10 m seen
+    tracks = robot_tracks(LOG, scen)  # robots up to x = 4 m
+    assert explored_extent_x(truth, state, 1, tracks) == (0.0, pytest.approx(10.0 - 0.05 + 20.0))
+    state[:, :] = 1
+    assert explored_extent_x(truth, state, 1, tracks) is None
+    classes = cell_classes(truth, state, 1)
+    assert set(np.unique(classes)) <= {1, 3} and np.array_equal(classes == 3, truth.occupied)
