@@ -54,5 +54,5 @@ def handle(args: argparse.Namespace, ctx: Context) -> int:
             raise bad_input("--out", f"cannot write to {out}: {exc.strerror}") from None
         if not args.json:
             for path in paths:
-                ctx.out.print(f"wrote {path}")
+                ctx.out.print(f"wrote {path}", soft_wrap=True)
     return EXIT_OK

@@ -38,7 +38,7 @@ def write_and_list(run_dir: Path, iterations: list[int] | None, gif: bool, ctx: 
 
     files = write_report(run_dir, iterations, gif)
     for path in [*files.pictures, *([files.gif] if files.gif else []), files.html]:
-        ctx.out.print(f"wrote {path}")
+        ctx.out.print(f"wrote {path}", soft_wrap=True)
 
 
 def handle(args: argparse.Namespace, ctx: Context) -> int:

@@ -40,7 +40,8 @@ def summary_table(metrics: dict[str, Any], run_dir: Path | None) -> Table:
                                f" ({_fmt(metrics.get('messages_in_flight'))} in flight, "
                                f"{_fmt(metrics.get('messages_dropped'))} dropped)"),
         ("latency p50 / p95 / max", " / ".join(_fmt(lat.get(k), "s", 0) for k in ("p50", "p95", "max"))),
-        ("robots lost", _fmt(metrics.get("robots_lost"))),
+        ("robots lost", f"{_fmt(metrics.get('robots_lost'))} of {_fmt(metrics.get('robots'))}"),
+        ("mirrors deployed", _fmt(metrics.get("mirrors_deployed"))),
         ("events processed", _fmt(metrics.get("events_processed"))),
         ("wall time", _fmt(metrics.get("wall_time_s"), "s", 2)),
     ]

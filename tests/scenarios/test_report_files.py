@@ -33,13 +33,29 @@ def runs(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
     return a, b
 
 
+FAULTY = """name: faulty
+description: "three robots, robot 3 lost at t = 150 s"
+cave: {resolution_m: 0.05}
+robots: {count: 3}
+mission: {max_iterations: 3}
+faults:
+  - {kind: robot_loss, robot: 3, t_s: 150.0}
+"""
+
+
 def test_piped_run_prints_plain_lines_without_ansi(capsys: pytest.CaptureFixture[str], tmp_path: Path,
                                                   monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.delenv("FORCE_COLOR", raising=False)
     monkeypatch.delenv("TTY_COMPATIBLE", raising=False)
-    code, out, err = run_cli(capsys, "run", "paper_case2", *SMALL, "--set", "robots.count=3", "--out",
-                             str(tmp_path / "r"), "--timeline", "hops", "--robot", "2")
+    spec = tmp_path / "faulty.yaml"
+    spec.write_text(FAULTY)
+    run_dir = tmp_path / "r"
+    code, out, err = run_cli(capsys, "run", str(spec), "--out", str(run_dir), "--timeline", "hops",
+                             "--robot", "2", "--plots")
     assert code == 0, err
+    html = (run_dir / "report.html").read_text(encoding="utf-8")
+    assert "robot lost: robot_loss" in html and f"wrote {run_dir / 'report.html'}" in out
+    assert "ROBOT LOST" not in out  # robot 3's loss is filtered out by --robot 2
     assert not ANSI.search(out) and not ANSI.search(err)
     lines = out.splitlines()
     hop_lines = [ln for ln in lines if " hop " in ln]
