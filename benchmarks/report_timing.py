@@ -6,6 +6,8 @@ so the cost of ``run --plots`` can be read as a ratio of the run it reports on.
 
 from __future__ import annotations
 
+import contextlib
+import io
 import tempfile
 import time
 from pathlib import Path
@@ -22,7 +24,8 @@ def bench() -> dict[str, float]:
     with tempfile.TemporaryDirectory() as tmp:
         run_dir = Path(tmp) / "run"
         t0 = time.perf_counter()
-        main(["run", "paper_case1", "--set", "mission.max_iterations=5", "--out", str(run_dir), "--quiet"])
+        with contextlib.redirect_stdout(io.StringIO()):
+            main(["run", "paper_case1", "--set", "mission.max_iterations=5", "--out", str(run_dir), "--quiet"])
         t1 = time.perf_counter()
         run = load_run(run_dir)
         replay_snapshots(ground_truth(run.scenario), run.scenario, run.events, [run.events[-1].t])

@@ -40,6 +40,28 @@ def _fmt(value: Any) -> str:
     return "—" if value is None else str(value)
 
 
+def headline(m: dict[str, Any]) -> list[tuple[str, str]]:
+    """The figures a mission planner reads first, formatted with units."""
+    lat = m.get("latency_s") or {}
+
+    def num(value: Any, unit: str, digits: int = 1) -> str:
+        return "—" if value is None else f"{float(value):,.{digits}f} {unit}"
+
+    return [
+        ("mission time", num(m.get("sim_time_s"), "s", 0)),
+        ("explored floor", f"{100 * float(m.get('coverage_fraction') or 0.0):.1f} % "
+                           f"({num(m.get('explored_area_m2'), 'm²')})"),
+        ("deepest point", num(m.get("max_depth_m"), "m")),
+        ("hops", _fmt(m.get("hops"))),
+        ("propellant used", num(m.get("propellant_used_kg"), "kg", 3)),
+        ("energy used", num(m.get("energy_used_wh"), "Wh")),
+        ("messages delivered / sent", f"{_fmt(m.get('messages_delivered'))} / {_fmt(m.get('messages_sent'))}"),
+        ("latency p50 / p95 / max", " / ".join(num(lat.get(k), "s", 0) for k in ("p50", "p95", "max"))),
+        ("robots lost", f"{_fmt(m.get('robots_lost'))} of {_fmt(m.get('robots'))}"),
+        ("mirrors deployed", _fmt(m.get("mirrors_deployed"))),
+    ]
+
+
 def data_uri(image: Path) -> str:
     """A PNG or GIF file as a ``data:image/...;base64,...`` URI."""
     mime = "image/gif" if image.suffix.lower() == ".gif" else "image/png"
@@ -58,7 +80,11 @@ def render_html(run: RunData, images: Sequence[tuple[str, Path]], faults: Sequen
     if run.partial:
         parts.append("<p class='partial'>PARTIAL run: interrupted before its end; figures cover the run so far.</p>")
     parts.append(f"<p><b>Stop reason:</b> {escape(str(m.get('stop_reason', '')))}</p>")
-    parts.append("<h2>Headline metrics</h2><table>")
+    parts.append("<h2>Headline</h2><table>")
+    for name, text in headline(m):
+        parts.append(f"<tr><th>{escape(name)}</th><td class='num'>{escape(text)}</td></tr>")
+    parts.append("</table>")
+    parts.append("<h2>All metrics</h2><table>")
     for key, value in flatten(m).items():
         cls = " class='num'" if isinstance(value, int | float) and not isinstance(value, bool) else ""
         parts.append(f"<tr><th>{escape(key)}</th><td{cls}>{escape(_fmt(value))}</td></tr>")
