@@ -12,6 +12,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from spherex_des.events import Event
 from spherex_des.scenario import Scenario
@@ -139,15 +140,16 @@ def links_between(nodes: dict[str, Point], scenario: Scenario) -> list[Link]:
     """The links the scenario's link model gives between ``nodes``."""
     names = list(nodes)
     xyz = np.asarray([nodes[n] for n in names], dtype=float).reshape(-1, 3)
+    pairs = sorted(cKDTree(xyz).query_pairs(scenario.comms.range_m)) if len(names) > 1 else []
     links: list[Link] = []
-    for i in range(len(names)):
-        for j in range(i + 1, len(names)):
-            d = float(np.linalg.norm(xyz[i] - xyz[j]))
-            fixed = scenario.comms.skylight_link and {names[i], names[j]} == {"base0", "base1"}
-            if fixed:
-                links.append(Link(names[i], names[j], d, 1.0))
-            elif d <= scenario.comms.range_m:
-                links.append(Link(names[i], names[j], d, link_quality(d, scenario)))
+    if scenario.comms.skylight_link and "base0" in nodes and "base1" in nodes:
+        i, j = names.index("base0"), names.index("base1")
+        links.append(Link("base0", "base1", float(np.linalg.norm(xyz[i] - xyz[j])), 1.0))
+    for i, j in pairs:
+        if {names[i], names[j]} == {"base0", "base1"} and links and links[0].a == "base0":
+            continue
+        d = float(np.linalg.norm(xyz[i] - xyz[j]))
+        links.append(Link(names[i], names[j], d, link_quality(d, scenario)))
     return links
 
 

@@ -133,3 +133,21 @@ def test_long_maps_are_cropped_to_what_was_seen() -> None:
     assert explored_extent_x(truth, state, 1, tracks) is None
     classes = cell_classes(truth, state, 1)
     assert set(np.unique(classes)) <= {1, 3} and np.array_equal(classes == 3, truth.occupied)
+
+
+def test_links_match_a_brute_force_pair_scan() -> None:
+    import itertools
+
+    import numpy as np
+
+    rng = np.random.default_rng(5)
+    nodes = {str(i): (float(x), float(y), 0.0) for i, (x, y) in enumerate(rng.uniform(0, 20, size=(60, 2)), 1)}
+    nodes |= {"base0": (0.0, 0.0, 40.0), "base1": (0.0, 0.0, 0.0)}
+    got = {frozenset((lk.a, lk.b)): lk.distance_m for lk in links_between(nodes, SCEN)}
+    want = {}
+    for a, b in itertools.combinations(nodes, 2):
+        d = math.dist(nodes[a], nodes[b])
+        if d <= SCEN.comms.range_m or {a, b} == {"base0", "base1"}:
+            want[frozenset((a, b))] = d
+    assert got.keys() == want.keys()
+    assert all(got[k] == pytest.approx(want[k]) for k in want)
