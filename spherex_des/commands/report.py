@@ -27,7 +27,8 @@ def add_parser(sub: Any) -> None:
     p = sub.add_parser("report", help="plots and an HTML report from a run directory's files")
     p.add_argument("run_dir", metavar="RUN_DIR", type=Path, help="a run directory written by `run`")
     p.add_argument("--map-iterations", default=None, metavar="K,K,...",
-                   help="iterations shown on the map panels (default: six spread over the run, like Fig. 8)")
+                   help="iterations shown on the map panels, 0 = before the first hop; iterations the run "
+                        "never reached are skipped (default: six spread over the run, like Fig. 8)")
     p.add_argument("--gif", action="store_true", help="also write map.gif, one frame per iteration (Pillow)")
     p.set_defaults(handler=handle)
 

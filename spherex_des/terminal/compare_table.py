@@ -28,6 +28,8 @@ def _delta(delta: float | None, base: Any) -> str:
         return " (=)"
     rel = relative_change(delta, base)
     pct = f", {100 * rel:+.1f} %" if rel is not None else ""
+    if isinstance(base, int) and not isinstance(base, bool) and delta.is_integer():
+        return f" ({int(delta):+,}{pct})"
     return f" ({delta:+,.6g}{pct})"
 
 
