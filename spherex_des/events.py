@@ -52,7 +52,12 @@ EVENT_KINDS: Final[dict[str, KindSpec]] = {
          "propellant_left_kg", "depth_m"),
     ),
     "no_hop": KindSpec("hops", ("reason",)),
+    "hop_refused": KindSpec("hops", ("reason", "target")),
+    "roll": KindSpec("hops", ("from", "to", "distance_m", "duration_s", "energy_wh", "depth_m")),
+    "hover": KindSpec("hops", ("at", "duration_s", "propellant_kg", "propellant_left_kg")),
     "propellant_exhausted": KindSpec("hops", ("propellant_left_kg",)),
+    # power
+    "survival_power": KindSpec("mission", ("energy_wh", "energy_left_wh")),
     # sensing
     "scan": KindSpec("sensing", ("at", "new_cells", "explored_m2", "coverage", "energy_wh")),
     "battery_exhausted": KindSpec("faults", ("energy_left_wh",)),

@@ -8,6 +8,12 @@ from typing import Any
 
 from spherex_des.events import Event
 
+#: The activity an event's ``energy_wh`` is booked under in ``energy_by_activity_wh``.
+ENERGY_ACTIVITY: dict[str, str] = {
+    "hop": "hop", "roll": "roll", "hover": "hover", "scan": "scan", "msg_forwarded": "radio_tx",
+    "survival_power": "survival",
+}
+
 #: Columns of ``timeseries.csv``, in order.
 TIMESERIES_COLUMNS: tuple[str, ...] = (
     "t_s", "coverage_fraction", "explored_area_m2", "max_depth_m", "hops", "propellant_used_kg",
@@ -50,12 +56,19 @@ class _Tally:
         self.latencies: list[float] = []
         self.iterations = 0
         self.no_hops = 0
+        self.refused = 0
+        self.rolls = 0
+        self.roll_distance = 0.0
+        self.energy_by_activity: dict[str, float] = {}
 
     def add(self, ev: Event) -> bool:
         """Fold one event in; return whether a time-series figure changed."""
         kind = ev.kind
         if ev.robot is not None and "energy_wh" in ev.fields:
-            self.energy += float(ev.fields["energy_wh"])
+            energy = float(ev.fields["energy_wh"])
+            self.energy += energy
+            activity = ENERGY_ACTIVITY.get(kind, kind)
+            self.energy_by_activity[activity] = self.energy_by_activity.get(activity, 0.0) + energy
         if kind == "hop":
             self.hops += 1
             self.hop_distance += ev["distance_m"]
@@ -84,8 +97,17 @@ class _Tally:
             self.iterations = ev["k"]
         elif kind == "no_hop":
             self.no_hops += 1
+        elif kind == "roll":
+            self.rolls += 1
+            self.roll_distance += ev["distance_m"]
+            self.max_depth = max(self.max_depth, ev["depth_m"])
+        elif kind == "hover":
+            self.propellant += ev["propellant_kg"]
+        elif kind == "hop_refused":
+            self.refused += 1
+            return False
         else:
-            return kind == "msg_forwarded" and "energy_wh" in ev.fields
+            return kind in ("msg_forwarded", "survival_power") and "energy_wh" in ev.fields
         return True
 
     @property
@@ -132,6 +154,10 @@ def compute_metrics(events: Iterable[Event], run_info: dict[str, Any]) -> dict[s
         "iterations": tally.iterations,
         "propellant_used_kg": tally.propellant,
         "energy_used_wh": tally.energy,
+        "energy_by_activity_wh": dict(sorted(tally.energy_by_activity.items())),
+        "hops_refused": tally.refused,
+        "rolls": tally.rolls,
+        "roll_distance_m": tally.roll_distance,
         "messages_sent": tally.sent,
         "messages_delivered": tally.delivered,
         "messages_dropped": tally.dropped,

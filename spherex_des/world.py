@@ -110,7 +110,7 @@ def build_world(scenario: Scenario, seed: int, log: EventLog) -> World:
     team = Team(env, scenario, log, cave, known, mesh, streams["planner"], base1)
     r = scenario.robots
     for rid, xyz in enumerate(start_positions(cave, r.count, r.start_spacing_m, r.radius_m), start=1):
-        robot = Robot(team, rid, xyz)
+        robot = Robot(team, rid, xyz, scatter_rng=streams["hop_scatter"])
         team.robots.append(robot)
         robots_by_node[rid] = robot
         mesh.add_node(rid, xyz)

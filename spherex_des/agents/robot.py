@@ -2,17 +2,20 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Generator
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import simpy
 
+from spherex_des.agents.battery import Battery
 from spherex_des.cave.sensing import disk_scan
-from spherex_des.physics.hop import optimal_level_hop
-from spherex_des.physics.propulsion import propellant_for_impulses
+from spherex_des.physics.ceiling import ceiling_profile, scatter_offset_m
+from spherex_des.physics.energy import roll_duration_s
+from spherex_des.physics.hop import HopTrajectory, InfeasibleHopError, solve_hop
+from spherex_des.physics.propulsion import hover_propellant_kg, propellant_for_impulses
 from spherex_des.planning.hop_planner import HopPlan
-from spherex_des.units import j_to_wh
 
 if TYPE_CHECKING:
     from spherex_des.agents.team import Team
@@ -34,7 +37,8 @@ class Robot:
         Start position, m.
     """
 
-    def __init__(self, team: Team, robot_id: int, xyz: tuple[float, float, float]) -> None:
+    def __init__(self, team: Team, robot_id: int, xyz: tuple[float, float, float],
+                 scatter_rng: np.random.Generator | None = None) -> None:
         cfg = team.scenario.robots
         self.team = team
         self.env = team.env
@@ -42,29 +46,62 @@ class Robot:
         self.xyz = xyz
         self.mass_kg = cfg.wet_mass_kg
         self.propellant_kg = cfg.propellant_kg
-        self.energy_wh = cfg.battery_wh
+        self.scatter_rng = scatter_rng
         self.alive = True
         self.can_hop = True
         self.proc: simpy.Process | None = None
+        self.battery = Battery(
+            team.env, cfg.battery_capacity_wh, cfg.survival_power_w, rechargeable=cfg.battery_kind == "rechargeable",
+            log_interval_s=cfg.survival_log_interval_s, on_survival=self._book_survival,
+            on_empty=self._battery_empty)
 
     # -- consumables --------------------------------------------------------------------------
-    def draw_energy(self, power_w: float, duration_s: float) -> float:
-        """Draw ``power_w`` for ``duration_s`` from the battery; return the energy used, Wh."""
-        energy_wh = j_to_wh(power_w * duration_s)
-        if energy_wh >= self.energy_wh and self.alive:
-            used = self.energy_wh
-            self.energy_wh = 0.0
-            self.team.log.emit(self.env.now, "battery_exhausted", self.id, energy_left_wh=0.0)
-            self.fail("battery exhausted", emit=True)
-            return used
-        self.energy_wh -= energy_wh
-        return energy_wh
+    @property
+    def energy_wh(self) -> float:
+        """Battery energy left, Wh."""
+        return self.battery.level_wh
+
+    def draw_energy(self, power_w: float, duration_s: float, activity: str = "other") -> float:
+        """Draw ``power_w`` for ``duration_s`` from the battery; return the energy used, Wh.
+
+        A robot whose battery runs out stops (``battery_exhausted`` then ``robot_lost``) and stays
+        where it is; a stopped robot draws nothing.
+        """
+        if not self.alive:
+            return 0.0
+        return self.battery.draw(activity, power_w, duration_s)
+
+    def draw_state(self, state: str, duration_s: float) -> float:
+        """Draw one of the scenario's power states for ``duration_s``; return the energy used, Wh.
+
+        ``state`` is ``compute``, ``scan``, ``radio_tx``, ``radio_rx``, ``reaction_wheels``,
+        ``avionics`` or ``roll``.
+        """
+        cfg = self.team.scenario.robots
+        power = {
+            "compute": cfg.compute_power_w, "scan": cfg.scan_power_w, "radio_tx": cfg.radio_tx_power_w,
+            "radio_rx": cfg.radio_rx_power_w, "reaction_wheels": cfg.reaction_wheel_power_w,
+            "avionics": cfg.avionics_power_w, "roll": cfg.roll_power_w,
+        }[state]
+        return self.draw_energy(power, duration_s, state)
+
+    def _book_survival(self, energy_wh: float, level_wh: float) -> None:
+        self.team.log.emit(self.env.now, "survival_power", self.id, energy_wh=energy_wh, energy_left_wh=level_wh)
+
+    def _battery_empty(self) -> None:
+        self.team.log.emit(self.env.now, "battery_exhausted", self.id, energy_left_wh=self.battery.level_wh)
+        self.fail("battery exhausted", emit=True)
+
+    def settle_energy(self) -> float:
+        """Book the survival energy drawn since the last booking (call at mission end); return it, Wh."""
+        return self.battery.book_survival() if self.alive else 0.0
 
     def fail(self, cause: str, emit: bool = True) -> None:
         """Stop working: no more hops, scans or relaying. The robot stays where it is."""
         if not self.alive:
             return
         self.alive = False
+        self.battery.stop()
         if emit:
             self.team.log.emit(self.env.now, "robot_lost", self.id, cause=cause)
         self.team.mesh.remove_node(self.id, cause)
@@ -103,31 +140,141 @@ class Robot:
         yield from self.scan()
         return True
 
-    def hop(self, plan: HopPlan) -> Generator[simpy.Event, Any, bool]:
-        """Fly a planned ballistic hop (two impulses); return whether it was flown."""
+    def floor_z_at(self, x_m: float, y_m: float, default_m: float) -> float:
+        """Floor height at a map point, m (the cave map has no floor-height grid yet: ``default_m``)."""
+        floor = getattr(self.team.cave, "floor_z_m", None)
+        if floor is None:
+            return default_m
+        row, col = self.team.cave.geometry.cell_of(x_m, y_m)
+        if not self.team.cave.geometry.inside(row, col):
+            return default_m
+        return float(floor[row, col])
+
+    def hop_trajectory(self, start: tuple[float, float, float],
+                       target: tuple[float, float, float]) -> HopTrajectory:
+        """The fuel-optimal hop from ``start`` to ``target`` under this cave's ceiling and the hop range.
+
+        Raises
+        ------
+        InfeasibleHopError
+            When no trajectory clears the ceiling or the hop is out of range.
+        """
         cfg = self.team.scenario.robots
-        g = self.team.scenario.body.g_mps2
-        traj = optimal_level_hop(plan.distance_m, g)
+        cave = self.team.cave
+        distance = math.hypot(target[0] - start[0], target[1] - start[1])
+        profile = None
+        if cfg.hop_ceiling_check:
+            geo = cave.geometry
+            frac, height = ceiling_profile(cave.ceiling_m, geo.resolution_m, geo.origin_xy_m,
+                                           (start[0], start[1]), (target[0], target[1]))
+            # ceiling heights are measured from the floor datum (z = 0) until the map has floor heights
+            profile = (frac, height)
+        return solve_hop(distance, start[2], target[2], self.team.scenario.body.g_mps2,
+                         ceiling_profile=profile, clearance_m=2.0 * cfg.radius_m + cfg.hop_ceiling_margin_m,
+                         max_range_m=cfg.hop_range_m * (1.0 + 1e-9))
+
+    def landing_point(self, target: tuple[float, float, float], distance_m: float) -> tuple[float, float, float]:
+        """Where a hop aimed at ``target`` actually lands (landing scatter from the ``hop_scatter`` stream).
+
+        The landing error is pulled back towards the target until the robot's footprint is clear of rock.
+        """
+        fraction = self.team.scenario.robots.hop_scatter_fraction
+        if fraction <= 0.0 or self.scatter_rng is None:
+            return target
+        dx, dy = scatter_offset_m(distance_m, fraction, self.scatter_rng)
+        r = self.team.scenario.robots.radius_m
+        cave = self.team.cave
+        for k in range(10, 0, -1):
+            x, y = target[0] + dx * k / 10.0, target[1] + dy * k / 10.0
+            if all(not cave.is_rock(x + ox, y + oy) for ox, oy in ((0.0, 0.0), (r, 0.0), (-r, 0.0), (0.0, r),
+                                                                   (0.0, -r))):
+                return (x, y, self.floor_z_at(x, y, target[2]))
+        return target
+
+    def hop(self, plan: HopPlan) -> Generator[simpy.Event, Any, bool]:
+        """Fly a planned move; return whether the robot moved.
+
+        Short moves over level floor are rolled (``robots.roll_max_m``); otherwise the robot turns
+        (reaction wheels), flies the fuel-optimal ballistic hop that clears the ceiling (two
+        impulses at its current mass) and lands near the target (landing scatter).  A hop that no
+        trajectory allows is refused (``hop_refused``); one that would break the propellant reserve
+        is not started (``propellant_exhausted``).
+        """
+        cfg = self.team.scenario.robots
+        start = self.xyz
+        tx, ty = plan.target_xy_m
+        target = (tx, ty, self.floor_z_at(tx, ty, start[2]))
+        distance = math.hypot(tx - start[0], ty - start[1])
+        if 0.0 < distance <= cfg.roll_max_m and abs(target[2] - start[2]) <= cfg.roll_max_step_m:
+            rolled = yield from self.roll(target)
+            return rolled
+        try:
+            traj = self.hop_trajectory(start, target)
+        except InfeasibleHopError as exc:
+            self.team.log.emit(self.env.now, "hop_refused", self.id, reason=exc.reason, target=list(target),
+                               **{"from": list(start)})
+            return False
         burn = propellant_for_impulses(self.mass_kg, (traj.launch_speed_mps, traj.landing_speed_mps), cfg.isp_s)
         if self.propellant_kg - burn < cfg.propellant_reserve_kg:
             self.can_hop = False
-            self.team.log.emit(self.env.now, "propellant_exhausted", self.id, propellant_left_kg=self.propellant_kg)
+            self.team.log.emit(self.env.now, "propellant_exhausted", self.id, propellant_left_kg=self.propellant_kg,
+                               needed_kg=burn)
             return False
-        start = self.xyz
-        target = (plan.target_xy_m[0], plan.target_xy_m[1], start[2])
+        energy_wh = 0.0
+        if cfg.attitude_time_s > 0.0:
+            yield self.env.timeout(cfg.attitude_time_s)
+            energy_wh += self.draw_state("reaction_wheels", cfg.attitude_time_s)
+            if not self.alive:
+                return False
         yield self.env.timeout(traj.flight_time_s)
-        energy_wh = self.draw_energy(cfg.avionics_power_w, traj.flight_time_s)
+        energy_wh += self.draw_state("avionics", traj.flight_time_s)
         self.propellant_kg -= burn
         self.mass_kg -= burn
-        self.xyz = target
-        self.team.mesh.move_node(self.id, target)
+        landed = self.landing_point(target, distance)
+        self.xyz = landed
+        self.team.mesh.move_node(self.id, landed)
         self.team.log.emit(
             self.env.now, "hop", self.id,
-            **{"from": list(start), "to": list(target)},
+            **{"from": list(start), "to": list(landed)}, target=list(target),
             distance_m=traj.distance_m, flight_time_s=traj.flight_time_s, delta_v_mps=traj.delta_v_mps,
             propellant_kg=burn, propellant_left_kg=self.propellant_kg,
-            depth_m=self.team.cave.depth_m(target[0], target[1]), apex_m=traj.apex_m, energy_wh=energy_wh,
+            depth_m=self.team.cave.depth_m(landed[0], landed[1]), apex_m=traj.apex_m,
+            ceiling_limited=traj.ceiling_limited, energy_wh=energy_wh,
+            scatter_m=math.hypot(landed[0] - tx, landed[1] - ty),
         )
+        return self.alive
+
+    def roll(self, target: tuple[float, float, float]) -> Generator[simpy.Event, Any, bool]:
+        """Roll along the floor to ``target`` (slow, battery only); return whether the robot arrived."""
+        cfg = self.team.scenario.robots
+        start = self.xyz
+        distance = math.hypot(target[0] - start[0], target[1] - start[1])
+        duration = roll_duration_s(distance, cfg.roll_speed_mps)
+        yield self.env.timeout(duration)
+        energy_wh = self.draw_state("roll", duration)
+        if not self.alive:
+            return False
+        self.xyz = target
+        self.team.mesh.move_node(self.id, target)
+        self.team.log.emit(self.env.now, "roll", self.id, **{"from": list(start), "to": list(target)},
+                           distance_m=distance, duration_s=duration, energy_wh=energy_wh,
+                           depth_m=self.team.cave.depth_m(target[0], target[1]))
+        return True
+
+    def hover(self, duration_s: float) -> Generator[simpy.Event, Any, bool]:
+        """Hover in place on the thrusters for ``duration_s`` (propellant ``m g / (Isp g0)`` per second)."""
+        cfg = self.team.scenario.robots
+        burn = hover_propellant_kg(self.mass_kg, self.team.scenario.body.g_mps2, cfg.isp_s, duration_s)
+        if self.propellant_kg - burn < cfg.propellant_reserve_kg:
+            self.team.log.emit(self.env.now, "hop_refused", self.id, reason="not enough propellant to hover",
+                               target=list(self.xyz))
+            return False
+        yield self.env.timeout(duration_s)
+        energy_wh = self.draw_state("avionics", duration_s)
+        self.propellant_kg -= burn
+        self.mass_kg -= burn
+        self.team.log.emit(self.env.now, "hover", self.id, at=list(self.xyz), duration_s=duration_s,
+                           propellant_kg=burn, propellant_left_kg=self.propellant_kg, energy_wh=energy_wh)
         return self.alive
 
     def scan(self) -> Generator[simpy.Event, Any, None]:

@@ -8,7 +8,9 @@ from __future__ import annotations
 
 from typing import Any
 
-CALCULATORS: list[Any] = []
+from spherex_des.commands import budget_hops
+
+CALCULATORS: list[Any] = [budget_hops]
 
 
 def add_parser(sub: Any) -> None:

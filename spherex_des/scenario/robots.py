@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
+from pydantic import model_validator
+
+from spherex_des.physics.energy import LI_SOCL2_WH_PER_KG, battery_capacity_wh
 from spherex_des.scenario.base import StrictModel, field
 
 
@@ -19,11 +24,47 @@ class Robots(StrictModel):
     vision_radius_m: float = field(2.0, "Sensing radius of the lidar/stereo scan", "m", gt=0.0)
     scan_duration_s: float = field(20.0, "Time one scan takes", "s", ge=0.0)
     plan_duration_s: float = field(1.0, "Computation time to plan one hop", "s", ge=0.0)
-    battery_wh: float = field(100.0, "Battery energy at launch (0.2 kg of Li-SOCl2 at 500 Wh/kg)", "Wh",
-                              gt=0.0)
+    battery_kind: Literal["primary", "rechargeable"] = field(
+        "primary", "primary: Li-SOCl2 cells, never recharged; rechargeable: a pack that beamed power can refill")
+    battery_mass_kg: float = field(0.2, "Mass of the battery cells", "kg", gt=0.0, le=100.0)
+    battery_specific_energy_wh_per_kg: float = field(
+        LI_SOCL2_WH_PER_KG, "Specific energy of the cells (Li-SOCl2: 500)", "Wh/kg", gt=0.0, le=10_000.0)
+    battery_wh: float | None = field(None, "Battery energy at launch; default battery_mass_kg times the specific "
+                                     "energy (0.2 kg x 500 Wh/kg = 100 Wh)", "Wh", gt=0.0)
     avionics_power_w: float = field(4.0, "Electrical power drawn while hopping (GNC, wheels, valves)", "W",
                                     ge=0.0)
     scan_power_w: float = field(6.0, "Electrical power drawn while scanning (lidar, camera, strobes)", "W",
                                 ge=0.0)
     radio_tx_power_w: float = field(1.5, "Electrical power drawn while transmitting", "W", ge=0.0)
+    radio_rx_power_w: float = field(0.5, "Electrical power drawn while receiving", "W", ge=0.0)
+    survival_power_w: float = field(0.5, "Idle/survival draw (heaters, clock, housekeeping), always on", "W",
+                                    ge=0.0)
+    compute_power_w: float = field(2.0, "Electrical power drawn while computing (planning)", "W", ge=0.0)
+    reaction_wheel_power_w: float = field(3.0, "Electrical power of the reaction wheels during an attitude "
+                                          "manoeuvre", "W", ge=0.0)
+    attitude_time_s: float = field(2.0, "Attitude manoeuvre before each hop (points the thruster)", "s", ge=0.0)
+    survival_log_interval_s: float = field(3600.0, "How often the survival draw is booked in the event log", "s",
+                                           gt=0.0)
+    hop_ceiling_check: bool = field(True, "Keep every hop below the ceiling (the paper ignores the ceiling)")
+    hop_ceiling_margin_m: float = field(0.1, "Gap kept between the top of the robot and the ceiling", "m", ge=0.0)
+    hop_scatter_fraction: float = field(0.0, "Landing error: standard deviation per axis per metre of hop "
+                                        "(0.02 = 2 cm per metre)", "", ge=0.0, le=1.0)
+    roll_max_m: float = field(0.0, "Moves up to this long over level floor are rolled, not hopped (0: always hop)",
+                              "m", ge=0.0)
+    roll_max_step_m: float = field(0.02, "Largest floor height change a roll can take", "m", ge=0.0)
+    roll_speed_mps: float = field(0.05, "Rolling speed", "m/s", gt=0.0, le=10.0)
+    roll_power_w: float = field(3.0, "Electrical power drawn while rolling (drive, wheels)", "W", ge=0.0)
     start_spacing_m: float = field(0.4, "Spacing of the robots' start grid around Base 1", "m", gt=0.0)
+
+    @model_validator(mode="after")
+    def _resolve_battery(self) -> Robots:
+        if self.battery_wh is None:
+            object.__setattr__(self, "battery_wh",
+                               battery_capacity_wh(self.battery_mass_kg, self.battery_specific_energy_wh_per_kg))
+        return self
+
+    @property
+    def battery_capacity_wh(self) -> float:
+        """Resolved battery energy at launch, Wh."""
+        assert self.battery_wh is not None
+        return self.battery_wh
