@@ -56,5 +56,7 @@ class Mission:
             if not drained.triggered:
                 reason += "; mission time limit while messages in flight"
         self.reason = reason
+        for robot in team.robots:
+            robot.settle_energy()  # book the survival draw since the last booking
         log.emit(self.env.now, "mission_end", None, reason=reason, in_flight=len(team.mesh.in_flight))
         self.finished.succeed(reason)
