@@ -78,8 +78,8 @@ def robot_tracks(events: Iterable[Event], scenario: Scenario) -> dict[int, Robot
             track = tracks.setdefault(rid, RobotTrack(rid))
             track.moves.append((ev.t, _point(ev["at"])))
             track.propellant.append((ev.t, cfg.propellant_kg))
-            track.battery.append((ev.t, cfg.battery_wh))
-            energy[rid] = cfg.battery_wh
+            track.battery.append((ev.t, cfg.battery_capacity_wh))
+            energy[rid] = cfg.battery_capacity_wh
         if track is None:
             continue
         if ev.kind == "hop":

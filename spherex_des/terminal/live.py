@@ -66,7 +66,7 @@ class PanelState:
         gauge = self.robots.get(ev.robot) if ev.robot is not None else None
         if kind == "robot_deployed" and ev.robot is not None:
             r = self.scenario.robots
-            gauge = self.robots[ev.robot] = RobotGauge(r.propellant_kg, r.battery_wh)
+            gauge = self.robots[ev.robot] = RobotGauge(r.propellant_kg, r.battery_capacity_wh)
         elif kind == "hop" and gauge is not None:
             gauge.propellant_kg = float(ev["propellant_left_kg"])
             gauge.depth_m = float(ev["depth_m"])
@@ -175,7 +175,7 @@ class LivePanel:
         shown = [(rid, g) for rid, g in s.robots.items() if not self.robots or rid in self.robots]
         for rid, g in shown[: self.MAX_ROBOT_ROWS]:
             prop = ProgressBar(total=max(cfg.propellant_kg, 1e-12), completed=g.propellant_kg, width=16)
-            batt = ProgressBar(total=cfg.battery_wh, completed=g.battery_wh, width=16)
+            batt = ProgressBar(total=cfg.battery_capacity_wh, completed=g.battery_wh, width=16)
             gauges.add_row(f"R{rid:02d}", f"{g.depth_m:6.1f} m", prop, f"{g.propellant_kg:.3f} kg", batt,
                            f"{g.battery_wh:6.1f} Wh", g.note if g.note else ("ok" if g.alive else "lost"),
                            style=None if g.alive else "red")

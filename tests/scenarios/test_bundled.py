@@ -93,10 +93,11 @@ def test_exact_opening_trace() -> None:
     ]
     hop1, scan1, _, hop2 = events[7:11]
     g = scenario.body.g_mps2
-    # robot 1 plans for 1 s, then flies the 45-degree hop: tau = sqrt(2 d / g)
+    turn_s = scenario.robots.attitude_time_s
+    # robot 1 plans for 1 s, points its thruster, then flies the 45-degree hop: tau = sqrt(2 d / g)
     assert (hop1.kind, hop1.robot) == ("hop", 1)
-    assert hop1.t == pytest.approx(21.0 + np.sqrt(2 * hop1["distance_m"] / g), abs=1e-9)
+    assert hop1.t == pytest.approx(21.0 + turn_s + np.sqrt(2 * hop1["distance_m"] / g), abs=1e-9)
     assert (scan1.kind, scan1.t) == ("scan", pytest.approx(hop1.t + 20.0, abs=1e-9))
     # one robot hops at a time: robot 2's turn starts when robot 1's scan ends
     assert (hop2.kind, hop2.robot) == ("hop", 2)
-    assert hop2.t == pytest.approx(scan1.t + 1.0 + np.sqrt(2 * hop2["distance_m"] / g), abs=1e-9)
+    assert hop2.t == pytest.approx(scan1.t + 1.0 + turn_s + np.sqrt(2 * hop2["distance_m"] / g), abs=1e-9)
