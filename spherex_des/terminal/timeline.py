@@ -20,8 +20,9 @@ STYLE = {
     "relays": "blue",
 }
 
-#: Kinds left out of the default timeline (too many to read): per-link forwarding.
-QUIET_KINDS = frozenset({"msg_forwarded"})
+#: Kinds left out of the default timeline (too many to read), with the one filter that shows them
+#: (``None``: never shown; they are in events.jsonl all the same).
+QUIET_KINDS: dict[str, str | None] = {"msg_forwarded": "comms", "survival_power": None}
 
 #: Which categories each ``--timeline`` choice shows.
 FILTERS: dict[str, frozenset[str]] = {
@@ -58,6 +59,10 @@ FORMATS: dict[str, Callable[[Event], str]] = {
     "mission_end": lambda e: f"mission end: {e['reason']}",
     "hop": lambda e: (f"{e['distance_m']:.2f} m → {_xy(e['to'])}  depth {e['depth_m']:.1f} m  "
                       f"Δv {e['delta_v_mps']:.2f} m/s  propellant {e['propellant_left_kg']:.3f} kg"),
+    "hop_refused": lambda e: f"hop refused: {e['reason']}",
+    "roll": lambda e: f"rolled {e['distance_m']:.2f} m → {_xy(e['to'])}  depth {e['depth_m']:.1f} m",
+    "hover": lambda e: f"hovered {e['duration_s']:.1f} s  propellant {e['propellant_left_kg']:.3f} kg",
+    "survival_power": lambda e: f"survival draw {e['energy_wh']:.2f} Wh, battery {e['energy_left_wh']:.1f} Wh",
     "no_hop": lambda e: f"passes: {e['reason']}",
     "propellant_exhausted": lambda e: f"propellant exhausted ({e['propellant_left_kg']:.3f} kg left)",
     "scan": lambda e: (f"+{e['new_cells']} cells, explored {e['explored_m2']:.1f} m² "
@@ -99,7 +104,10 @@ def shows(event: Event, categories: frozenset[str], robots: frozenset[int]) -> b
         return False
     if robots and event.robot is not None and event.robot not in robots:
         return False
-    return not (event.kind in QUIET_KINDS and categories != FILTERS["comms"])
+    if event.kind in QUIET_KINDS:
+        only = QUIET_KINDS[event.kind]
+        return only is not None and categories == FILTERS[only]
+    return True
 
 
 class TimelinePrinter:
