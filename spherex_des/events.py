@@ -66,7 +66,10 @@ EVENT_KINDS: Final[dict[str, KindSpec]] = {
     # faults
     "robot_lost": KindSpec("faults", ("cause",)),
     # relays
-    "mirror_placed": KindSpec("relays", ("at",)),
+    "mirror_placed": KindSpec("relays", ("at", "index", "depth_m", "power_w", "chain_power_w")),
+    "beam_change": KindSpec("relays", ("lit", "elevation_deg", "source_w", "chain_power_w")),
+    "recharge": KindSpec("relays", ("at", "duration_s", "power_w", "recharged_wh", "energy_left_wh")),
+    "trail_end": KindSpec("relays", ("reason", "mirrors")),
 }
 
 

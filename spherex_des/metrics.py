@@ -47,6 +47,11 @@ class _Tally:
         self.robots = 0
         self.lost = 0
         self.mirrors = 0
+        self.recharged_wh = 0.0
+        self.optical_bytes = 0
+        self.beam_peak_w: dict[int, float] = {}
+        self.mirror_depth_m: dict[int, float] = {0: 0.0}
+        self._sizes: dict[int, int] = {}
         self.latencies: list[float] = []
         self.iterations = 0
         self.no_hops = 0
@@ -67,26 +72,52 @@ class _Tally:
         elif kind == "msg_created":
             self.sent += 1
             self.bytes_generated += ev["size_bytes"]
+            self._sizes[int(ev["msg"])] = int(ev["size_bytes"])
         elif kind == "msg_delivered":
             self.delivered += 1
             self.bytes_delivered += ev["size_bytes"]
             self.latencies.append(ev["latency_s"])
+            self._sizes.pop(int(ev["msg"]), None)
         elif kind == "msg_dropped":
             self.dropped += 1
             self.bytes_dropped += ev["size_bytes"]
+            self._sizes.pop(int(ev["msg"]), None)
         elif kind == "robot_deployed":
             self.robots += 1
         elif kind == "robot_lost":
             self.lost += 1
         elif kind == "mirror_placed":
-            self.mirrors += 1
+            self.mirrors += int(ev.get("tiles", 1))
+            self.mirror_depth_m[int(ev["index"])] = float(ev["depth_m"])
+            self._beam(ev["chain_power_w"])
+        elif kind == "beam_change":
+            self._beam(ev["chain_power_w"])
+            return False
+        elif kind == "recharge":
+            self.recharged_wh += float(ev["recharged_wh"])
         elif kind == "iteration":
             self.iterations = ev["k"]
         elif kind == "no_hop":
             self.no_hops += 1
+        elif kind == "msg_forwarded":
+            if ev.get("medium") == "optical":
+                self.optical_bytes += int(ev.get("size_bytes", self._sizes.get(int(ev["msg"]), 0)))
+            return "energy_wh" in ev.fields
         else:
-            return kind == "msg_forwarded" and "energy_wh" in ev.fields
+            return False
         return True
+
+    def _beam(self, chain_power_w: list[float]) -> None:
+        """Keep the peak power seen at each mirror."""
+        for k, p in enumerate(chain_power_w):
+            if p > self.beam_peak_w.get(k, -1.0):
+                self.beam_peak_w[k] = float(p)
+
+    @property
+    def beam_power_at_depth(self) -> list[dict[str, float]]:
+        """Peak beam power at each mirror with its depth (entrance mirror first)."""
+        return [{"mirror": k, "depth_m": self.mirror_depth_m.get(k, 0.0), "power_w": p}
+                for k, p in sorted(self.beam_peak_w.items())]
 
     @property
     def in_flight(self) -> int:
@@ -183,6 +214,9 @@ class MetricsObserver:
             "latency_s": {"p50": percentile(lat, 50), "p95": percentile(lat, 95),
                           "max": max(lat) if lat else None},
             "mirrors_deployed": tally.mirrors,
+            "beam_power_at_depth_w": tally.beam_power_at_depth,
+            "energy_recharged_wh": tally.recharged_wh,
+            "optical_bytes": tally.optical_bytes,
             "robots": tally.robots,
             "robots_lost": tally.lost,
             "exploration_end": self.exploration_end,

@@ -38,6 +38,21 @@ BITS_PER_BYTE: Final[int] = 8
 #: Solar constant at 1 AU, W/m^2.
 SOLAR_CONSTANT_1AU_WPM2: Final[float] = 1361.0
 
+#: Mean distance of each body from the Sun, AU (the Moon shares the Earth's).
+BODY_SUN_DISTANCE_AU: Final[dict[str, float]] = {
+    "moon": 1.0,
+    "mars": 1.524,
+    "earth": 1.0,
+}
+
+#: Angular radius of the solar disc seen from 1 AU, rad (sunlight's beam half-angle).
+SUN_HALF_ANGLE_1AU_RAD: Final[float] = 4.65e-3
+
+
+def solar_irradiance_wpm2(distance_au: float) -> float:
+    """Sunlight irradiance above the atmosphere at ``distance_au`` from the Sun, W/m^2."""
+    return SOLAR_CONSTANT_1AU_WPM2 / (distance_au * distance_au)
+
 
 def db_to_linear(value_db: float) -> float:
     """Convert a power ratio in decibels to a linear ratio."""

@@ -9,6 +9,7 @@ import numpy as np
 import simpy
 
 from spherex_des.agents.faults import FaultInjector
+from spherex_des.agents.mirrors import MirrorTrail, trail_from_scenario
 from spherex_des.agents.mission import Mission
 from spherex_des.agents.robot import Robot
 from spherex_des.agents.team import Team
@@ -48,6 +49,7 @@ class World:
     team: Team
     mission: Mission
     faults: FaultInjector
+    mirrors: MirrorTrail | None = None
 
 
 def start_positions(cave: CaveMap, count: int, spacing_m: float, clearance_m: float,
@@ -116,7 +118,11 @@ def build_world(scenario: Scenario, seed: int, log: EventLog) -> World:
         mesh.add_node(rid, xyz)
     mission = Mission(env, scenario, team, seed)
     faults = FaultInjector(env, team, scenario.faults)
-    return World(env, scenario, streams, log, cave, known, mesh, team, mission, faults)
+    mirrors = None
+    if scenario.relays.enabled:
+        mirrors = trail_from_scenario(env, log, cave, scenario.relays, scenario.body.name, r.count, r.battery_wh,
+                                      streams["relays"], scenario.mission.duration_s)
+    return World(env, scenario, streams, log, cave, known, mesh, team, mission, faults, mirrors)
 
 
 def node_positions(world: World) -> dict[str, list[float]]:

@@ -46,4 +46,38 @@ def semantic_issues(s: Scenario) -> list[tuple[str, str]]:
     for i, fault in enumerate(s.faults):
         if fault.robot > r.count:
             out.append((f"faults.{i}.robot", f"robot {fault.robot} does not exist (robots.count = {r.count})"))
+    out.extend(_relay_issues(s))
+    return out
+
+
+def _relay_issues(s: Scenario) -> list[tuple[str, str]]:
+    """Cross-field checks of the ``relays`` section."""
+    out: list[tuple[str, str]] = []
+    rl, c = s.relays, s.cave
+    load_kg = rl.mirrors_per_robot * rl.mirror_mass_kg
+    if load_kg > rl.payload_bay_kg + 1e-12:
+        out.append(("relays.mirrors_per_robot",
+                    f"{rl.mirrors_per_robot} mirrors of {rl.mirror_mass_kg} kg weigh {load_kg:.3g} kg; the payload bay "
+                    f"carries {rl.payload_bay_kg} kg (relays.payload_bay_kg)"))
+    if rl.enabled and rl.mirrors_per_robot == 0:
+        out.append(("relays.mirrors_per_robot", "relays are enabled but no robot carries a mirror"))
+    sched = rl.sun_schedule
+    if not sched:
+        out.append(("relays.sun_schedule", "the sun schedule needs at least one point"))
+    else:
+        if sched[0].t_s != 0.0:
+            out.append(("relays.sun_schedule.0.t_s", f"the schedule must start at t = 0 s, not {sched[0].t_s} s"))
+        for i in range(1, len(sched)):
+            if sched[i].t_s <= sched[i - 1].t_s:
+                out.append((f"relays.sun_schedule.{i}.t_s",
+                            f"times must increase: {sched[i].t_s} s follows {sched[i - 1].t_s} s"))
+        if rl.sun_period_s > 0.0 and sched[-1].t_s >= rl.sun_period_s:
+            out.append(("relays.sun_period_s",
+                        f"period {rl.sun_period_s} s must exceed the last schedule time {sched[-1].t_s} s"))
+    if rl.target_depth_m is not None and rl.target_depth_m > c.length_m:
+        out.append(("relays.target_depth_m",
+                    f"target depth {rl.target_depth_m} m exceeds the map length {c.length_m} m"))
+    if rl.mount_height_m > c.ceiling_height_m:
+        out.append(("relays.mount_height_m",
+                    f"mirrors at {rl.mount_height_m} m would stand above the {c.ceiling_height_m} m ceiling"))
     return out

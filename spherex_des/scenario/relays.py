@@ -1,12 +1,69 @@
-"""``relays``: mirror relays laid by the robots."""
+"""``relays``: mirror relays laid by the robots (a trail that beams light and power and guides robots home)."""
 
 from __future__ import annotations
+
+from typing import Literal
 
 from spherex_des.scenario.base import StrictModel, field
 
 
+class SunPoint(StrictModel):
+    """One point of the piecewise-linear sun elevation schedule."""
+
+    t_s: float = field(..., "Mission time of this point", "s", ge=0.0)
+    elevation_deg: float = field(..., "Sun elevation above the horizon at that time", "deg", ge=-90.0, le=90.0)
+
+
 class Relays(StrictModel):
-    """Mirror trail (the mirror model is not active yet; these keys reserve the section)."""
+    """Mirror trail: placement, optics, the beam source, the Sun, recharging and the optical link."""
 
     enabled: bool = field(False, "Lay mirrors along the tube")
     mirrors_per_robot: int = field(0, "Mirrors each robot carries in its payload bay", ge=0, le=1000)
+    payload_bay_kg: float = field(1.0, "Mass the payload bay can carry (the paper's 1 kg)", "kg", gt=0.0)
+    policy: Literal["chain", "budget"] = field(
+        "chain", "chain: lay a mirror where the next landing point would lose sight of the last one; "
+        "budget: spread the whole stock evenly down to target_depth_m, never leaving a gap in sight")
+    target_depth_m: float | None = field(
+        None, "budget: depth the stock should reach; defaults to the tube length beyond the entrance", "m", gt=0.0)
+    mirror_mass_kg: float = field(0.1, "Mass of one relay mirror", "kg", gt=0.0)
+    mirror_area_m2: float = field(0.0225, "Reflecting area of one relay mirror (a 15 cm tile)", "m^2", gt=0.0)
+    mirror_shape: Literal["flat", "focusing"] = field(
+        "flat", "flat: a mirror keeps the beam's spread (sunlight: 4.65 mrad at 1 AU) and cuts it to its own "
+        "aperture; focusing: an ideal concave tile that images the beam onto the next mirror (etendue kept)")
+    site: Literal["single", "periscope"] = field(
+        "single", "single: one mirror per relay site, met at the incidence its turn needs (grazing on a straight "
+        "run); periscope: two mirrors per site, up then on, each at 45 degrees whatever the turn")
+    reflectivity: float = field(0.9, "Fraction of the caught light each mirror reflects", gt=0.0, le=1.0)
+    dust_loss_fraction: float = field(0.02, "Fraction of the light lost to dust on each mirror", ge=0.0, lt=1.0)
+    pointing_error_mrad: float = field(
+        0.5, "Pointing error of each mirror (Rayleigh scale: per-axis standard deviation)", "mrad", ge=0.0)
+    mount_height_m: float = field(0.3, "Height of a mirror above the floor (also the robots' sight line)", "m",
+                                  ge=0.0)
+    entrance_mirror_area_m2: float = field(
+        1.0, "Area of the entrance mirror (heliostat) on the pit floor below the skylight", "m^2", gt=0.0)
+    source: Literal["sun", "laser"] = field(
+        "sun", "sun: the entrance heliostat sends sunlight down the tube while the Sun lights it; "
+        "laser: a laser at Base 0 on the rim shines down onto the entrance mirror, all the time")
+    laser_power_w: float = field(50.0, "laser: optical output power", "W", gt=0.0)
+    laser_divergence_mrad: float = field(0.1, "laser: divergence half-angle", "mrad", ge=0.0)
+    laser_aperture_radius_m: float = field(0.01, "laser: beam radius at the exit aperture", "m", gt=0.0)
+    sun_schedule: list[SunPoint] = field(
+        [{"t_s": 0.0, "elevation_deg": 45.0}],
+        "Sun elevation vs time, piecewise linear (first point at t = 0, times increasing)")
+    sun_period_s: float = field(
+        0.0, "Repeat the schedule with this period (0: hold the last value); a lunar day is 2551443 s", "s", ge=0.0)
+    sun_azimuth_deg: float = field(90.0, "Direction of the Sun in the map frame, from +x (down the tube) towards +y",
+                                   "deg", ge=-360.0, le=360.0)
+    skylight_radius_m: float = field(
+        20.0, "Radius of the skylight opening; with cave.skylight_depth_m it sets the lowest sun that lights the "
+        "entrance mirror", "m", gt=0.0)
+    min_elevation_deg: float | None = field(
+        None, "Lowest sun elevation that lights the entrance mirror; defaults to the pit geometry", "deg",
+        ge=-90.0, le=90.0)
+    placement_duration_s: float = field(60.0, "Time a robot takes to set down and align one mirror", "s", ge=0.0)
+    placement_power_w: float = field(5.0, "Electrical power drawn while placing a mirror", "W", ge=0.0)
+    cell_area_m2: float = field(0.02, "Area of a robot's solar cells facing the beam", "m^2", ge=0.0)
+    cell_efficiency: float = field(0.28, "Conversion efficiency of the robots' solar cells", ge=0.0, le=1.0)
+    recharge_step_s: float = field(60.0, "Integration step of recharging under a changing Sun", "s", gt=0.0)
+    optical_rate_bps: float = field(
+        1_000_000.0, "Data rate of the optical link along the trail (0: no optical link)", "bit/s", ge=0.0)

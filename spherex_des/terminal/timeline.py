@@ -71,7 +71,12 @@ FORMATS: dict[str, Callable[[Event], str]] = {
     "msg_dropped": lambda e: f"msg #{e['msg']} DROPPED at {e['node']}: {e['reason']}",
     "link_change": lambda e: f"links changed ({e['edges']} edges)",
     "robot_lost": lambda e: f"ROBOT LOST: {e['cause']}",
-    "mirror_placed": lambda e: f"mirror placed at {_xy(e['at'])}",
+    "mirror_placed": lambda e: (f"mirror #{e['index']} placed at {_xy(e['at'])}  depth {e['depth_m']:.1f} m  "
+                                f"beam {e['power_w']:.3g} W"),
+    "beam_change": lambda e: (f"beam {'ON' if e['lit'] else 'OFF'}: sun {e['elevation_deg']:.1f} deg, "
+                              f"{e['source_w']:.3g} W at the entrance mirror"),
+    "recharge": lambda e: f"recharged {e['recharged_wh']:.2f} Wh in {_dur(e['duration_s'])} at {e['power_w']:.3g} W",
+    "trail_end": lambda e: f"mirror trail ends: {e['reason']} ({e['mirrors']} mirrors)",
 }
 
 

@@ -1,0 +1,372 @@
+"""The mirror trail as a SimPy component: laying mirrors, the beam's availability, recharging, optical links.
+
+The trail starts with the entrance mirror over Base 1 (index 0, part of the base equipment); robots lay
+relay mirrors 1..n before they hop out of sight of the last one (``relays.policy``).  The pure maths live
+in :mod:`spherex_des.relays`; this module keeps the state (mirrors, stock, lit or dark) and emits events.
+
+Hooks for the rest of the simulation (all narrow):
+
+- ``yield from trail.before_hop(robot, target_xyz)`` in a robot's turn, before it flies;
+- ``trail.power_at(xyz)``: electrical power a robot's cells get there now, W;
+- ``yield from trail.recharge(robot, duration_s)``: sit in the beam and book the energy;
+- ``trail.optical_links(positions)``: links the router may add to the radio graph;
+- ``trail.visible_mirrors(xyz)``: landmarks a robot sees there (localization resets).
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Generator, Hashable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+import numpy as np
+import simpy
+
+from spherex_des.cave.grid import CaveMap
+from spherex_des.events import EventLog
+from spherex_des.relays.beam import (
+    Beam,
+    cell_power_w,
+    chain_budget,
+    cos_incidence,
+    propagate,
+    reflect,
+    sun_direction,
+    sun_source,
+)
+from spherex_des.relays.placement import budget_spacing_m, decide, mount
+from spherex_des.relays.sight import visible_from
+from spherex_des.relays.sun import elevation_deg, lit_changes, min_elevation_deg
+from spherex_des.scenario.relays import Relays
+from spherex_des.units import BODY_SUN_DISTANCE_AU, SUN_HALF_ANGLE_1AU_RAD, j_to_wh, solar_irradiance_wpm2
+
+Point = tuple[float, float, float]
+
+#: Incidence on both mirrors of a periscope site (horizontal -> vertical -> horizontal): cos 45 degrees.
+PERISCOPE_COS_INCIDENCE = float(np.sqrt(0.5))
+
+
+class Carrier(Protocol):
+    """What the trail needs of a robot."""
+
+    id: int
+    xyz: tuple[float, float, float]
+    alive: bool
+    energy_wh: float
+
+    def draw_energy(self, power_w: float, duration_s: float) -> float:
+        """Draw power for a while from the battery; return the energy used, Wh."""
+
+
+@dataclass(frozen=True)
+class Mirror:
+    """One mirror of the trail.
+
+    Attributes
+    ----------
+    index : int
+        0 for the entrance mirror, then 1, 2, ... in the order laid.
+    xyz : tuple of float
+        Position (mounting height above the floor in z), m.
+    pointing_error_rad : float
+        How far off its aim the mirror sends the beam, rad.
+    placed_by : int or None
+        Robot that laid it (``None``: base equipment).
+    t_s : float
+        When it was laid, s.
+    """
+
+    index: int
+    xyz: Point
+    pointing_error_rad: float
+    placed_by: int | None
+    t_s: float
+
+
+@dataclass(frozen=True)
+class OpticalLink:
+    """An optical link along the trail between a node and Base 0.
+
+    Attributes
+    ----------
+    a, b : hashable
+        Mesh node names (``b`` is ``"base0"``).
+    rate_bps : float
+        Data rate, bit/s.
+    path_m : float
+        Optical path length through the mirrors, m.
+    via : tuple of int
+        Mirror indices the light passes, deepest first.
+    """
+
+    a: Hashable
+    b: Hashable
+    rate_bps: float
+    path_m: float
+    via: tuple[int, ...]
+
+
+def _unit(a: Sequence[float] | np.ndarray, b: Sequence[float] | np.ndarray) -> np.ndarray:
+    v = np.asarray(b, dtype=float) - np.asarray(a, dtype=float)
+    n = float(np.linalg.norm(v))
+    return v / n if n > 0.0 else np.array([1.0, 0.0, 0.0])
+
+
+class MirrorTrail:
+    """The team's mirror trail.
+
+    Parameters
+    ----------
+    env : simpy.Environment
+        Simulation environment.
+    log : EventLog
+        The run's event log.
+    cave : CaveMap
+        Ground truth (line of sight, depth).
+    cfg : Relays
+        The scenario's ``relays`` section.
+    body : str
+        Body name (its distance from the Sun sets the sunlight).
+    robots : int
+        Team size (the budget policy spreads ``robots * mirrors_per_robot`` mirrors).
+    battery_wh : float
+        Battery capacity of a robot, Wh (recharging stops there).
+    rng : numpy.random.Generator
+        The ``relays`` stream (pointing errors).
+    horizon_s : float
+        Mission time limit, s (the sun schedule is resolved up to it).
+    """
+
+    def __init__(self, env: simpy.Environment, log: EventLog, cave: CaveMap, cfg: Relays, body: str, robots: int,
+                 battery_wh: float, rng: np.random.Generator, horizon_s: float) -> None:
+        self.env = env
+        self.log = log
+        self.cave = cave
+        self.cfg = cfg
+        self.rng = rng
+        self.battery_wh = battery_wh
+        self.horizon_s = horizon_s
+        au = BODY_SUN_DISTANCE_AU[body]
+        self.irradiance_wpm2 = solar_irradiance_wpm2(au)
+        self.sun_half_angle_rad = SUN_HALF_ANGLE_1AU_RAD / au
+        self.schedule = [(p.t_s, p.elevation_deg) for p in cfg.sun_schedule]
+        ex, ey = cave.entrance_xy_m
+        self.min_elevation_deg = cfg.min_elevation_deg if cfg.min_elevation_deg is not None else \
+            min_elevation_deg(cave.skylight_depth_m, cfg.skylight_radius_m, cfg.mount_height_m)
+        self.tiles_per_site = 2 if cfg.site == "periscope" else 1
+        self.stock_total = robots * cfg.mirrors_per_robot // self.tiles_per_site
+        target = cfg.target_depth_m if cfg.target_depth_m is not None else \
+            max(cave.geometry.shape[1] * cave.geometry.resolution_m - ex, 1.0)
+        self.spacing_m = budget_spacing_m(self.stock_total, target)
+        self.laser_pointing_rad = self._pointing_error()
+        self.mirrors: list[Mirror] = [Mirror(0, mount((ex, ey), cfg.mount_height_m), self._pointing_error(), None, 0.0)]
+        self._stock: dict[int, int] = {}
+        self.laid = 0
+        self.lit = cfg.source == "laser"
+        self.ended = False
+        self.proc: simpy.Process | None = None
+
+    # -- state ------------------------------------------------------------------------------------
+    def _pointing_error(self) -> float:
+        sigma = self.cfg.pointing_error_mrad * 1e-3
+        return float(self.rng.rayleigh(sigma)) if sigma > 0.0 else 0.0
+
+    def stock(self, robot_id: int) -> int:
+        """Relay sites robot ``robot_id`` can still lay (its mirrors over the mirrors one site takes)."""
+        return self._stock.get(robot_id, self.cfg.mirrors_per_robot // self.tiles_per_site)
+
+    @property
+    def positions(self) -> list[Point]:
+        """Mirror positions, entrance first, m."""
+        return [m.xyz for m in self.mirrors]
+
+    def elevation_at(self, t_s: float) -> float:
+        """Sun elevation at ``t_s`` (s), degrees."""
+        return elevation_deg(self.schedule, t_s, self.cfg.sun_period_s)
+
+    def lit_at(self, t_s: float) -> bool:
+        """Whether the beam source shines at ``t_s`` (s)."""
+        return self.cfg.source == "laser" or self.elevation_at(t_s) >= self.min_elevation_deg
+
+    # -- optics -----------------------------------------------------------------------------------
+    def _source(self, t_s: float, u_out: np.ndarray) -> tuple[Beam, float]:
+        """Beam leaving the entrance mirror towards ``u_out`` and the power falling on it, W."""
+        cfg = self.cfg
+        if not self.lit_at(t_s):
+            return Beam(0.0, 0.0, self.sun_half_angle_rad), 0.0
+        if cfg.source == "sun":
+            s = sun_direction(self.elevation_at(t_s), cfg.sun_azimuth_deg)
+            ci = cos_incidence(-s, u_out)
+            beam = sun_source(self.irradiance_wpm2, cfg.entrance_mirror_area_m2, ci, self.sun_half_angle_rad,
+                              cfg.reflectivity, cfg.dust_loss_fraction)
+            return beam, self.irradiance_wpm2 * cfg.entrance_mirror_area_m2 * ci
+        drop_m = max(0.0, self.cave.skylight_depth_m - cfg.mount_height_m)
+        laser = Beam(cfg.laser_power_w, cfg.laser_aperture_radius_m, cfg.laser_divergence_mrad * 1e-3)
+        ci = cos_incidence((0.0, 0.0, -1.0), u_out)
+        arrival = propagate(laser, drop_m, self.laser_pointing_rad, cfg.entrance_mirror_area_m2, ci)
+        beam = reflect(arrival, cfg.entrance_mirror_area_m2, ci, cfg.reflectivity, cfg.dust_loss_fraction)
+        return beam, arrival.captured_w
+
+    def _budget(self, upto: int, t_s: float, target: Sequence[float] | None = None) -> tuple[list[float], Beam]:
+        """Power falling on mirrors ``0..upto`` (W) and the beam leaving mirror ``upto`` (aimed at ``target``)."""
+        cfg = self.cfg
+        pts = [np.asarray(m.xyz, dtype=float) for m in self.mirrors[: upto + 1]]
+        if target is not None:
+            pts.append(np.asarray(target, dtype=float))
+        first = _unit(pts[0], pts[1]) if len(pts) > 1 else np.array([1.0, 0.0, 0.0])
+        source, at_entrance = self._source(t_s, first)
+        dists, eps, cis = [], [], []
+        periscope = cfg.site == "periscope"
+        for k in range(1, upto + 1):
+            dists.append(float(np.linalg.norm(pts[k] - pts[k - 1])))
+            eps.append(self.mirrors[k - 1].pointing_error_rad)
+            if periscope:
+                cis.append(PERISCOPE_COS_INCIDENCE)
+            elif k + 1 < len(pts):
+                cis.append(cos_incidence(_unit(pts[k - 1], pts[k]), _unit(pts[k], pts[k + 1])))
+            else:
+                cis.append(1.0)
+        per_site = self.tiles_per_site
+        rho = cfg.reflectivity ** per_site
+        dust = 1.0 - (1.0 - cfg.dust_loss_fraction) ** per_site
+        budgets, beam = chain_budget(source, dists, eps, cis, cfg.mirror_area_m2, rho, dust,
+                                     cfg.mirror_shape == "focusing")
+        return [at_entrance, *(b.arrival.incident_w for b in budgets)], beam
+
+    def chain_power_w(self, t_s: float | None = None) -> list[float]:
+        """Power falling on each mirror (entrance first) with the chain aimed mirror to mirror, W."""
+        t = self.env.now if t_s is None else t_s
+        return self._budget(len(self.mirrors) - 1, t)[0]
+
+    def visible_mirrors(self, xyz: Sequence[float]) -> list[int]:
+        """Indices of the mirrors a robot at ``xyz`` sees (from the mounting height)."""
+        eye = mount(xyz, self.cfg.mount_height_m)
+        return [int(k) for k in np.flatnonzero(visible_from(self.cave, eye, np.asarray(self.positions)))]
+
+    def power_at(self, xyz: Sequence[float], t_s: float | None = None) -> float:
+        """Electrical power of a robot's cells at ``xyz`` (m) when the deepest mirror it sees aims at it, W."""
+        t = self.env.now if t_s is None else t_s
+        cfg = self.cfg
+        seen = self.visible_mirrors(xyz)
+        if not seen or not self.lit_at(t) or cfg.cell_area_m2 <= 0.0:
+            return 0.0
+        k = seen[-1]
+        cells = mount(xyz, cfg.mount_height_m)
+        _, beam = self._budget(k, t, cells)
+        d = float(np.linalg.norm(np.asarray(cells) - np.asarray(self.mirrors[k].xyz)))
+        return cell_power_w(beam, d, self.mirrors[k].pointing_error_rad, cfg.cell_area_m2, cfg.cell_efficiency)
+
+    # -- processes --------------------------------------------------------------------------------
+    def beam_schedule(self) -> Generator[simpy.Event, Any, None]:
+        """Emit ``beam_change`` at the start and whenever the entrance mirror becomes lit or dark."""
+        if self.cfg.source == "laser":
+            changes = [(0.0, True)]
+        else:
+            changes = lit_changes(self.schedule, self.min_elevation_deg, self.horizon_s, self.cfg.sun_period_s)
+        for t, lit in changes:
+            if t > self.env.now:
+                yield self.env.timeout(t - self.env.now)
+            self.lit = lit
+            chain = self.chain_power_w(t)
+            self.log.emit(self.env.now, "beam_change", None, lit=lit, elevation_deg=self.elevation_at(t),
+                          source_w=chain[0], chain_power_w=chain, min_elevation_deg=self.min_elevation_deg)
+
+    def before_hop(self, robot: Carrier, target_xyz: Sequence[float]) -> Generator[simpy.Event, Any, bool]:
+        """Lay a mirror where ``robot`` stands if the policy asks for one before it hops to ``target_xyz``.
+
+        Takes ``placement_duration_s`` per mirror and draws ``placement_power_w`` meanwhile; returns whether a
+        relay site was laid.
+        """
+        cfg = self.cfg
+        if not cfg.enabled or self.ended or not robot.alive:
+            return False
+        last = self.mirrors[-1]
+        decision = decide(self.cave, cfg.policy, last.xyz, robot.xyz, target_xyz, cfg.mount_height_m,
+                          self.spacing_m)
+        if not decision.place or self.stock(robot.id) <= 0:
+            return False
+        duration_s = cfg.placement_duration_s * self.tiles_per_site
+        yield self.env.timeout(duration_s)
+        energy_wh = robot.draw_energy(cfg.placement_power_w, duration_s)
+        if not robot.alive:
+            return False
+        mirror = Mirror(len(self.mirrors), mount(robot.xyz, cfg.mount_height_m), self._pointing_error(), robot.id,
+                        self.env.now)
+        self.mirrors.append(mirror)
+        self._stock[robot.id] = self.stock(robot.id) - 1
+        self.laid += 1
+        chain = self.chain_power_w()
+        self.log.emit(self.env.now, "mirror_placed", robot.id, at=list(mirror.xyz), index=mirror.index,
+                      depth_m=self.cave.depth_m(mirror.xyz[0], mirror.xyz[1]), power_w=chain[-1],
+                      chain_power_w=chain, reason=decision.reason, distance_m=float(np.linalg.norm(
+                          np.asarray(mirror.xyz) - np.asarray(last.xyz))),
+                      tiles=self.tiles_per_site, stock_left=self.stock(robot.id), energy_wh=energy_wh)
+        if self.laid >= self.stock_total:
+            self.ended = True
+            self.log.emit(self.env.now, "trail_end", None, reason="out of mirrors", mirrors=len(self.mirrors))
+        return True
+
+    def recharge(self, robot: Carrier, duration_s: float) -> Generator[simpy.Event, Any, float]:
+        """Sit still in the beam for ``duration_s`` (s) and charge the battery; return the energy stored, Wh.
+
+        The cells' power is integrated with the midpoint rule on steps of ``recharge_step_s``, split where the
+        beam switches on or off; the battery takes no more than its capacity.  Emits ``recharge``.
+        """
+        t0 = self.env.now
+        yield self.env.timeout(duration_s)
+        if not robot.alive:
+            return 0.0
+        t1 = self.env.now
+        cuts = set(np.arange(t0, t1, self.cfg.recharge_step_s).tolist()) | {t1}
+        if self.cfg.source == "sun":
+            cuts |= {t for t, _ in lit_changes(self.schedule, self.min_elevation_deg, t1, self.cfg.sun_period_s)
+                     if t0 < t < t1}
+        edges = sorted(cuts)
+        energy_j = 0.0
+        for a, b in itertools.pairwise(edges):
+            energy_j += self.power_at(robot.xyz, 0.5 * (a + b)) * (b - a)
+        offered_wh = j_to_wh(energy_j)
+        stored_wh = max(0.0, min(offered_wh, self.battery_wh - robot.energy_wh))
+        robot.energy_wh += stored_wh
+        self.log.emit(self.env.now, "recharge", robot.id, at=list(robot.xyz), duration_s=duration_s,
+                      power_w=energy_j / duration_s if duration_s > 0 else 0.0,
+                      recharged_wh=stored_wh, offered_wh=offered_wh, energy_left_wh=robot.energy_wh)
+        return stored_wh
+
+    # -- communication ----------------------------------------------------------------------------
+    def optical_links(self, positions: Mapping[Hashable, Sequence[float]]) -> list[OpticalLink]:
+        """Optical links from each node that sees a mirror, through the trail, to Base 0.
+
+        The optical terminal sits at Base 0 and its beam follows the trail (mirrors are passive); a node is
+        linked when it sees any mirror, through the deepest one it sees.  Empty when ``optical_rate_bps`` is 0.
+        """
+        rate = self.cfg.optical_rate_bps
+        if rate <= 0.0:
+            return []
+        pts = np.asarray(self.positions, dtype=float)
+        legs = np.linalg.norm(np.diff(pts, axis=0), axis=1) if len(pts) > 1 else np.zeros(0)
+        drop = max(0.0, self.cave.skylight_depth_m - self.cfg.mount_height_m)
+        out = []
+        for node, xyz in positions.items():
+            if node in ("base0", "base1"):
+                continue
+            seen = self.visible_mirrors(xyz)
+            if not seen:
+                continue
+            k = seen[-1]
+            last = float(np.linalg.norm(np.asarray(mount(xyz, self.cfg.mount_height_m)) - pts[k]))
+            out.append(OpticalLink(node, "base0", rate, drop + float(legs[:k].sum()) + last,
+                                   tuple(range(k, -1, -1))))
+        return out
+
+
+def trail_from_scenario(env: simpy.Environment, log: EventLog, cave: CaveMap, cfg: Relays, body: str, robots: int,
+                        battery_wh: float, rng: np.random.Generator, horizon_s: float) -> MirrorTrail:
+    """Build the trail and start its beam schedule process."""
+    trail = MirrorTrail(env, log, cave, cfg, body, robots, battery_wh, rng, horizon_s)
+    trail.proc = env.process(trail.beam_schedule())
+    return trail
+
+
+__all__ = ["Carrier", "Mirror", "MirrorTrail", "OpticalLink", "trail_from_scenario"]
