@@ -1,0 +1,70 @@
+"""lunar_pit_mirrors with the robots calling ``MirrorTrail.before_hop`` before each hop.
+
+The one-line call from the robot's turn is wired by patching ``Robot.hop`` here, so that the trail is
+exercised with the real planner, team and mesh.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Generator
+from typing import Any
+
+import pytest
+
+import spherex_des.simulation as simulation
+from spherex_des import load_scenario
+from spherex_des.agents.robot import Robot
+from spherex_des.planning.hop_planner import HopPlan
+from spherex_des.relays.sight import line_of_sight
+from spherex_des.relays.trail import trail_home
+from spherex_des.simulation import Simulation
+from spherex_des.world import World
+
+
+@pytest.fixture
+def wired(monkeypatch: pytest.MonkeyPatch) -> dict[str, World]:
+    built: dict[str, World] = {}
+    build = simulation.build_world
+    hop = Robot.hop
+
+    def build_and_keep(*args: Any, **kwargs: Any) -> World:
+        world = build(*args, **kwargs)
+        built["world"] = world
+        return world
+
+    def hop_laying_mirrors(self: Robot, plan: HopPlan) -> Generator[Any, Any, bool]:
+        trail = built["world"].mirrors
+        if trail is not None:
+            yield from trail.before_hop(self, (plan.target_xy_m[0], plan.target_xy_m[1], 0.0))
+            if not self.alive:
+                return False
+        return (yield from hop(self, plan))
+
+    monkeypatch.setattr(simulation, "build_world", build_and_keep)
+    monkeypatch.setattr(Robot, "hop", hop_laying_mirrors)
+    return built
+
+
+def test_lunar_pit_mirrors_lays_an_unbroken_trail(wired: dict[str, World]) -> None:
+    scenario = load_scenario("lunar_pit_mirrors", ["mission.max_iterations=12"])
+    result = Simulation(scenario).run()
+    trail = wired["world"].mirrors
+    assert trail is not None
+    placed = [e for e in result.events if e.kind == "mirror_placed"]
+    assert placed, "the robots went round a bend without laying a mirror"
+    assert result.metrics["mirrors_deployed"] == 2 * len(placed)  # periscope sites
+    cave = wired["world"].cave
+    for a, b in itertools.pairwise(trail.positions):
+        assert line_of_sight(cave, a, b)
+    depths = [e["depth_m"] for e in placed]
+    assert depths == sorted(depths)
+    power = [row["power_w"] for row in result.metrics["beam_power_at_depth_w"]]
+    assert len(power) == len(trail.mirrors)
+    assert all(p1 <= p0 for p0, p1 in itertools.pairwise(power))
+    assert power[-1] > 0.0
+    # every robot that still sees the trail can follow it home
+    for robot in wired["world"].team.robots:
+        if trail.visible_mirrors(robot.xyz):
+            visits = trail_home(cave, trail.positions, robot.xyz, scenario.relays.mount_height_m)
+            assert visits is not None and visits[-1] == 0
