@@ -270,7 +270,8 @@ class MirrorTrail:
             self.lit = lit
             chain = self.chain_power_w(t)
             self.log.emit(self.env.now, "beam_change", None, lit=lit, elevation_deg=self.elevation_at(t),
-                          source_w=chain[0], chain_power_w=chain, min_elevation_deg=self.min_elevation_deg)
+                          source_w=chain[0], chain_power_w=chain, min_elevation_deg=self.min_elevation_deg,
+                          source=self.cfg.source)
 
     def before_hop(self, robot: Carrier, target_xyz: Sequence[float]) -> Generator[simpy.Event, Any, bool]:
         """Lay a mirror where ``robot`` stands if the policy asks for one before it hops to ``target_xyz``.

@@ -73,8 +73,10 @@ FORMATS: dict[str, Callable[[Event], str]] = {
     "robot_lost": lambda e: f"ROBOT LOST: {e['cause']}",
     "mirror_placed": lambda e: (f"mirror #{e['index']} placed at {_xy(e['at'])}  depth {e['depth_m']:.1f} m  "
                                 f"beam {e['power_w']:.3g} W"),
-    "beam_change": lambda e: (f"beam {'ON' if e['lit'] else 'OFF'}: sun {e['elevation_deg']:.1f} deg, "
-                              f"{e['source_w']:.3g} W at the entrance mirror"),
+    "beam_change": lambda e: (f"beam {'ON' if e['lit'] else 'OFF'}"
+                              + (" (laser)" if e.get("source") == "laser" else
+                                 f" (sun {e['elevation_deg']:.1f} deg, lit above {e.get('min_elevation_deg', 0):.1f})")
+                              + f": {e['source_w']:.3g} W at the entrance mirror"),
     "recharge": lambda e: f"recharged {e['recharged_wh']:.2f} Wh in {_dur(e['duration_s'])} at {e['power_w']:.3g} W",
     "trail_end": lambda e: f"mirror trail ends: {e['reason']} ({e['mirrors']} mirrors)",
 }

@@ -68,3 +68,25 @@ def test_lunar_pit_mirrors_lays_an_unbroken_trail(wired: dict[str, World]) -> No
         if trail.visible_mirrors(robot.xyz):
             visits = trail_home(cave, trail.positions, robot.xyz, scenario.relays.mount_height_m)
             assert visits is not None and visits[-1] == 0
+
+
+def test_same_seed_same_trail_and_pointing_errors(wired: dict[str, World]) -> None:
+    scenario = load_scenario("lunar_pit_mirrors", ["mission.max_iterations=4", "relays.pointing_error_mrad=2.0"])
+    runs = []
+    for _ in range(2):
+        result = Simulation(scenario).run()
+        trail = wired["world"].mirrors
+        assert trail is not None
+        runs.append((result.metrics["event_log_sha256"], [m.pointing_error_rad for m in trail.mirrors]))
+    assert runs[0] == runs[1]
+    assert all(e > 0.0 for e in runs[0][1])
+
+
+def test_terrain_does_not_depend_on_relays() -> None:
+    from spherex_des.cave.generators import build_cave
+    from spherex_des.rng import RandomStreams
+
+    a, b = load_scenario("lunar_pit"), load_scenario("lunar_pit_mirrors")
+    ca = build_cave(a.cave, RandomStreams(a.seed)["terrain"])
+    cb = build_cave(b.cave, RandomStreams(b.seed)["terrain"])
+    assert (ca.occupied == cb.occupied).all()

@@ -199,3 +199,49 @@ def test_following_the_trail_home_from_the_leg() -> None:
     lay_two(env, trail, FakeRobot(1, (5.5, 1.5, 0.0)), FakeRobot(2, (8.5, 1.5, 0.0)))
     home = waypoints_home(L_CORRIDOR, trail.positions, (8.5, 5.5, 0.0), 0.3)
     assert home == [(8.5, 1.5, 0.0), (1.5, 1.5, 0.0)]  # the corner site, then the entrance over Base 1
+
+
+def test_mars_sunlight_is_weaker_and_narrower() -> None:
+    cfg = laser_cfg(source="sun", min_elevation_deg=0.0)
+    moon = MirrorTrail(simpy.Environment(), EventLog(), L_CORRIDOR, cfg, "moon", 1, 100.0, np.random.default_rng(0),
+                       1e4)
+    mars = MirrorTrail(simpy.Environment(), EventLog(), L_CORRIDOR, cfg, "mars", 1, 100.0, np.random.default_rng(0),
+                       1e4)
+    assert mars.irradiance_wpm2 == pytest.approx(1361.0 / 1.524**2)
+    assert mars.sun_half_angle_rad == pytest.approx(4.65e-3 / 1.524)
+    assert mars.chain_power_w(0.0)[0] == pytest.approx(moon.chain_power_w(0.0)[0] / 1.524**2)
+
+
+def test_budget_policy_lays_at_its_spacing_in_a_straight_corridor() -> None:
+    straight = ascii_map(["#" * 40, "#" + "." * 38 + "#", "#" * 40])
+    straight.entrance_xy_m = (1.5, 1.5)
+    cfg = laser_cfg(policy="budget", target_depth_m=30.0, mirrors_per_robot=6, site="single")
+    env = simpy.Environment()
+    log = EventLog()
+    trail = MirrorTrail(env, log, straight, cfg, "moon", 1, 100.0, np.random.default_rng(0), 1e4)
+    assert trail.spacing_m == pytest.approx(5.0)  # 30 m over 6 mirrors
+    robot = FakeRobot(1, (1.5, 1.5, 0.0))
+
+    def run() -> Any:
+        for x in np.arange(3.5, 38.0, 2.0):
+            yield from trail.before_hop(robot, (float(x), 1.5, 0.0))
+            robot.xyz = (float(x), 1.5, 0.0)
+
+    env.process(run())
+    env.run()
+    depths = [e["depth_m"] for e in log if e.kind == "mirror_placed"]
+    assert depths == [4.0, 8.0, 12.0, 16.0, 20.0, 24.0]  # the last point within 5 m of the previous mirror
+    assert [e.kind for e in log][-1] == "trail_end"
+    # with the chain policy a straight corridor needs no mirror at all
+    env2 = simpy.Environment()
+    chain = MirrorTrail(env2, EventLog(), straight, laser_cfg(), "moon", 1, 100.0, np.random.default_rng(0), 1e4)
+    walker = FakeRobot(1, (1.5, 1.5, 0.0))
+
+    def run2() -> Any:
+        for x in np.arange(3.5, 38.0, 2.0):
+            assert not (yield from chain.before_hop(walker, (float(x), 1.5, 0.0)))
+            walker.xyz = (float(x), 1.5, 0.0)
+
+    env2.process(run2())
+    env2.run()
+    assert len(chain.mirrors) == 1
