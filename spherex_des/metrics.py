@@ -215,6 +215,7 @@ class MetricsObserver:
                           "max": max(lat) if lat else None},
             "mirrors_deployed": tally.mirrors,
             "beam_power_at_depth_w": tally.beam_power_at_depth,
+            "trail_depth_m": max(tally.mirror_depth_m.values()),
             "energy_recharged_wh": tally.recharged_wh,
             "optical_bytes": tally.optical_bytes,
             "robots": tally.robots,

@@ -138,6 +138,7 @@ def test_recharge_bookkeeping() -> None:
     m = compute_metrics(log, {})
     assert m["energy_recharged_wh"] == pytest.approx(p / 6 + 0.5)
     assert m["mirrors_deployed"] == 4  # two periscope sites
+    assert m["trail_depth_m"] == 7.0
     # placement energy counts as energy used; recharged energy does not
     assert m["energy_used_wh"] == pytest.approx(2 * 5.0 * 120 / 3600)
     assert [row["mirror"] for row in m["beam_power_at_depth_w"]] == [0, 1, 2]
