@@ -120,8 +120,9 @@ def build_world(scenario: Scenario, seed: int, log: EventLog) -> World:
     faults = FaultInjector(env, team, scenario.faults)
     mirrors = None
     if scenario.relays.enabled:
-        mirrors = trail_from_scenario(env, log, cave, scenario.relays, scenario.body.name, r.count, r.battery_wh,
-                                      streams["relays"], scenario.mission.duration_s)
+        mirrors = trail_from_scenario(env, log, cave, scenario.relays, scenario.body.name, r.count,
+                                      r.battery_capacity_wh, streams["relays"], scenario.mission.duration_s)
+        team.mirrors = mirrors
     return World(env, scenario, streams, log, cave, known, mesh, team, mission, faults, mirrors)
 
 

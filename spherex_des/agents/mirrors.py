@@ -53,10 +53,16 @@ class Carrier(Protocol):
     id: int
     xyz: tuple[float, float, float]
     alive: bool
-    energy_wh: float
+
+    @property
+    def energy_wh(self) -> float:
+        """Battery energy left, Wh."""
 
     def draw_energy(self, power_w: float, duration_s: float) -> float:
         """Draw power for a while from the battery; return the energy used, Wh."""
+
+    def charge(self, energy_wh: float) -> float:
+        """Put energy into the battery; return what it took, Wh (0 for primary cells)."""
 
 
 @dataclass(frozen=True)
@@ -328,8 +334,7 @@ class MirrorTrail:
         for a, b in itertools.pairwise(edges):
             energy_j += self.power_at(robot.xyz, 0.5 * (a + b)) * (b - a)
         offered_wh = j_to_wh(energy_j)
-        stored_wh = max(0.0, min(offered_wh, self.battery_wh - robot.energy_wh))
-        robot.energy_wh += stored_wh
+        stored_wh = robot.charge(offered_wh)
         self.log.emit(self.env.now, "recharge", robot.id, at=list(robot.xyz), duration_s=duration_s,
                       power_w=energy_j / duration_s if duration_s > 0 else 0.0,
                       recharged_wh=stored_wh, offered_wh=offered_wh, energy_left_wh=robot.energy_wh)

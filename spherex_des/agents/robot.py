@@ -85,6 +85,12 @@ class Robot:
         }[state]
         return self.draw_energy(power, duration_s, state)
 
+    def charge(self, energy_wh: float) -> float:
+        """Put beamed energy into the battery; return what it took, Wh (primary cells take nothing)."""
+        if not self.alive or not self.battery.rechargeable:
+            return 0.0
+        return self.battery.charge(energy_wh)
+
     def _book_survival(self, energy_wh: float, level_wh: float) -> None:
         self.team.log.emit(self.env.now, "survival_power", self.id, energy_wh=energy_wh, energy_left_wh=level_wh)
 
@@ -220,6 +226,11 @@ class Robot:
             self.team.log.emit(self.env.now, "propellant_exhausted", self.id, propellant_left_kg=self.propellant_kg,
                                needed_kg=burn)
             return False
+        trail = self.team.mirrors
+        if trail is not None:
+            yield from trail.before_hop(self, target)  # lay a mirror first if the move would break the trail
+            if not self.alive:
+                return False
         energy_wh = 0.0
         if cfg.attitude_time_s > 0.0:
             yield self.env.timeout(cfg.attitude_time_s)

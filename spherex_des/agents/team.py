@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import simpy
 
+from spherex_des.agents.mirrors import MirrorTrail
 from spherex_des.agents.robot import Robot
 from spherex_des.cave.grid import CaveMap
 from spherex_des.cave.known import KnownMap
@@ -54,6 +55,7 @@ class Team:
         self.base1_xyz = base1_xyz
         self.turn = simpy.Resource(env, capacity=1)
         self.robots: list[Robot] = []
+        self.mirrors: MirrorTrail | None = None
         self.iteration = 0
         self.exploration_over = False
         self.exploration_done = env.event()

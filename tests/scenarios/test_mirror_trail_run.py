@@ -1,21 +1,14 @@
-"""lunar_pit_mirrors with the robots calling ``MirrorTrail.before_hop`` before each hop.
-
-The one-line call from the robot's turn is wired by patching ``Robot.hop`` here, so that the trail is
-exercised with the real planner, team and mesh.
-"""
+"""lunar_pit_mirrors: the robots lay the trail before each hop, with the real planner, team and mesh."""
 
 from __future__ import annotations
 
 import itertools
-from collections.abc import Generator
 from typing import Any
 
 import pytest
 
 import spherex_des.simulation as simulation
 from spherex_des import load_scenario
-from spherex_des.agents.robot import Robot
-from spherex_des.planning.hop_planner import HopPlan
 from spherex_des.relays.sight import line_of_sight
 from spherex_des.relays.trail import trail_home
 from spherex_des.simulation import Simulation
@@ -24,25 +17,16 @@ from spherex_des.world import World
 
 @pytest.fixture
 def wired(monkeypatch: pytest.MonkeyPatch) -> dict[str, World]:
+    """Keep the world a run builds, to inspect its trail and cave afterwards."""
     built: dict[str, World] = {}
     build = simulation.build_world
-    hop = Robot.hop
 
     def build_and_keep(*args: Any, **kwargs: Any) -> World:
         world = build(*args, **kwargs)
         built["world"] = world
         return world
 
-    def hop_laying_mirrors(self: Robot, plan: HopPlan) -> Generator[Any, Any, bool]:
-        trail = built["world"].mirrors
-        if trail is not None:
-            yield from trail.before_hop(self, (plan.target_xy_m[0], plan.target_xy_m[1], 0.0))
-            if not self.alive:
-                return False
-        return (yield from hop(self, plan))
-
     monkeypatch.setattr(simulation, "build_world", build_and_keep)
-    monkeypatch.setattr(Robot, "hop", hop_laying_mirrors)
     return built
 
 

@@ -39,10 +39,17 @@ class FakeRobot:
     alive: bool = True
     energy_wh: float = 50.0
 
+    capacity_wh: float = 100.0
+
     def draw_energy(self, power_w: float, duration_s: float) -> float:
         used = j_to_wh(power_w * duration_s)
         self.energy_wh -= used
         return used
+
+    def charge(self, energy_wh: float) -> float:
+        stored = max(0.0, min(energy_wh, self.capacity_wh - self.energy_wh))
+        self.energy_wh += stored
+        return stored
 
 
 def laser_cfg(**kw: Any) -> Relays:
