@@ -17,6 +17,7 @@ from spherex_des.cave.grid import CaveMap
 from spherex_des.cave.known import KnownMap
 from spherex_des.comms.transport import Mesh
 from spherex_des.events import EventLog
+from spherex_des.planning.connectivity import disk_model
 from spherex_des.rng import RandomStreams
 from spherex_des.scenario.schema import Scenario
 
@@ -107,7 +108,9 @@ def build_world(scenario: Scenario, seed: int, log: EventLog) -> World:
     mesh = Mesh(env, log, scenario.comms, fixed, draw_radio_energy)
     mesh.add_node("base0", base0)
     mesh.add_node("base1", base1)
-    team = Team(env, scenario, log, cave, known, mesh, streams["planner"], base1)
+    # the planner's link model; the comms link model plugs in here
+    adjacency = disk_model(scenario.comms.range_m)
+    team = Team(env, scenario, log, cave, known, mesh, streams["planner"], base1, adjacency)
     r = scenario.robots
     for rid, xyz in enumerate(start_positions(cave, r.count, r.start_spacing_m, r.radius_m), start=1):
         robot = Robot(team, rid, xyz)

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import simpy
 
-from spherex_des.cave.sensing import disk_scan
+from spherex_des.cave.sensing import scan as sense
 from spherex_des.physics.hop import optimal_level_hop
 from spherex_des.physics.propulsion import propellant_for_impulses
 from spherex_des.planning.hop_planner import HopPlan
@@ -138,7 +138,7 @@ class Robot:
         if not self.alive:
             return
         known = self.team.known
-        new = disk_scan(known, self.xyz[0], self.xyz[1], cfg.vision_radius_m)
+        new = sense(known, self.xyz[0], self.xyz[1], cfg.vision_radius_m, self.team.scenario.cave.sensing_model)
         self.team.log.emit(self.env.now, "scan", self.id, at=list(self.xyz), new_cells=new,
                            explored_m2=known.explored_area_m2, coverage=known.coverage, energy_wh=energy_wh)
         self.team.mesh.send(self.id, "base0", self.team.scenario.comms.data_product_bytes)

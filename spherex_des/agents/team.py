@@ -10,6 +10,7 @@ from spherex_des.cave.grid import CaveMap
 from spherex_des.cave.known import KnownMap
 from spherex_des.comms.transport import Mesh
 from spherex_des.events import EventLog
+from spherex_des.planning.connectivity import Adjacency
 from spherex_des.planning.hop_planner import HopPlan, PlannerLimits, plan_hop
 from spherex_des.scenario.schema import Scenario
 
@@ -39,11 +40,14 @@ class Team:
         The planner's random stream.
     base1_xyz : tuple of float
         Base 1 position, m.
+    adjacency : callable
+        Link model the planner keeps the graph connected under: positions (n, 3) in m -> bool
+        matrix (n, n).
     """
 
     def __init__(self, env: simpy.Environment, scenario: Scenario, log: EventLog, cave: CaveMap,
                  known: KnownMap, mesh: Mesh, rng: np.random.Generator,
-                 base1_xyz: tuple[float, float, float]) -> None:
+                 base1_xyz: tuple[float, float, float], adjacency: Adjacency) -> None:
         self.env = env
         self.scenario = scenario
         self.log = log
@@ -52,6 +56,7 @@ class Team:
         self.mesh = mesh
         self.rng = rng
         self.base1_xyz = base1_xyz
+        self.adjacency = adjacency
         self.turn = simpy.Resource(env, capacity=1)
         self.robots: list[Robot] = []
         self.iteration = 0
@@ -60,11 +65,11 @@ class Team:
         self.stop_reason = ""
         self._turns: set[int] = set()
         self._moved = False
-        r, p, c = scenario.robots, scenario.planner, scenario.comms
+        r, p = scenario.robots, scenario.planner
         self.limits = PlannerLimits(
             hop_range_m=r.hop_range_m, min_hop_m=p.min_hop_m, step_m=p.distance_step_m,
-            footprint_m=r.radius_m + p.clearance_m, separation_m=2.0 * r.radius_m, range_m=c.range_m,
-            tries=p.direction_tries)
+            footprint_m=r.radius_m + p.clearance_m, separation_m=2.0 * r.radius_m,
+            tries=p.direction_tries, robot_radius_m=r.radius_m)
 
     def working(self) -> list[Robot]:
         """Robots still alive."""
@@ -73,11 +78,13 @@ class Team:
     def plan_for(self, robot: Robot) -> HopPlan | str:
         """Plan ``robot``'s next hop against the current map and the others' positions."""
         others = [rb.xyz for rb in self.robots if rb.alive and rb is not robot]
+        anchor: int | None = None
         if self.scenario.planner.mode == "connected":
             others = [self.base1_xyz, *others]
+            anchor = 0
         bodies = [rb.xyz for rb in self.robots if rb is not robot]
-        return plan_hop(self.known, robot.position_array(), np.asarray(others, dtype=float).reshape(-1, 3),
-                        np.asarray(bodies, dtype=float).reshape(-1, 3), self.limits, self.rng)
+        return plan_hop(self.known, robot.position_array(), np.asarray(others, dtype=float).reshape(-1, 3), anchor,
+                        np.asarray(bodies, dtype=float).reshape(-1, 3), self.limits, self.adjacency, self.rng)
 
     def end_exploration(self, reason: str) -> None:
         """Stop exploring (once), logging why."""

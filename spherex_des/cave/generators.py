@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
 from spherex_des.cave.grid import CaveMap, GridGeometry, paint_circles
+from spherex_des.cave.map_import import load_ros_map
 from spherex_des.scenario.cave import Cave
 
 
@@ -79,14 +82,39 @@ def lava_tube(cave: Cave, rng: np.random.Generator) -> CaveMap:
         offset = float(rng.uniform(-0.6, 0.6)) * half
         circles.append((x, float(centre[col]) + offset, min(radius, 0.35 * half)))
     paint_circles(occupied, geometry, circles)
-    ceiling = np.where(occupied, 0.0, np.interp(width, [cave.min_width_m, cave.max_width_m],
-                                                [cave.ceiling_height_m * 0.6, cave.ceiling_height_m])[None, :]
-                       * np.ones((rows, 1))).astype(np.float32)
+    # ceiling height along the tube: follows the width, with its own slow undulation
+    h_max = cave.ceiling_height_m
+    h_min = min(h_max, cave.min_ceiling_height_m if cave.min_ceiling_height_m is not None else 0.6 * h_max)
+    h_phase = rng.uniform(0.0, 2.0 * np.pi)
+    h_lam = cave.bend_wavelength_m * rng.uniform(0.5, 1.5)
+    w_frac = (width - cave.min_width_m) / max(cave.max_width_m - cave.min_width_m, 1e-9)
+    h_frac = np.clip(0.6 * w_frac + 0.4 * (0.5 + 0.5 * np.sin(2.0 * np.pi * xs / h_lam + h_phase)), 0.0, 1.0)
+    axis_h = h_min + (h_max - h_min) * h_frac
+    chamber_cols = np.abs(xs - ex) <= chamber_r
+    axis_h[chamber_cols] = h_max  # the collapse chamber is open to the skylight
+    if cave.ceiling_profile == "vault":
+        # elliptical arch: full height on the axis, falling to 0.3 x at the walls
+        across = np.clip(np.abs(ys[:, None] - centre[None, :]) / (width[None, :] / 2.0), 0.0, 1.0)
+        profile = 0.3 + 0.7 * np.sqrt(1.0 - across * across)
+        profile[:, chamber_cols] = 1.0
+        ceiling_free = axis_h[None, :] * profile
+    else:
+        ceiling_free = np.broadcast_to(axis_h[None, :], (rows, cols))
+    ceiling = np.where(occupied, 0.0, ceiling_free).astype(np.float32)
     return CaveMap(geometry, occupied, ceiling, (ex, ey), cave.skylight_depth_m)
 
 
 def build_cave(cave: Cave, rng: np.random.Generator) -> CaveMap:
-    """Build the ground-truth map a scenario describes."""
+    """Build the ground-truth map a scenario describes.
+
+    Raises
+    ------
+    MapFileError
+        For ``map_file`` when the map files are bad.
+    """
+    if cave.generator == "map_file":
+        ex, ey = cave.entrance_xy_m
+        return load_ros_map(Path(cave.map_yaml), cave.ceiling_height_m, (ex, ey), cave.skylight_depth_m)
     if cave.generator == "lava_tube":
         return lava_tube(cave, rng)
     return paper_grid(cave)

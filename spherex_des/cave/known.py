@@ -1,8 +1,10 @@
 """The team's knowledge of the cave: what has been sensed, and the frontier.
 
-The frontier is the set of explored floor cells with an unexplored 4-neighbour.  It is kept
-incrementally: a scan changes cells only inside its window, so only that window (grown by one
-cell) is re-evaluated.
+The frontier (the paper's "free boundary") is the set of explored floor cells with an
+unexplored 4-neighbour.  It is kept incrementally: a scan changes cells only inside its window,
+so only that window (grown by one cell) is re-evaluated, and the cells that enter or leave the
+frontier are applied to an :class:`~spherex_des.cave.frontier_set.IndexSet`, from which the
+planner draws random frontier cells without ever scanning the whole grid.
 """
 
 from __future__ import annotations
@@ -10,11 +12,37 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
+from spherex_des.cave.frontier_set import IndexSet
 from spherex_des.cave.grid import FREE, OCCUPIED, UNKNOWN, CaveMap, GridGeometry
+
+
+def frontier_of(state: npt.NDArray[np.uint8]) -> npt.NDArray[np.bool_]:
+    """Reference frontier of a whole state grid: FREE cells with an UNKNOWN 4-neighbour.
+
+    Cells off the grid do not count as unknown.  This is the full-grid definition the
+    incremental :class:`KnownMap` is tested against.
+    """
+    unknown = state == UNKNOWN
+    near = np.zeros_like(unknown)
+    near[1:, :] |= unknown[:-1, :]
+    near[:-1, :] |= unknown[1:, :]
+    near[:, 1:] |= unknown[:, :-1]
+    near[:, :-1] |= unknown[:, 1:]
+    result: npt.NDArray[np.bool_] = (state == FREE) & near
+    return result
 
 
 class KnownMap:
     """Per-team known map with an incrementally maintained frontier.
+
+    Attributes
+    ----------
+    state : ndarray of uint8
+        ``UNKNOWN`` / ``FREE`` / ``OCCUPIED`` per cell.
+    frontier : ndarray of bool
+        Frontier cells.
+    frontier_set : IndexSet
+        Flat indices of the frontier cells (for O(1) random draws).
 
     Parameters
     ----------
@@ -27,8 +55,10 @@ class KnownMap:
         self.geometry: GridGeometry = truth.geometry
         self.state = np.zeros(truth.geometry.shape, dtype=np.uint8)
         self.frontier = np.zeros(truth.geometry.shape, dtype=bool)
+        self.frontier_set = IndexSet()
         self.explored_free = 0
         self.explored_cells = 0
+        self._total_free = truth.free_cells
 
     def reveal(self, window: tuple[slice, slice], mask: npt.NDArray[np.bool_]) -> int:
         """Mark the cells of ``mask`` inside ``window`` as sensed; return how many were new.
@@ -36,47 +66,55 @@ class KnownMap:
         Parameters
         ----------
         window : tuple of slice
-            Row and column slices of the region the sensor covered.
+            Row and column slices (with explicit, in-grid bounds) of the region the sensor covered.
         mask : ndarray of bool
             Cells of the window the sensor saw.
         """
         sub = self.state[window]
         new = mask & (sub == UNKNOWN)
-        rock = self.truth.occupied[window]
-        sub[new & rock] = OCCUPIED
-        sub[new & ~rock] = FREE
         n_new = int(np.count_nonzero(new))
+        if n_new == 0:
+            return 0
+        rock = self.truth.occupied[window]
+        new_rock = new & rock
+        sub[new_rock] = OCCUPIED
+        sub[new & ~rock] = FREE
         self.explored_cells += n_new
-        self.explored_free += int(np.count_nonzero(new & ~rock))
+        self.explored_free += n_new - int(np.count_nonzero(new_rock))
         self._update_frontier(window)
         return n_new
 
     def _update_frontier(self, window: tuple[slice, slice]) -> None:
         rows, cols = self.geometry.shape
-        r0 = max(0, (window[0].start or 0) - 1)
-        r1 = min(rows, (window[0].stop or rows) + 1)
-        c0 = max(0, (window[1].start or 0) - 1)
-        c1 = min(cols, (window[1].stop or cols) + 1)
-        # pad by one more cell to see the neighbours of the border cells
+        r0 = max(0, int(window[0].start) - 1)
+        r1 = min(rows, int(window[0].stop) + 1)
+        c0 = max(0, int(window[1].start) - 1)
+        c1 = min(cols, int(window[1].stop) + 1)
+        # one more cell of margin so that the border cells see all their neighbours
         pr0, pr1, pc0, pc1 = max(0, r0 - 1), min(rows, r1 + 1), max(0, c0 - 1), min(cols, c1 + 1)
-        block = self.state[pr0:pr1, pc0:pc1]
-        unknown = block == UNKNOWN
-        near_unknown = np.zeros_like(unknown)
-        near_unknown[1:, :] |= unknown[:-1, :]
-        near_unknown[:-1, :] |= unknown[1:, :]
-        near_unknown[:, 1:] |= unknown[:, :-1]
-        near_unknown[:, :-1] |= unknown[:, 1:]
-        front = (block == FREE) & near_unknown
-        self.frontier[r0:r1, c0:c1] = front[r0 - pr0 : r1 - pr0, c0 - pc0 : c1 - pc0]
+        front = frontier_of(self.state[pr0:pr1, pc0:pc1])[r0 - pr0 : r1 - pr0, c0 - pc0 : c1 - pc0]
+        old = self.frontier[r0:r1, c0:c1]
+        added = np.argwhere(front & ~old)
+        removed = np.argwhere(old & ~front)
+        if len(removed):
+            self.frontier_set.discard_many(((removed[:, 0] + r0) * cols + removed[:, 1] + c0).tolist())
+        if len(added):
+            self.frontier_set.add_many(((added[:, 0] + r0) * cols + added[:, 1] + c0).tolist())
+        self.frontier[r0:r1, c0:c1] = front
 
     def frontier_cells(self) -> npt.NDArray[np.int64]:
         """Flat indices of the frontier cells (ascending)."""
-        return np.flatnonzero(self.frontier)
+        return self.frontier_set.sorted()
+
+    @property
+    def frontier_size(self) -> int:
+        """Number of frontier cells."""
+        return len(self.frontier_set)
 
     @property
     def coverage(self) -> float:
         """Explored fraction of the cave's floor."""
-        total = self.truth.free_cells
+        total = self._total_free
         return self.explored_free / total if total else 1.0
 
     @property

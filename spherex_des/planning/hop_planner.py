@@ -1,16 +1,23 @@
 """The multi-robot frontier hop planner of the paper (Table III).
 
-For the robot whose turn it is: pick a random frontier point; the direction ``u`` from the robot
-to it must not cross a known obstacle; then the hop distance is the largest, within the hop
-range and not beyond the frontier point, such that
+For the robot whose turn it is: draw a random frontier point; the direction
+``u = (r_p - r_r) / |r_p - r_r|`` (paper eq. 5) must not cross a known obstacle; then the hop
+distance is the largest, within the hop range and not beyond the frontier point, such that
 
-- the flight path and the landing footprint (robot radius + clearance) lie in explored free space,
+- the straight ground track and the landing footprint (robot radius + clearance) lie in explored
+  free space,
+- the ballistic arc clears the ceiling: apex height + robot radius <= the lowest ceiling over the
+  ground track (2.5-D map),
 - the landing point keeps clear of the other robots, and
-- the communication graph does not fall into more pieces than before the hop (``connected``:
-  all robots and Base 1; ``swarm``: the robots among themselves).
+- the communication graph stays together (:func:`~spherex_des.planning.connectivity.keeps_links`):
+  ``connected`` mode (Case I) keeps every robot's multi-hop path to the base; ``swarm`` mode
+  (Case II) keeps the robots' graph from splitting, the base aside.
 
-If a direction yields no such distance, another frontier point is tried, up to
-``direction_tries``; then the robot passes its turn.
+If a direction yields no such distance, another frontier point is tried, up to ``tries``; then
+the robot passes its turn (the next robot in turn order tries: the paper's "select a different
+robot").  The cost of a call depends on the hop range, the footprint and the number of robots,
+never on the size of the map: frontier points are drawn from an index set, and only cells along
+the candidate track are read.
 """
 
 from __future__ import annotations
@@ -22,7 +29,7 @@ import numpy.typing as npt
 
 from spherex_des.cave.grid import FREE, OCCUPIED, disk_offsets
 from spherex_des.cave.known import KnownMap
-from spherex_des.planning.connectivity import components_after_move
+from spherex_des.planning.connectivity import Adjacency, LinkCheck
 
 
 @dataclass(frozen=True)
@@ -49,51 +56,78 @@ class HopPlan:
 
 @dataclass(frozen=True)
 class PlannerLimits:
-    """Parameters of one planning call (metres unless stated)."""
+    """Parameters of one planning call.
+
+    Attributes
+    ----------
+    hop_range_m : float
+        Longest hop, m.
+    min_hop_m : float
+        Shortest hop worth flying, m.
+    step_m : float
+        Step of the distance search, m.
+    footprint_m : float
+        Radius around the landing point that must be explored free space, m.
+    separation_m : float
+        Closest allowed distance between landing point and another robot, m.
+    tries : int
+        Frontier points drawn per call.
+    robot_radius_m : float
+        Robot radius (ceiling clearance), m.
+    apex_per_distance : float
+        Apex height of a hop per metre of hop distance (0.25 for the 45-degree level hop).
+    """
 
     hop_range_m: float
     min_hop_m: float
     step_m: float
     footprint_m: float
     separation_m: float
-    range_m: float
     tries: int
+    robot_radius_m: float = 0.15
+    apex_per_distance: float = 0.25
 
 
-def _ray_cells(known: KnownMap, start: npt.NDArray[np.float64], direction: npt.NDArray[np.float64],
-               length_m: float) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.uint8]]:
-    """Sample the known-map state along a ray every half cell: distances (m) and states."""
+def _track(known: KnownMap, start: npt.NDArray[np.float64], direction: npt.NDArray[np.float64],
+           length_m: float) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.uint8], npt.NDArray[np.float32]]:
+    """Sample the known map along a ray every ~0.7 cell: distances (m), states, ceilings (m)."""
     g = known.geometry
-    n = max(2, int(np.ceil(length_m / (0.5 * g.resolution_m))) + 1)
-    s = np.linspace(0.0, length_m, n)
-    pts = start[None, :] + s[:, None] * direction[None, :]
-    cols = np.floor((pts[:, 0] - g.origin_xy_m[0]) / g.resolution_m).astype(np.int64)
-    rows = np.floor((pts[:, 1] - g.origin_xy_m[1]) / g.resolution_m).astype(np.int64)
+    n = max(2, int(np.ceil(length_m / (0.7 * g.resolution_m))) + 1)
+    s: npt.NDArray[np.float64] = np.arange(n, dtype=np.float64) * (length_m / (n - 1))
+    cols = np.floor((start[0] + s * direction[0] - g.origin_xy_m[0]) / g.resolution_m).astype(np.int64)
+    rows = np.floor((start[1] + s * direction[1] - g.origin_xy_m[1]) / g.resolution_m).astype(np.int64)
     inside = (rows >= 0) & (rows < g.shape[0]) & (cols >= 0) & (cols < g.shape[1])
     states = np.full(n, OCCUPIED, dtype=np.uint8)
-    states[inside] = known.state[rows[inside], cols[inside]]
-    return s, states
+    ceiling = np.zeros(n, dtype=np.float32)
+    if inside.all():
+        states = known.state[rows, cols]
+        ceiling = known.truth.ceiling_m[rows, cols]
+    else:
+        states[inside] = known.state[rows[inside], cols[inside]]
+        ceiling[inside] = known.truth.ceiling_m[rows[inside], cols[inside]]
+    return s, states, ceiling
 
 
 def footprint_free(known: KnownMap, points_xy: npt.NDArray[np.float64], radius_m: float) -> npt.NDArray[np.bool_]:
-    """For each point, whether every cell within ``radius_m`` is explored free space."""
+    """For each point, whether every cell within ``radius_m`` of it is explored free space."""
     g = known.geometry
     dr, dc = disk_offsets(radius_m / g.resolution_m)
     cols = np.floor((points_xy[:, 0] - g.origin_xy_m[0]) / g.resolution_m).astype(np.int64)
     rows = np.floor((points_xy[:, 1] - g.origin_xy_m[1]) / g.resolution_m).astype(np.int64)
-    rr = rows[:, None] + dr[None, :]
-    cc = cols[:, None] + dc[None, :]
-    inside = (rr >= 0) & (rr < g.shape[0]) & (cc >= 0) & (cc < g.shape[1])
-    ok = inside.all(axis=1)
-    rr_c = np.clip(rr, 0, g.shape[0] - 1)
-    cc_c = np.clip(cc, 0, g.shape[1] - 1)
-    result: npt.NDArray[np.bool_] = ok & (known.state[rr_c, cc_c] == FREE).all(axis=1)
-    return result
+    reach = int(max(np.abs(dr).max(initial=0), np.abs(dc).max(initial=0)))
+    inside = ((rows - reach >= 0) & (rows + reach < g.shape[0]) & (cols - reach >= 0)
+              & (cols + reach < g.shape[1]))
+    out = np.zeros(len(points_xy), dtype=bool)
+    idx = np.flatnonzero(inside)
+    if idx.size:
+        cells = known.state[rows[idx, None] + dr[None, :], cols[idx, None] + dc[None, :]]
+        out[idx] = (cells == FREE).all(axis=1)
+    return out
 
 
-def plan_hop(known: KnownMap, mover_xyz: npt.NDArray[np.float64], others_xyz: npt.NDArray[np.float64],
-             robots_xyz: npt.NDArray[np.float64], limits: PlannerLimits,
-             rng: np.random.Generator) -> HopPlan | str:
+def plan_hop(known: KnownMap, mover_xyz: npt.NDArray[np.float64], fixed_xyz: npt.NDArray[np.float64],
+             anchor: int | None, robots_xyz: npt.NDArray[np.float64], limits: PlannerLimits,
+             adjacency: Adjacency, rng: np.random.Generator) -> HopPlan | str:
     """Plan the next hop of one robot.
 
     Parameters
@@ -102,12 +136,16 @@ def plan_hop(known: KnownMap, mover_xyz: npt.NDArray[np.float64], others_xyz: np
         The team's known map.
     mover_xyz : ndarray, shape (3,)
         Position of the robot to move, m.
-    others_xyz : ndarray, shape (n, 3)
-        Nodes whose connectivity must be kept (other robots, plus Base 1 in connected mode), m.
+    fixed_xyz : ndarray, shape (n, 3)
+        Nodes whose connectivity must be kept (the other working robots, and the base), m.
+    anchor : int or None
+        Index of the base in ``fixed_xyz`` (connected mode) or ``None`` (swarm mode).
     robots_xyz : ndarray, shape (k, 3)
-        Other robots (for the landing separation), m.
+        Other robots, working or not (landing separation), m.
     limits : PlannerLimits
-        Hop range, steps, footprint, link range and tries.
+        Hop range, steps, footprint and tries.
+    adjacency : callable
+        Link model: positions (n, 3) -> bool matrix (n, n).
     rng : numpy.random.Generator
         The planner's stream.
 
@@ -116,23 +154,24 @@ def plan_hop(known: KnownMap, mover_xyz: npt.NDArray[np.float64], others_xyz: np
     HopPlan or str
         The plan, or the reason no hop was found.
     """
-    frontier = known.frontier_cells()
-    if frontier.size == 0:
+    n_front = known.frontier_size
+    if n_front == 0:
         return "no frontier left"
     g = known.geometry
     start = mover_xyz[:2].astype(float)
     z = float(mover_xyz[2])
-    before = int(components_after_move(others_xyz, mover_xyz[None, :], limits.range_m)[0])
-    picks = rng.choice(frontier, size=min(limits.tries, frontier.size), replace=frontier.size < limits.tries)
+    links: LinkCheck | None = None  # built on first need
+    draws = rng.integers(0, n_front, size=limits.tries)
+    picks = known.frontier_set.at(draws)
     for attempt, flat in enumerate(picks.tolist(), start=1):
         row, col = divmod(int(flat), g.shape[1])
         point = np.array(g.centre_of(row, col))
         delta = point - start
-        dist = float(np.hypot(*delta))
+        dist = float(np.hypot(delta[0], delta[1]))
         if dist < limits.min_hop_m:
             continue
         u = delta / dist
-        s, states = _ray_cells(known, start, u, dist)
+        s, states, ceiling = _track(known, start, u, dist)
         if np.any(states == OCCUPIED):
             continue  # the direction crosses a known obstacle
         blocked = np.flatnonzero(states != FREE)
@@ -140,21 +179,28 @@ def plan_hop(known: KnownMap, mover_xyz: npt.NDArray[np.float64], others_xyz: np
         d_max = min(limits.hop_range_m, dist, path_max)
         if d_max < limits.min_hop_m:
             continue
-        n = int(np.floor((d_max - limits.min_hop_m) / limits.step_m)) + 1
+        n = int(np.floor((d_max - limits.min_hop_m) / limits.step_m + 1e-9)) + 1
         dists = d_max - limits.step_m * np.arange(n)
+        # ceiling: the lowest ceiling over the track up to each candidate distance
+        low = np.minimum.accumulate(ceiling)
+        k = np.minimum(np.searchsorted(s, dists, side="right") - 1, len(s) - 1)
+        ok = limits.apex_per_distance * dists + limits.robot_radius_m <= low[k]
         pts = start[None, :] + dists[:, None] * u[None, :]
-        ok = footprint_free(known, pts, limits.footprint_m)
         if len(robots_xyz):
             sep = np.hypot(pts[:, None, 0] - robots_xyz[None, :, 0], pts[:, None, 1] - robots_xyz[None, :, 1])
             ok &= (sep >= limits.separation_m).all(axis=1)
-        if not ok.any():
-            continue
         idx = np.flatnonzero(ok)
-        cand = np.column_stack([pts[idx], np.full(len(idx), z)])
-        comps = components_after_move(others_xyz, cand, limits.range_m)
-        good = idx[comps <= before]
-        if good.size:
-            best = int(good[0])  # candidates run longest first
-            return HopPlan((float(pts[best, 0]), float(pts[best, 1])), float(dists[best]),
-                           (float(point[0]), float(point[1])), attempt)
+        if idx.size == 0:
+            continue
+        if links is None:
+            links = LinkCheck(fixed_xyz, mover_xyz, adjacency, anchor)
+        idx = idx[links.allows(np.column_stack([pts[idx], np.full(len(idx), z)]))]
+        # longest first; the footprint test is the costly one, so run it in small batches
+        for lo in range(0, idx.size, 8):
+            chunk = idx[lo : lo + 8]
+            good = chunk[footprint_free(known, pts[chunk], limits.footprint_m)]
+            if good.size:
+                best = int(good[0])
+                return HopPlan((float(pts[best, 0]), float(pts[best, 1])), float(dists[best]),
+                               (float(point[0]), float(point[1])), attempt)
     return "no safe hop"

@@ -18,14 +18,28 @@ class CircleObstacle(StrictModel):
 class Cave(StrictModel):
     """Map source and geometry. The map frame has x along the tube, y across it, z up."""
 
-    generator: Literal["paper_grid", "lava_tube"] = field(
+    generator: Literal["paper_grid", "lava_tube", "map_file"] = field(
         "paper_grid", "paper_grid: the paper's rectangular grid with circular obstacles; "
-        "lava_tube: a procedural winding tube (seeded from the terrain stream)")
+        "lava_tube: a procedural winding tube (seeded from the terrain stream); "
+        "map_file: an occupancy map in the ROS map_server format (see map_yaml)")
+    map_yaml: str = field(
+        "", "map_file: path of the map_server YAML (image, resolution, origin, negate, thresholds); "
+        "relative paths are taken from the current directory. length_m, width_m and resolution_m "
+        "are then ignored")
+    sensing_model: Literal["ray_cast", "disk"] = field(
+        "ray_cast", "ray_cast: a scan sees only cells in line of sight (rock occludes); "
+        "disk: every cell within the vision radius (the paper's model)")
     length_m: float = field(50.0, "Length of the mapped region along x", "m", gt=0.0, le=100_000.0)
     width_m: float = field(8.0, "Width of the mapped region along y (paper_grid: the tube width)", "m",
                            gt=0.0, le=10_000.0)
     resolution_m: float = field(0.01, "Grid cell size", "m", gt=0.0, le=10.0)
-    ceiling_height_m: float = field(8.0, "Tube ceiling height above the floor", "m", gt=0.0)
+    ceiling_height_m: float = field(
+        8.0, "Tube ceiling height above the floor (lava_tube: at the axis of the widest section)", "m", gt=0.0)
+    min_ceiling_height_m: float | None = field(
+        None, "lava_tube: lowest ceiling along the tube (default 0.6 x ceiling_height_m)", "m", gt=0.0)
+    ceiling_profile: Literal["flat", "vault"] = field(
+        "flat", "lava_tube: flat keeps the ceiling height across the tube; vault lowers it towards the walls "
+        "(elliptical arch)")
     obstacles: list[CircleObstacle] = field([], "Circular obstacles placed in the map (paper_grid, lava_tube)")
     entrance_xy_m: list[float] = field(
         [0.5, 4.0], "Where Base 1 stands on the floor below the entrance (x, y)", "m", min_length=2, max_length=2)

@@ -33,13 +33,15 @@ def semantic_issues(s: Scenario) -> list[tuple[str, str]]:
         out.append(("cave.rubble_min_radius_m",
                     f"min rubble radius {c.rubble_min_radius_m} m exceeds max {c.rubble_max_radius_m} m"))
     cells = (c.length_m / c.resolution_m) * (c.width_m / c.resolution_m)
-    if cells > 200e6:
+    if cells > 200e6 and c.generator != "map_file":
         out.append(("cave.resolution_m",
                     f"{c.length_m} x {c.width_m} m at {c.resolution_m} m is {cells:.3g} cells; the limit is 2e8"))
-    if 2 * r.radius_m >= (c.min_width_m if c.generator == "lava_tube" else c.width_m):
+    if c.generator != "map_file" and 2 * r.radius_m >= (c.min_width_m if c.generator == "lava_tube" else c.width_m):
         out.append(("robots.radius_m", "no robot fits through the tube: its diameter exceeds the tube width"))
     ex, ey = c.entrance_xy_m
-    if not (0.0 <= ex <= c.length_m and 0.0 <= ey <= c.width_m):
+    if c.generator == "map_file":
+        out.extend(_map_file_issues(s))
+    elif not (0.0 <= ex <= c.length_m and 0.0 <= ey <= c.width_m):
         out.append(("cave.entrance_xy_m", f"entrance ({ex}, {ey}) lies outside the {c.length_m} x {c.width_m} m map"))
     if r.vision_radius_m < c.resolution_m:
         out.append(("robots.vision_radius_m", "vision radius is smaller than one grid cell"))
@@ -47,3 +49,20 @@ def semantic_issues(s: Scenario) -> list[tuple[str, str]]:
         if fault.robot > r.count:
             out.append((f"faults.{i}.robot", f"robot {fault.robot} does not exist (robots.count = {r.count})"))
     return out
+
+
+def _map_file_issues(s: Scenario) -> list[tuple[str, str]]:
+    """Load the ``map_file`` map once to report bad files at validation time."""
+    from pathlib import Path
+
+    from spherex_des.cave.map_import import MapFileError, load_ros_map
+
+    c = s.cave
+    if not c.map_yaml:
+        return [("cave.map_yaml", "generator map_file needs cave.map_yaml (the map_server YAML file)")]
+    ex, ey = c.entrance_xy_m
+    try:
+        load_ros_map(Path(c.map_yaml), c.ceiling_height_m, (ex, ey), c.skylight_depth_m)
+    except MapFileError as exc:
+        return [("cave.map_yaml", str(exc))]
+    return []

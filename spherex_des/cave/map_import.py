@@ -1,0 +1,180 @@
+"""Import of occupancy maps in the ROS ``map_server`` format (image + YAML).
+
+The YAML file names the image and how to read it::
+
+    image: tube.pgm          # PGM or PNG, relative to the YAML file
+    resolution: 0.05         # m per pixel
+    origin: [-10.0, -4.0, 0.0]   # map-frame pose of the lower-left pixel (x m, y m, yaw rad)
+    negate: 0                # 0: white is free; 1: black is free
+    occupied_thresh: 0.65    # occupancy probability above which a pixel is rock
+    free_thresh: 0.196       # below which it is free; in between it is unknown
+    mode: trinary            # optional; trinary and scale are read alike here
+
+A pixel of value ``p`` (0..255, first channel, alpha ignored) has occupancy
+``(255 - p) / 255`` (``negate: 0``) or ``p / 255`` (``negate: 1``).  Unknown pixels are treated
+as rock in the ground truth (nothing is known to be there to land on).  The image's first row
+is the top of the map (largest y), as in ``map_server``.  Only ``yaw = 0`` is supported.
+
+Every problem with the files raises :class:`MapFileError` with a message that names the file
+and the key.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+import yaml
+
+from spherex_des.cave.grid import CaveMap, GridGeometry
+
+
+class MapFileError(ValueError):
+    """A map file is missing, unreadable or inconsistent."""
+
+
+def _number(meta: dict[str, Any], key: str, source: Path, default: float | None = None) -> float:
+    if key not in meta:
+        if default is None:
+            raise MapFileError(f"{source}: required key '{key}' is missing")
+        return default
+    value = meta[key]
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(float(value)):
+        raise MapFileError(f"{source}: '{key}' must be a finite number (got {value!r})")
+    return float(value)
+
+
+def read_map_yaml(path: Path) -> dict[str, Any]:
+    """Read and check a ``map_server`` YAML file; return its fields with defaults filled in.
+
+    Raises
+    ------
+    MapFileError
+        On a missing file, bad YAML, a missing key or an out-of-range value.
+    """
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise MapFileError(f"{path}: cannot read map YAML ({exc.strerror or exc})") from None
+    try:
+        meta = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise MapFileError(f"{path}: not valid YAML ({exc})") from None
+    if not isinstance(meta, dict):
+        raise MapFileError(f"{path}: expected a mapping with keys image, resolution, origin, ...")
+    image = meta.get("image")
+    if not isinstance(image, str) or not image:
+        raise MapFileError(f"{path}: required key 'image' (the PGM/PNG file name) is missing or not a string")
+    resolution = _number(meta, "resolution", path)
+    if resolution <= 0:
+        raise MapFileError(f"{path}: 'resolution' must be positive (got {resolution})")
+    origin = meta.get("origin")
+    if (not isinstance(origin, list) or len(origin) != 3
+            or not all(isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v) for v in origin)):
+        raise MapFileError(f"{path}: 'origin' must be a list of three numbers [x_m, y_m, yaw_rad] (got {origin!r})")
+    if abs(float(origin[2])) > 1e-12:
+        raise MapFileError(f"{path}: 'origin' yaw {origin[2]} is not supported (only 0)")
+    negate = meta.get("negate", 0)
+    if negate not in (0, 1) or isinstance(negate, bool):
+        raise MapFileError(f"{path}: 'negate' must be 0 or 1 (got {negate!r})")
+    occ_t = _number(meta, "occupied_thresh", path, 0.65)
+    free_t = _number(meta, "free_thresh", path, 0.196)
+    if not 0.0 <= free_t < occ_t <= 1.0:
+        raise MapFileError(f"{path}: thresholds must satisfy 0 <= free_thresh < occupied_thresh <= 1 "
+                           f"(got free_thresh={free_t}, occupied_thresh={occ_t})")
+    mode = meta.get("mode", "trinary")
+    if mode not in ("trinary", "scale"):
+        raise MapFileError(f"{path}: 'mode' {mode!r} is not supported (trinary or scale)")
+    image_path = Path(image) if Path(image).is_absolute() else path.parent / image
+    return {"image": image_path, "resolution": resolution, "origin": (float(origin[0]), float(origin[1])),
+            "negate": int(negate), "occupied_thresh": occ_t, "free_thresh": free_t, "mode": mode}
+
+
+def read_image(path: Path) -> npt.NDArray[np.uint8]:
+    """Read a PGM or PNG image as a ``(rows, cols)`` uint8 array (first channel), top row first."""
+    from PIL import Image, UnidentifiedImageError
+
+    try:
+        with Image.open(path) as img:
+            img.load()
+            if img.mode in ("I;16", "I;16B", "I", "F"):
+                arr = np.asarray(img, dtype=np.float64)
+                peak = float(arr.max()) if arr.size else 1.0
+                scale = 65535.0 if img.mode.startswith("I;16") or peak > 255 else 255.0
+                return np.clip(np.rint(arr * 255.0 / scale), 0, 255).astype(np.uint8)
+            if img.mode not in ("L", "P", "LA", "RGB", "RGBA", "1"):
+                raise MapFileError(f"{path}: unsupported image mode {img.mode}")
+            gray = img.convert("RGBA" if img.mode == "P" else img.mode)
+            data = np.asarray(gray)
+    except FileNotFoundError:
+        raise MapFileError(f"{path}: map image not found") from None
+    except (UnidentifiedImageError, OSError, SyntaxError) as exc:
+        raise MapFileError(f"{path}: not a readable PGM/PNG image ({exc})") from None
+    if data.ndim == 3:
+        data = data[:, :, 0]
+    if data.dtype == bool:
+        data = data.astype(np.uint8) * 255
+    if data.size == 0:
+        raise MapFileError(f"{path}: the image is empty")
+    return np.ascontiguousarray(data, dtype=np.uint8)
+
+
+def occupancy_states(pixels: npt.NDArray[np.uint8], negate: int, occupied_thresh: float,
+                     free_thresh: float) -> npt.NDArray[np.int8]:
+    """Per pixel: 1 rock, 0 free, -1 unknown, following ``map_server``'s trinary rule."""
+    p = pixels.astype(np.float64)
+    occ = p / 255.0 if negate else (255.0 - p) / 255.0
+    out = np.full(pixels.shape, -1, dtype=np.int8)
+    out[occ > occupied_thresh] = 1
+    out[occ < free_thresh] = 0
+    return out
+
+
+def load_ros_map(yaml_path: Path, ceiling_height_m: float, entrance_xy_m: tuple[float, float],
+                 skylight_depth_m: float) -> CaveMap:
+    """Build a ground-truth :class:`CaveMap` from a ``map_server`` YAML + image.
+
+    Parameters
+    ----------
+    yaml_path : Path
+        The map's YAML file.
+    ceiling_height_m : float
+        Ceiling height given to every free cell, m.
+    entrance_xy_m : tuple of float
+        Base 1 position in the map frame, m.
+    skylight_depth_m : float
+        Height of the pit rim above the floor, m.
+
+    Raises
+    ------
+    MapFileError
+        If a file is bad or the entrance is not on free floor of the map.
+    """
+    meta = read_map_yaml(yaml_path)
+    pixels = read_image(meta["image"])
+    states = occupancy_states(pixels, meta["negate"], meta["occupied_thresh"], meta["free_thresh"])[::-1, :]
+    occupied = np.ascontiguousarray(states != 0)
+    geometry = GridGeometry(meta["resolution"], meta["origin"], (int(occupied.shape[0]), int(occupied.shape[1])))
+    row, col = geometry.cell_of(*entrance_xy_m)
+    if not geometry.inside(row, col):
+        raise MapFileError(f"{yaml_path}: the entrance {list(entrance_xy_m)} lies outside the map")
+    if occupied[row, col]:
+        raise MapFileError(f"{yaml_path}: the entrance {list(entrance_xy_m)} lies on rock or unknown space")
+    ceiling = np.where(occupied, 0.0, ceiling_height_m).astype(np.float32)
+    return CaveMap(geometry, occupied, ceiling, entrance_xy_m, skylight_depth_m)
+
+
+def write_ros_map(cave: CaveMap, yaml_path: Path, image_name: str | None = None) -> None:
+    """Write a map as ``map_server`` YAML + PGM (rock black, free white); the inverse of :func:`load_ros_map`."""
+    from PIL import Image
+
+    image_name = image_name or yaml_path.with_suffix(".pgm").name
+    pixels = np.where(cave.occupied, 0, 254).astype(np.uint8)[::-1, :]
+    Image.fromarray(pixels, mode="L").save(yaml_path.parent / image_name)
+    meta = {"image": image_name, "resolution": cave.geometry.resolution_m,
+            "origin": [cave.geometry.origin_xy_m[0], cave.geometry.origin_xy_m[1], 0.0],
+            "negate": 0, "occupied_thresh": 0.65, "free_thresh": 0.196}
+    yaml_path.write_text(yaml.safe_dump(meta, sort_keys=False), encoding="utf-8")

@@ -1,0 +1,72 @@
+"""Frontier bookkeeping: the index set and the incremental frontier against full recomputation."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from spherex_des.cave.frontier_set import IndexSet
+from spherex_des.cave.grid import FREE, OCCUPIED, UNKNOWN, CaveMap, GridGeometry
+from spherex_des.cave.known import KnownMap, frontier_of
+from spherex_des.cave.sensing import disk_scan, raycast_scan
+
+
+def _cave(occupied: np.ndarray, res: float = 1.0) -> CaveMap:
+    g = GridGeometry(res, (0.0, 0.0), occupied.shape)
+    return CaveMap(g, occupied, np.full(occupied.shape, 5.0, dtype=np.float32), (0.5, 0.5))
+
+
+def test_index_set_matches_a_python_set() -> None:
+    rng = np.random.default_rng(3)
+    s, ref = IndexSet(), set()
+    for _ in range(300):
+        items = rng.integers(0, 50, size=rng.integers(0, 8)).tolist()
+        if rng.random() < 0.5:
+            s.add_many(items)
+            ref.update(items)
+        else:
+            s.discard_many(items)
+            ref.difference_update(items)
+        assert len(s) == len(ref)
+        assert s.sorted().tolist() == sorted(ref)
+    assert sorted(s.at(np.arange(len(s))).tolist()) == sorted(ref)
+
+
+def test_frontier_of_hand_drawn_grid() -> None:
+    U, F, R = UNKNOWN, FREE, OCCUPIED
+    state = np.array([
+        [F, F, F, U],
+        [F, F, R, U],
+        [F, F, F, F],
+        [U, U, F, F],
+    ], dtype=np.uint8)
+    expected = np.array([
+        [0, 0, 1, 0],
+        [0, 0, 0, 0],
+        [1, 1, 0, 1],
+        [0, 0, 1, 0],
+    ], dtype=bool)
+    assert (frontier_of(state) == expected).all()
+
+
+def test_disk_scan_reveals_hand_computed_cells() -> None:
+    known = KnownMap(_cave(np.zeros((7, 7), dtype=bool)))
+    new = disk_scan(known, 3.5, 3.5, 1.0)
+    assert new == 5  # the centre cell and its four neighbours
+    assert sorted(map(tuple, np.argwhere(known.state == FREE).tolist())) == [(2, 3), (3, 2), (3, 3), (3, 4), (4, 3)]
+    assert known.frontier_cells().tolist() == [2 * 7 + 3, 3 * 7 + 2, 3 * 7 + 4, 4 * 7 + 3]
+
+
+def test_incremental_frontier_equals_full_recomputation() -> None:
+    rng = np.random.default_rng(11)
+    occupied = np.zeros((60, 90), dtype=bool)
+    yy, xx = np.mgrid[0:60, 0:90]
+    for cx, cy, r in ((20, 30, 6), (55, 15, 8), (70, 45, 5)):
+        occupied |= (xx - cx) ** 2 + (yy - cy) ** 2 <= r * r
+    known = KnownMap(_cave(occupied))
+    for i in range(40):
+        x, y = rng.uniform(0, 90), rng.uniform(0, 60)
+        (raycast_scan if i % 2 else disk_scan)(known, x, y, float(rng.uniform(2, 12)))
+        assert (known.frontier == frontier_of(known.state)).all()
+        assert known.frontier_cells().tolist() == np.flatnonzero(known.frontier).tolist()
+    assert known.explored_free == int(((known.state == FREE)).sum())
+    assert known.explored_cells == int((known.state != UNKNOWN).sum())

@@ -1,0 +1,59 @@
+"""Line-of-sight scans on hand-drawn grids with known answers."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from spherex_des.cave.grid import FREE, OCCUPIED, UNKNOWN, CaveMap, GridGeometry
+from spherex_des.cave.known import KnownMap
+from spherex_des.cave.sensing import disk_scan, raycast_scan
+
+
+def _known(occupied: np.ndarray) -> KnownMap:
+    g = GridGeometry(1.0, (0.0, 0.0), occupied.shape)
+    return KnownMap(CaveMap(g, occupied, np.full(occupied.shape, 5.0, dtype=np.float32), (0.5, 0.5)))
+
+
+def test_open_floor_raycast_equals_disk() -> None:
+    for radius in (1.0, 2.5, 7.0, 15.3):
+        a, b = _known(np.zeros((41, 41), dtype=bool)), _known(np.zeros((41, 41), dtype=bool))
+        na = raycast_scan(a, 20.5, 20.5, radius)
+        nb = disk_scan(b, 20.5, 20.5, radius)
+        assert na == nb
+        assert (a.state == b.state).all()
+
+
+def test_wall_occludes_everything_behind_it() -> None:
+    occ = np.zeros((21, 21), dtype=bool)
+    occ[:, 14] = True  # a wall four cells to the right of the robot's cell (col 10)
+    known = _known(occ)
+    raycast_scan(known, 10.5, 10.5, 8.0)
+    assert (known.state[:, 15:] == UNKNOWN).all()
+    # the wall face straight ahead is seen as rock, the floor in front of it as free
+    assert known.state[10, 14] == OCCUPIED
+    assert (known.state[10, 3:14] == FREE).all()
+    # without occlusion the disk model sees through
+    disk = _known(occ)
+    disk_scan(disk, 10.5, 10.5, 8.0)
+    assert disk.state[10, 16] == FREE
+
+
+def test_boulder_casts_a_shadow() -> None:
+    occ = np.zeros((41, 41), dtype=bool)
+    yy, xx = np.mgrid[0:41, 0:41]
+    occ |= (xx - 28) ** 2 + (yy - 20) ** 2 <= 9  # radius-3 boulder on the robot's row
+    known = _known(occ)
+    raycast_scan(known, 20.5, 20.5, 18.0)
+    assert known.state[20, 24] == FREE  # in front of the boulder
+    assert known.state[20, 25] == OCCUPIED  # its face
+    assert (known.state[20, 32:39] == UNKNOWN).all()  # its shadow
+    assert known.state[5, 20] == FREE  # off to the side is seen
+    assert (known.state[occ & (known.state != UNKNOWN)] == OCCUPIED).all()
+
+
+def test_map_edge_counts_as_rock() -> None:
+    known = _known(np.zeros((5, 5), dtype=bool))
+    new = raycast_scan(known, 0.5, 0.5, 10.0)
+    assert new == 25
+    assert (known.state == FREE).all()
+    assert known.frontier_cells().size == 0

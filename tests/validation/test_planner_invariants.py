@@ -1,0 +1,73 @@
+"""Whole-run invariants of the hop planner, over many seeds."""
+
+from __future__ import annotations
+
+import networkx as nx
+import numpy as np
+import pytest
+
+from spherex_des import load_scenario, simulate
+from spherex_des.comms.links import disk_adjacency
+from spherex_des.events import Event
+from spherex_des.world import build_world
+
+SMALL = ["cave.resolution_m=0.05", "robots.count=6", "mission.max_iterations=8", "comms.data_product_bytes=1024"]
+
+
+def _positions_after_each_hop(events: list[Event]) -> list[dict[int, np.ndarray]]:
+    pos: dict[int, np.ndarray] = {}
+    out = []
+    for ev in events:
+        if ev.kind == "robot_deployed":
+            pos[ev.robot] = np.asarray(ev["at"], dtype=float)  # type: ignore[index]
+        elif ev.kind == "hop":
+            pos[ev.robot] = np.asarray(ev["to"], dtype=float)  # type: ignore[index]
+            out.append(dict(pos))
+    return out
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_connected_mode_keeps_every_robot_linked_to_the_base(seed: int) -> None:
+    s = load_scenario("paper_case1", SMALL)
+    result = simulate(s, seed)
+    base1 = np.array([*s.cave.entrance_xy_m, 0.0])
+    snaps = _positions_after_each_hop(result.events)
+    assert snaps, "no hop was flown"
+    for snap in snaps:
+        ids = sorted(snap)
+        pts = np.vstack([base1, *(snap[i] for i in ids)])
+        g = nx.from_numpy_array(disk_adjacency(pts, s.comms.range_m).astype(int))
+        assert nx.node_connected_component(g, 0) == set(range(len(pts)))
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_swarm_mode_keeps_the_robots_together(seed: int) -> None:
+    s = load_scenario("paper_case2", [*SMALL, "planner.mode=swarm"])
+    result = simulate(s, seed)
+    for snap in _positions_after_each_hop(result.events):
+        pts = np.vstack([snap[i] for i in sorted(snap)])
+        g = nx.from_numpy_array(disk_adjacency(pts, s.comms.range_m).astype(int))
+        assert nx.is_connected(g)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_no_robot_ever_lands_in_rock(seed: int) -> None:
+    s = load_scenario("lunar_pit", ["cave.length_m=80", "robots.count=5", "mission.max_iterations=6",
+                                    "comms.data_product_bytes=1024"])
+    result = simulate(s, seed)
+    from spherex_des.events import EventLog
+
+    cave = build_world(s, seed, EventLog()).cave
+    hops = [ev for ev in result.events if ev.kind == "hop"]
+    assert hops
+    for ev in hops:
+        x, y, _ = ev["to"]
+        for dx, dy in ((0, 0), (0.15, 0), (-0.15, 0), (0, 0.15), (0, -0.15)):
+            assert not cave.is_rock(x + dx, y + dy)
+
+
+def test_same_seed_same_event_log() -> None:
+    s = load_scenario("paper_case1", SMALL)
+    a, b = simulate(s, 3), simulate(s, 3)
+    assert a.metrics["event_log_sha256"] == b.metrics["event_log_sha256"]
+    assert simulate(s, 4).metrics["event_log_sha256"] != a.metrics["event_log_sha256"]
