@@ -53,6 +53,7 @@ EVENT_KINDS: Final[dict[str, KindSpec]] = {
     ),
     "no_hop": KindSpec("hops", ("reason",)),
     "propellant_exhausted": KindSpec("hops", ("propellant_left_kg",)),
+    "localized": KindSpec("hops", ("estimate", "truth", "error_m", "chain", "observer")),
     # sensing
     "scan": KindSpec("sensing", ("at", "new_cells", "explored_m2", "coverage", "energy_wh")),
     "battery_exhausted": KindSpec("faults", ("energy_left_wh",)),

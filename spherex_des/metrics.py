@@ -50,6 +50,8 @@ class _Tally:
         self.latencies: list[float] = []
         self.iterations = 0
         self.no_hops = 0
+        self.loc_errors: list[float] = []
+        self.loc_chain = 0
 
     def add(self, ev: Event) -> bool:
         """Fold one event in; return whether a time-series figure changed."""
@@ -84,6 +86,10 @@ class _Tally:
             self.iterations = ev["k"]
         elif kind == "no_hop":
             self.no_hops += 1
+        elif kind == "localized":
+            self.loc_errors.append(float(ev["error_m"]))
+            self.loc_chain = max(self.loc_chain, int(ev["chain"]))
+            return False
         else:
             return kind == "msg_forwarded" and "energy_wh" in ev.fields
         return True
@@ -141,6 +147,9 @@ def compute_metrics(events: Iterable[Event], run_info: dict[str, Any]) -> dict[s
         "bytes_dropped": tally.bytes_dropped,
         "bytes_in_flight": tally.bytes_generated - tally.bytes_delivered - tally.bytes_dropped,
         "latency_s": {"p50": percentile(lat, 50), "p95": percentile(lat, 95), "max": max(lat) if lat else None},
+        "localization_error_m": {"p50": percentile(tally.loc_errors, 50), "p95": percentile(tally.loc_errors, 95),
+                                 "max": max(tally.loc_errors) if tally.loc_errors else None},
+        "localization_max_chain": tally.loc_chain,
         "mirrors_deployed": tally.mirrors,
         "robots": tally.robots,
         "robots_lost": tally.lost,

@@ -18,6 +18,7 @@ from spherex_des.cave.known import KnownMap
 from spherex_des.comms.transport import Mesh
 from spherex_des.events import EventLog
 from spherex_des.planning.connectivity import disk_model
+from spherex_des.planning.localization import RelativeLocalizer
 from spherex_des.rng import RandomStreams
 from spherex_des.scenario.schema import Scenario
 
@@ -110,13 +111,18 @@ def build_world(scenario: Scenario, seed: int, log: EventLog) -> World:
     mesh.add_node("base1", base1)
     # the planner's link model; the comms link model plugs in here
     adjacency = disk_model(scenario.comms.range_m)
-    team = Team(env, scenario, log, cave, known, mesh, streams["planner"], base1, adjacency)
+    p = scenario.planner
+    localizer = RelativeLocalizer(streams["localization"], p.localization_range_sigma_m,
+                                  p.localization_bearing_sigma_rad, p.localization_heading_sigma_rad)
+    localizer.place("base1", base1[0], base1[1])
+    team = Team(env, scenario, log, cave, known, mesh, streams["planner"], base1, adjacency, localizer)
     r = scenario.robots
     for rid, xyz in enumerate(start_positions(cave, r.count, r.start_spacing_m, r.radius_m), start=1):
         robot = Robot(team, rid, xyz)
         team.robots.append(robot)
         robots_by_node[rid] = robot
         mesh.add_node(rid, xyz)
+        localizer.place(rid, xyz[0], xyz[1], chain=1)  # surveyed by Base 1 at deployment
     mission = Mission(env, scenario, team, seed)
     faults = FaultInjector(env, team, scenario.faults)
     return World(env, scenario, streams, log, cave, known, mesh, team, mission, faults)

@@ -97,9 +97,11 @@ class Robot:
         if isinstance(plan, str):
             self.team.log.emit(self.env.now, "no_hop", self.id, reason=plan)
             return False
+        start = self.xyz
         flown = yield from self.hop(plan)
         if not flown:
             return False
+        self.team.localize(self, start)
         yield from self.scan()
         return True
 

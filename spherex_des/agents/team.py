@@ -12,6 +12,7 @@ from spherex_des.comms.transport import Mesh
 from spherex_des.events import EventLog
 from spherex_des.planning.connectivity import Adjacency
 from spherex_des.planning.hop_planner import HopPlan, PlannerLimits, plan_hop
+from spherex_des.planning.localization import RelativeLocalizer
 from spherex_des.scenario.schema import Scenario
 
 
@@ -43,11 +44,14 @@ class Team:
     adjacency : callable
         Link model the planner keeps the graph connected under: positions (n, 3) in m -> bool
         matrix (n, n).
+    localizer : RelativeLocalizer
+        Chained range/bearing position estimates (Base 1 is placed in it as ``"base1"``).
     """
 
     def __init__(self, env: simpy.Environment, scenario: Scenario, log: EventLog, cave: CaveMap,
                  known: KnownMap, mesh: Mesh, rng: np.random.Generator,
-                 base1_xyz: tuple[float, float, float], adjacency: Adjacency) -> None:
+                 base1_xyz: tuple[float, float, float], adjacency: Adjacency,
+                 localizer: RelativeLocalizer) -> None:
         self.env = env
         self.scenario = scenario
         self.log = log
@@ -57,6 +61,7 @@ class Team:
         self.rng = rng
         self.base1_xyz = base1_xyz
         self.adjacency = adjacency
+        self.localizer = localizer
         self.turn = simpy.Resource(env, capacity=1)
         self.robots: list[Robot] = []
         self.iteration = 0
@@ -85,6 +90,20 @@ class Team:
         bodies = [rb.xyz for rb in self.robots if rb is not robot]
         return plan_hop(self.known, robot.position_array(), np.asarray(others, dtype=float).reshape(-1, 3), anchor,
                         np.asarray(bodies, dtype=float).reshape(-1, 3), self.limits, self.adjacency, self.rng)
+
+    def localize(self, robot: Robot, start_xyz: tuple[float, float, float]) -> None:
+        """After ``robot`` landed: a stationary neighbour in link range measures it (eq. 3-4)."""
+        others = [rb for rb in self.robots if rb.alive and rb is not robot]
+        nodes: list[object] = ["base1", *(rb.id for rb in others)]
+        pts = np.asarray([robot.xyz, self.base1_xyz, *(rb.xyz for rb in others)], dtype=float)
+        linked = self.adjacency(pts)[0, 1:]
+        observers = [node for node, ok in zip(nodes, linked.tolist(), strict=True) if ok]
+        planned = (robot.xyz[0] - start_xyz[0], robot.xyz[1] - start_xyz[1])
+        fix = self.localizer.fix(robot.id, robot.xyz[0], robot.xyz[1], observers, planned)
+        est = fix.estimate
+        self.log.emit(self.env.now, "localized", robot.id, estimate=[est.x_m, est.y_m],
+                      truth=[robot.xyz[0], robot.xyz[1]], error_m=fix.error_m, chain=est.chain,
+                      observer=None if fix.observer is None else str(fix.observer))
 
     def end_exploration(self, reason: str) -> None:
         """Stop exploring (once), logging why."""

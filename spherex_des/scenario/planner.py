@@ -18,3 +18,9 @@ class Planner(StrictModel):
     distance_step_m: float = field(0.05, "Step of the hop-distance search, longest first", "m", gt=0.0)
     min_hop_m: float = field(0.2, "Shortest hop worth flying", "m", gt=0.0)
     clearance_m: float = field(0.05, "Extra clearance from obstacles beyond the robot radius", "m", ge=0.0)
+    localization_range_sigma_m: float = field(
+        0.02, "Standard deviation of the range a neighbour measures to a robot that landed (eq. 4)", "m", ge=0.0)
+    localization_bearing_sigma_rad: float = field(
+        0.005, "Standard deviation of the measured bearing (eq. 3)", "rad", ge=0.0)
+    localization_heading_sigma_rad: float = field(
+        0.005, "Standard deviation of the measured turn between the two robots' frames", "rad", ge=0.0)

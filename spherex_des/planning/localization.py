@@ -1,0 +1,157 @@
+"""Relative localization by chained range/bearing fixes (paper §VI-A, eq. 3-4).
+
+The global frame ``(X, Y)`` is fixed to Base 1.  When robot ``i`` lands, a stationary neighbour
+``j`` measures its range ``R`` and bearing ``alpha`` in ``j``'s own body frame, and robot ``i``
+measures the turn ``theta`` between the two frames.  With ``j``'s estimated pose
+``(x_j, y_j, phi_j)``::
+
+    beta  = alpha + phi_j                       (3)
+    x_i   = x_j + R cos(beta)
+    y_i   = y_j + R sin(beta)                   (4)
+    phi_i = phi_j + theta
+
+so a robot ``n`` transformations away from Base 1 carries the errors of all ``n`` links.  The
+measurement noise is Gaussian (standard deviations in the scenario), drawn from the
+``localization`` stream; with zero noise the estimates equal the true poses (to rounding).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Hashable
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Pose:
+    """A planar pose with the length of the chain of fixes behind it.
+
+    Attributes
+    ----------
+    x_m, y_m : float
+        Position in the global (Base 1) frame, m.
+    phi_rad : float
+        Heading of the body frame, rad.
+    chain : int
+        Transformations between this pose and Base 1 (0 for Base 1 itself).
+    """
+
+    x_m: float
+    y_m: float
+    phi_rad: float
+    chain: int
+
+
+@dataclass(frozen=True)
+class Fix:
+    """The outcome of one fix.
+
+    Attributes
+    ----------
+    estimate : Pose
+        The new estimated pose.
+    observer : Hashable or None
+        The node that measured it (``None``: no neighbour in reach, the estimate was dead-reckoned
+        from the planned hop).
+    range_m, bearing_rad : float
+        The measurements used (NaN-free; 0 when dead-reckoned).
+    error_m : float
+        Distance between estimate and truth, m.
+    """
+
+    estimate: Pose
+    observer: Hashable | None
+    range_m: float
+    bearing_rad: float
+    error_m: float
+
+
+def chain_step(observer: Pose, range_m: float, bearing_rad: float, turn_rad: float) -> Pose:
+    """Eq. (3)-(4): the pose of a robot seen at ``(range_m, bearing_rad)`` from ``observer``."""
+    beta = bearing_rad + observer.phi_rad
+    return Pose(observer.x_m + range_m * math.cos(beta), observer.y_m + range_m * math.sin(beta),
+                observer.phi_rad + turn_rad, observer.chain + 1)
+
+
+class RelativeLocalizer:
+    """Keeps every node's true and estimated pose and applies the fixes.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        The ``localization`` stream.
+    range_sigma_m : float
+        Standard deviation of range measurements, m.
+    bearing_sigma_rad : float
+        Standard deviation of bearing measurements, rad.
+    heading_sigma_rad : float
+        Standard deviation of the measured turn between frames, rad.
+    """
+
+    def __init__(self, rng: np.random.Generator, range_sigma_m: float, bearing_sigma_rad: float,
+                 heading_sigma_rad: float) -> None:
+        self.rng = rng
+        self.range_sigma_m = range_sigma_m
+        self.bearing_sigma_rad = bearing_sigma_rad
+        self.heading_sigma_rad = heading_sigma_rad
+        self.truth: dict[Hashable, Pose] = {}
+        self.estimate: dict[Hashable, Pose] = {}
+
+    def place(self, node: Hashable, x_m: float, y_m: float, phi_rad: float = 0.0, chain: int = 0) -> None:
+        """Put a node down with a known pose (Base 1, or robots surveyed at deployment)."""
+        self.truth[node] = Pose(x_m, y_m, phi_rad, 0)
+        self.estimate[node] = Pose(x_m, y_m, phi_rad, chain)
+
+    def remove(self, node: Hashable) -> None:
+        """Forget a node (it can no longer observe)."""
+        self.truth.pop(node, None)
+        self.estimate.pop(node, None)
+
+    def _noise(self, sigma: float) -> float:
+        return float(self.rng.normal(0.0, sigma)) if sigma > 0.0 else 0.0
+
+    def fix(self, node: Hashable, x_m: float, y_m: float, observers: list[Hashable],
+            planned_dxy_m: tuple[float, float]) -> Fix:
+        """Localize ``node`` after it landed at true ``(x_m, y_m)``.
+
+        Parameters
+        ----------
+        node : Hashable
+            The robot that moved.
+        x_m, y_m : float
+            Its true landing point, m.
+        observers : list of Hashable
+            Stationary nodes able to measure it; the one with the shortest chain is used (ties:
+            the nearest, then the first listed).
+        planned_dxy_m : tuple of float
+            The hop the robot meant to fly, in its estimated global frame (dead reckoning when no
+            observer is available), m.
+        """
+        old_true = self.truth[node]
+        turn = float(self.rng.uniform(-math.pi, math.pi))  # the body lands in a new orientation
+        true_pose = Pose(x_m, y_m, old_true.phi_rad + turn, 0)
+        usable = [o for o in observers if o in self.estimate and o != node]
+        if usable:
+            def rank(o: Hashable) -> tuple[int, float]:
+                t = self.truth[o]
+                return self.estimate[o].chain, math.hypot(x_m - t.x_m, y_m - t.y_m)
+
+            obs = min(usable, key=rank)
+            t_obs, e_obs = self.truth[obs], self.estimate[obs]
+            true_range = math.hypot(x_m - t_obs.x_m, y_m - t_obs.y_m)
+            true_bearing = math.atan2(y_m - t_obs.y_m, x_m - t_obs.x_m) - t_obs.phi_rad
+            r_meas = true_range + self._noise(self.range_sigma_m)
+            a_meas = true_bearing + self._noise(self.bearing_sigma_rad)
+            theta = (true_pose.phi_rad - t_obs.phi_rad) + self._noise(self.heading_sigma_rad)
+            est = chain_step(e_obs, r_meas, a_meas, theta)
+            observer: Hashable | None = obs
+        else:
+            prev = self.estimate[node]
+            est = Pose(prev.x_m + planned_dxy_m[0], prev.y_m + planned_dxy_m[1], prev.phi_rad + turn, prev.chain)
+            observer, r_meas, a_meas = None, 0.0, 0.0
+        self.truth[node] = true_pose
+        self.estimate[node] = est
+        err = math.hypot(est.x_m - x_m, est.y_m - y_m)
+        return Fix(est, observer, r_meas, a_meas, err)
