@@ -7,6 +7,7 @@ Layout::
         events.jsonl      one JSON object per event
         metrics.json      headline figures (see DESIGN §3)
         timeseries.csv    figures vs simulation time
+        snapshots/        kNNNN.npz map snapshots at mission.snapshot_iterations (if any)
         PARTIAL           present only while a run is going or after it was interrupted
 
 Every file is written to a temporary file in the same folder and moved into place with
@@ -92,6 +93,27 @@ class RunWriter:
     def write_scenario(self, yaml_text: str) -> None:
         """Write the resolved scenario."""
         atomic_write_text(self.path / "scenario.yaml", yaml_text)
+
+    def write_snapshot(self, arrays: dict[str, Any]) -> Path:
+        """Write one map snapshot as ``snapshots/kNNNN.npz`` (compressed, atomic); return its path."""
+        import numpy as np
+
+        folder = self.path / "snapshots"
+        folder.mkdir(exist_ok=True)
+        target = folder / f"k{int(arrays['k']):04d}.npz"
+        fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{target.name}.", suffix=".tmp")
+        try:
+            os.chmod(tmp, 0o666 & ~_umask())
+            with os.fdopen(fd, "wb") as fh:
+                np.savez_compressed(fh, **arrays)
+                fh.flush()
+                os.fsync(fh.fileno())
+            os.replace(tmp, target)
+        except BaseException:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+            raise
+        return target
 
     def __call__(self, event: Event) -> None:
         if self._fh is None:

@@ -30,6 +30,8 @@ class RunResult:
         Rows of ``timeseries.csv``.
     partial : bool
         Whether the run was interrupted before its end.
+    snapshots : list of dict
+        Map snapshots taken at ``mission.snapshot_iterations`` (arrays by name, see ``docs/design-cave.md``).
     """
 
     scenario: Scenario
@@ -37,6 +39,7 @@ class RunResult:
     events: list[Event] = field(default_factory=list)
     timeseries: list[dict[str, float]] = field(default_factory=list)
     partial: bool = False
+    snapshots: list[dict[str, Any]] = field(default_factory=list)
 
 
 class Simulation:
@@ -93,7 +96,7 @@ class Simulation:
         metrics = compute_metrics(events, info)
         if partial:
             metrics["stop_reason"] = "interrupted"
-        return RunResult(self.scenario, metrics, events, timeseries(events), partial)
+        return RunResult(self.scenario, metrics, events, timeseries(events), partial, list(world.team.snapshots))
 
 
 def simulate(scenario: Scenario, seed: int | None = None) -> RunResult:

@@ -68,6 +68,8 @@ class Team:
         self.exploration_over = False
         self.exploration_done = env.event()
         self.stop_reason = ""
+        self.snapshots: list[dict[str, np.ndarray]] = []
+        self._snapshot_at = set(scenario.mission.snapshot_iterations)
         self._turns: set[int] = set()
         self._moved = False
         r, p = scenario.robots, scenario.planner
@@ -80,8 +82,37 @@ class Team:
         """Robots still alive."""
         return [rb for rb in self.robots if rb.alive]
 
+    def snapshot(self, k: int) -> None:
+        """Keep a copy of the known map, the robots (true and estimated) and the links at iteration ``k``."""
+        g = self.known.geometry
+        robots = self.robots
+        est = [self.localizer.estimate.get(rb.id) for rb in robots]
+        nodes = sorted(self.mesh.positions, key=str)
+        index = {node: i for i, node in enumerate(nodes)}
+        edges = sorted((min(index[a], index[b]), max(index[a], index[b])) for a, b in self.mesh.graph.edges
+                       if a in index and b in index)
+        self.snapshots.append({
+            "k": np.asarray(k, dtype=np.int64),
+            "t_s": np.asarray(self.env.now, dtype=np.float64),
+            "state": self.known.state.copy(),
+            "resolution_m": np.asarray(g.resolution_m, dtype=np.float64),
+            "origin_xy_m": np.asarray(g.origin_xy_m, dtype=np.float64),
+            "coverage": np.asarray(self.known.coverage, dtype=np.float64),
+            "robot_ids": np.asarray([rb.id for rb in robots], dtype=np.int64),
+            "robot_xyz": np.asarray([rb.xyz for rb in robots], dtype=np.float64).reshape(-1, 3),
+            "robot_est_xy": np.asarray([(e.x_m, e.y_m) if e else (np.nan, np.nan) for e in est],
+                                       dtype=np.float64).reshape(-1, 2),
+            "robot_alive": np.asarray([rb.alive for rb in robots], dtype=bool),
+            "node_names": np.asarray([str(n) for n in nodes]),
+            "node_xyz": np.asarray([self.mesh.positions[n] for n in nodes], dtype=np.float64).reshape(-1, 3),
+            "edges": np.asarray(edges, dtype=np.int64).reshape(-1, 2),
+        })
+
     def plan_for(self, robot: Robot) -> HopPlan | str:
         """Plan ``robot``'s next hop against the current map and the others' positions."""
+        if self.iteration == 0 and 0 in self._snapshot_at:
+            self._snapshot_at.discard(0)
+            self.snapshot(0)
         others = [rb.xyz for rb in self.robots if rb.alive and rb is not robot]
         anchor: int | None = None
         if self.scenario.planner.mode == "connected":
@@ -141,6 +172,8 @@ class Team:
         self.iteration += 1
         self.log.emit(self.env.now, "iteration", None, k=self.iteration, coverage=self.known.coverage,
                       moved=self._moved)
+        if self.iteration in self._snapshot_at:
+            self.snapshot(self.iteration)
         moved, self._moved = self._moved, False
         self._turns = set()
         if not any(rb.can_hop for rb in self.working()):

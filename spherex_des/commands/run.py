@@ -55,6 +55,8 @@ def handle(args: argparse.Namespace, ctx: Context) -> int:
     finally:
         if printer is not None:
             printer.close()
+    for snap in result.snapshots:
+        writer.write_snapshot(snap)
     writer.finish(result.metrics, result.timeseries, result.partial)
     ctx.out.print(summary_table(result.metrics, run_dir))
     if result.partial:

@@ -14,3 +14,6 @@ class Mission(StrictModel):
     coverage_target: float = field(1.0, "Stop exploring once this fraction of free floor is explored",
                                    gt=0.0, le=1.0)
     drain_messages: bool = field(True, "After exploration ends, keep running until the mesh is idle")
+    snapshot_iterations: list[int] = field(
+        [], "Iterations after which the known map, robots and links are saved to snapshots/ in the run "
+        "directory (0: after the first scans, before any hop)")
