@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 from pathlib import Path
 
 import numpy as np
@@ -22,7 +23,7 @@ def test_run_writes_snapshots(tmp_path: Path) -> None:
     assert [int(s["k"]) for s in snaps] == [0, 2, 4]
     assert snaps[0]["state"].shape == (160, 1000)
     # knowledge only grows
-    for a, b in zip(snaps, snaps[1:], strict=False):
+    for a, b in itertools.pairwise(snaps):
         assert ((a["state"] != UNKNOWN) <= (b["state"] != UNKNOWN)).all()
         assert float(b["t_s"]) >= float(a["t_s"])
     last = snaps[-1]
