@@ -53,6 +53,8 @@ EVENT_KINDS: Final[dict[str, KindSpec]] = {
     ),
     "no_hop": KindSpec("hops", ("reason",)),
     "propellant_exhausted": KindSpec("hops", ("propellant_left_kg",)),
+    "return_start": KindSpec("hops", ("reason", "held_bytes")),
+    "return_end": KindSpec("hops", ("reason",)),
     "localized": KindSpec("hops", ("estimate", "truth", "error_m", "chain", "observer")),
     # sensing
     "scan": KindSpec("sensing", ("at", "new_cells", "explored_m2", "coverage", "energy_wh")),

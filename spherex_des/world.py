@@ -123,6 +123,7 @@ def build_world(scenario: Scenario, seed: int, log: EventLog) -> World:
         robots_by_node[rid] = robot
         mesh.add_node(rid, xyz)
         localizer.place(rid, xyz[0], xyz[1], chain=1)  # surveyed by Base 1 at deployment
+        team.trails[rid] = [xyz]
     mission = Mission(env, scenario, team, seed)
     faults = FaultInjector(env, team, scenario.faults)
     return World(env, scenario, streams, log, cave, known, mesh, team, mission, faults)

@@ -93,7 +93,17 @@ class Robot:
         yield self.env.timeout(cfg.plan_duration_s)
         if not self.can_hop:
             return False
-        plan = self.team.plan_for(self)
+        returning = self.team.returning
+        if returning:
+            back = self.team.plan_return(self)
+            if back is None:  # linked to the base already: wait for the group's upload
+                if self.team.all_linked_to_base():
+                    yield self.team.mesh.drained()
+                    self.team.check_upload_done()
+                return False
+            plan: HopPlan | str = back
+        else:
+            plan = self.team.plan_for(self)
         if isinstance(plan, str):
             self.team.log.emit(self.env.now, "no_hop", self.id, reason=plan)
             return False
@@ -102,7 +112,9 @@ class Robot:
         if not flown:
             return False
         self.team.localize(self, start)
-        yield from self.scan()
+        self.team.landed(self, returning)
+        if not returning:  # the trail back is known ground: no new scan
+            yield from self.scan()
         return True
 
     def hop(self, plan: HopPlan) -> Generator[simpy.Event, Any, bool]:

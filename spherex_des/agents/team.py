@@ -11,7 +11,7 @@ from spherex_des.cave.known import KnownMap
 from spherex_des.comms.transport import Mesh
 from spherex_des.events import EventLog
 from spherex_des.planning.connectivity import Adjacency
-from spherex_des.planning.hop_planner import HopPlan, PlannerLimits, plan_hop
+from spherex_des.planning.hop_planner import HopPlan, PlannerLimits, hop_towards, plan_hop, track_clear
 from spherex_des.planning.localization import RelativeLocalizer
 from spherex_des.scenario.schema import Scenario
 
@@ -69,6 +69,8 @@ class Team:
         self.exploration_done = env.event()
         self.stop_reason = ""
         self.snapshots: list[dict[str, np.ndarray]] = []
+        self.returning = False
+        self.trails: dict[int, list[tuple[float, float, float]]] = {}
         self._snapshot_at = set(scenario.mission.snapshot_iterations)
         self._turns: set[int] = set()
         self._moved = False
@@ -136,6 +138,103 @@ class Team:
                       truth=[robot.xyz[0], robot.xyz[1]], error_m=fix.error_m, chain=est.chain,
                       observer=None if fix.observer is None else str(fix.observer))
 
+    # -- swarm mode: return to upload ---------------------------------------------------------
+    def held_bytes(self, robot_id: int) -> int:
+        """Data products still stored on a robot (not yet passed on towards the base), B."""
+        return sum(m.size_bytes for m in self.mesh.in_flight.values() if m.holder == robot_id)
+
+    def all_linked_to_base(self) -> bool:
+        """Whether every working robot has a radio path to Base 1."""
+        linked = self.mesh.connected_to("base1")
+        return all(rb.id in linked for rb in self.working())
+
+    def landed(self, robot: Robot, returning: bool) -> None:
+        """Book a landing on the robot's trail (a return hop walks the trail back instead)."""
+        trail = self.trails.setdefault(robot.id, [])
+        if not returning:
+            trail.append(robot.xyz)
+
+    def plan_return(self, robot: Robot) -> HopPlan | str | None:
+        """The next hop back along ``robot``'s own trail, or ``None`` once it is linked to the base.
+
+        The farthest-back trail point within hop range whose straight track is explored free floor,
+        clear of the other robots and under the ceiling is chosen; the trail is cut back to it.
+        """
+        if robot.id in self.mesh.connected_to("base1"):
+            return None
+        trail = self.trails.get(robot.id, [])
+        if not trail:
+            return "no trail back"
+        cur = np.asarray(robot.xyz, dtype=float)
+        bodies = np.asarray([rb.xyz for rb in self.robots if rb is not robot], dtype=float).reshape(-1, 3)
+        lim = self.limits
+        base = np.asarray(self.base1_xyz[:2], dtype=float)
+        here_to_base = float(np.hypot(*(cur[:2] - base)))
+
+        def usable(point: tuple[float, float, float]) -> float | None:
+            p = np.asarray(point, dtype=float)
+            d = float(np.hypot(*(p[:2] - cur[:2])))
+            if d < 1e-9 or d > lim.hop_range_m:
+                return None
+            if len(bodies) and (np.hypot(*(bodies[:, :2] - p[None, :2]).T) < lim.separation_m).any():
+                return None
+            return d if track_clear(self.known, cur[:2], p[:2], lim) else None
+
+        own = trail[:-1] if len(trail) > 1 and trail[-1] == robot.xyz else trail
+        for i, point in enumerate(own):
+            d = usable(point)
+            if d is not None:
+                del trail[i + 1 :]
+                return HopPlan((point[0], point[1]), d, (point[0], point[1]), 1)
+        # own trail blocked (a robot sits on it): take up a team-mate's trail nearer the base
+        pool = sorted(((float(np.hypot(pt[0] - base[0], pt[1] - base[1])), rid, j)
+                       for rid, other in sorted(self.trails.items()) if rid != robot.id
+                       for j, pt in enumerate(other)))
+        for dist_base, rid, j in pool:
+            if dist_base >= here_to_base:
+                break
+            point = self.trails[rid][j]
+            d = usable(point)
+            if d is not None:
+                self.trails[robot.id] = list(self.trails[rid][: j + 1])
+                return HopPlan((point[0], point[1]), d, (point[0], point[1]), 1)
+        # no trail point will do: hop straight towards a robot linked to the base, nearest first
+        targets = sorted((float(np.hypot(*(np.asarray(xyz[:2]) - cur[:2]))), str(node), xyz)
+                         for node, xyz in self.mesh.positions.items()
+                         if node in self.mesh.connected_to("base1") and node != "base0")
+        for _, _, xyz in targets:
+            plan = hop_towards(self.known, cur, np.asarray(xyz[:2], dtype=float), bodies, lim, None)
+            if plan is not None:
+                self.trails[robot.id] = [*trail, (plan.target_xy_m[0], plan.target_xy_m[1], robot.xyz[2])]
+                return plan
+        return "trail back blocked"
+
+    def _maybe_start_return(self) -> None:
+        p = self.scenario.planner
+        if p.mode != "swarm" or self.returning:
+            return
+        linked = self.mesh.connected_to("base1")
+        held = max((self.held_bytes(rb.id) for rb in self.working() if rb.id not in linked), default=0)
+        if held == 0:
+            return
+        reason = ""
+        if p.upload_buffer_bytes and held >= p.upload_buffer_bytes:
+            reason = "data buffer full"
+        elif p.upload_every_iterations and self.iteration % p.upload_every_iterations == 0:
+            reason = "scheduled upload"
+        if reason:
+            self.returning = True
+            self.log.emit(self.env.now, "return_start", None, reason=reason, held_bytes=held)
+
+    def check_upload_done(self) -> None:
+        """End the return once every robot is linked to the base and holds no data."""
+        if not self.returning or not self.all_linked_to_base():
+            return
+        if any(self.held_bytes(rb.id) for rb in self.working()):
+            return
+        self.returning = False
+        self.log.emit(self.env.now, "return_end", None, reason="uploaded")
+
     def end_exploration(self, reason: str) -> None:
         """Stop exploring (once), logging why."""
         if self.exploration_over:
@@ -176,9 +275,11 @@ class Team:
             self.snapshot(self.iteration)
         moved, self._moved = self._moved, False
         self._turns = set()
+        self.check_upload_done()
+        self._maybe_start_return()
         if not any(rb.can_hop for rb in self.working()):
             self.end_exploration("propellant exhausted")
-        elif not moved:
+        elif not moved and not self.returning:
             self.end_exploration("no safe hop left")
         elif self.iteration >= self.scenario.mission.max_iterations:
             self.end_exploration("iteration limit")

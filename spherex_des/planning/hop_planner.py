@@ -125,6 +125,76 @@ def footprint_free(known: KnownMap, points_xy: npt.NDArray[np.float64], radius_m
     return out
 
 
+def track_clear(known: KnownMap, start_xy: npt.NDArray[np.float64], end_xy: npt.NDArray[np.float64],
+                limits: PlannerLimits) -> bool:
+    """Whether a hop from ``start_xy`` to ``end_xy`` (m) is safe on the known map.
+
+    The ground track must be explored free floor, the landing footprint explored free space and
+    the arc under the ceiling (same rules as :func:`plan_hop`).
+    """
+    delta = end_xy - start_xy
+    dist = float(np.hypot(delta[0], delta[1]))
+    if dist <= 0.0:
+        return False
+    _, states, ceiling = _track(known, start_xy, delta / dist, dist)
+    if (states != FREE).any():
+        return False
+    if limits.apex_per_distance * dist + limits.robot_radius_m > float(ceiling.min()):
+        return False
+    return bool(footprint_free(known, end_xy[None, :], limits.footprint_m)[0])
+
+
+def hop_towards(known: KnownMap, mover_xyz: npt.NDArray[np.float64], point_xy: npt.NDArray[np.float64],
+                robots_xyz: npt.NDArray[np.float64], limits: PlannerLimits, links: LinkCheck | None,
+                attempt: int = 1) -> HopPlan | None:
+    """The longest safe hop from ``mover_xyz`` straight towards ``point_xy`` (not beyond it), or ``None``.
+
+    Safe: the direction does not cross known rock up to the point; the track to the landing point
+    is explored free floor; the arc clears the ceiling; the landing keeps ``separation_m`` from
+    ``robots_xyz`` and its footprint is explored free space; ``links`` (when given) allows it.
+    """
+    g = known.geometry
+    start = mover_xyz[:2].astype(float)
+    z = float(mover_xyz[2])
+    delta = point_xy - start
+    dist = float(np.hypot(delta[0], delta[1]))
+    if dist < limits.min_hop_m:
+        return None
+    u = delta / dist
+    s, states, ceiling = _track(known, start, u, dist)
+    if np.any(states == OCCUPIED):
+        return None  # the direction crosses a known obstacle
+    blocked = np.flatnonzero(states != FREE)
+    path_max = float(s[blocked[0]]) - 0.5 * g.resolution_m if blocked.size else dist
+    d_max = min(limits.hop_range_m, dist, path_max)
+    if d_max < limits.min_hop_m:
+        return None
+    n = int(np.floor((d_max - limits.min_hop_m) / limits.step_m + 1e-9)) + 1
+    dists = d_max - limits.step_m * np.arange(n)
+    # ceiling: the lowest ceiling over the track up to each candidate distance
+    low = np.minimum.accumulate(ceiling)
+    k = np.minimum(np.searchsorted(s, dists, side="right") - 1, len(s) - 1)
+    ok = limits.apex_per_distance * dists + limits.robot_radius_m <= low[k]
+    pts = start[None, :] + dists[:, None] * u[None, :]
+    if len(robots_xyz):
+        sep = np.hypot(pts[:, None, 0] - robots_xyz[None, :, 0], pts[:, None, 1] - robots_xyz[None, :, 1])
+        ok &= (sep >= limits.separation_m).all(axis=1)
+    idx = np.flatnonzero(ok)
+    if idx.size == 0:
+        return None
+    if links is not None:
+        idx = idx[links.allows(np.column_stack([pts[idx], np.full(len(idx), z)]))]
+    # longest first; the footprint test is the costly one, so run it in small batches
+    for lo in range(0, idx.size, 8):
+        chunk = idx[lo : lo + 8]
+        good = chunk[footprint_free(known, pts[chunk], limits.footprint_m)]
+        if good.size:
+            best = int(good[0])
+            return HopPlan((float(pts[best, 0]), float(pts[best, 1])), float(dists[best]),
+                           (float(point_xy[0]), float(point_xy[1])), attempt)
+    return None
+
+
 def plan_hop(known: KnownMap, mover_xyz: npt.NDArray[np.float64], fixed_xyz: npt.NDArray[np.float64],
              anchor: int | None, robots_xyz: npt.NDArray[np.float64], limits: PlannerLimits,
              adjacency: Adjacency, rng: np.random.Generator) -> HopPlan | str:
@@ -158,49 +228,15 @@ def plan_hop(known: KnownMap, mover_xyz: npt.NDArray[np.float64], fixed_xyz: npt
     if n_front == 0:
         return "no frontier left"
     g = known.geometry
-    start = mover_xyz[:2].astype(float)
-    z = float(mover_xyz[2])
     links: LinkCheck | None = None  # built on first need
     draws = rng.integers(0, n_front, size=limits.tries)
     picks = known.frontier_set.at(draws)
     for attempt, flat in enumerate(picks.tolist(), start=1):
         row, col = divmod(int(flat), g.shape[1])
         point = np.array(g.centre_of(row, col))
-        delta = point - start
-        dist = float(np.hypot(delta[0], delta[1]))
-        if dist < limits.min_hop_m:
-            continue
-        u = delta / dist
-        s, states, ceiling = _track(known, start, u, dist)
-        if np.any(states == OCCUPIED):
-            continue  # the direction crosses a known obstacle
-        blocked = np.flatnonzero(states != FREE)
-        path_max = float(s[blocked[0]]) - 0.5 * g.resolution_m if blocked.size else dist
-        d_max = min(limits.hop_range_m, dist, path_max)
-        if d_max < limits.min_hop_m:
-            continue
-        n = int(np.floor((d_max - limits.min_hop_m) / limits.step_m + 1e-9)) + 1
-        dists = d_max - limits.step_m * np.arange(n)
-        # ceiling: the lowest ceiling over the track up to each candidate distance
-        low = np.minimum.accumulate(ceiling)
-        k = np.minimum(np.searchsorted(s, dists, side="right") - 1, len(s) - 1)
-        ok = limits.apex_per_distance * dists + limits.robot_radius_m <= low[k]
-        pts = start[None, :] + dists[:, None] * u[None, :]
-        if len(robots_xyz):
-            sep = np.hypot(pts[:, None, 0] - robots_xyz[None, :, 0], pts[:, None, 1] - robots_xyz[None, :, 1])
-            ok &= (sep >= limits.separation_m).all(axis=1)
-        idx = np.flatnonzero(ok)
-        if idx.size == 0:
-            continue
         if links is None:
             links = LinkCheck(fixed_xyz, mover_xyz, adjacency, anchor)
-        idx = idx[links.allows(np.column_stack([pts[idx], np.full(len(idx), z)]))]
-        # longest first; the footprint test is the costly one, so run it in small batches
-        for lo in range(0, idx.size, 8):
-            chunk = idx[lo : lo + 8]
-            good = chunk[footprint_free(known, pts[chunk], limits.footprint_m)]
-            if good.size:
-                best = int(good[0])
-                return HopPlan((float(pts[best, 0]), float(pts[best, 1])), float(dists[best]),
-                               (float(point[0]), float(point[1])), attempt)
+        plan = hop_towards(known, mover_xyz, point, robots_xyz, limits, links, attempt)
+        if plan is not None:
+            return plan
     return "no safe hop"

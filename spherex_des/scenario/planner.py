@@ -24,3 +24,9 @@ class Planner(StrictModel):
         0.005, "Standard deviation of the measured bearing (eq. 3)", "rad", ge=0.0)
     localization_heading_sigma_rad: float = field(
         0.005, "Standard deviation of the measured turn between the two robots' frames", "rad", ge=0.0)
+    upload_buffer_bytes: int = field(
+        4_194_304, "swarm: when a robot out of reach of the base holds this much unsent data, the group "
+        "retraces its trail until every robot is linked to the base, and waits for the upload (0: never)", "B",
+        ge=0)
+    upload_every_iterations: int = field(
+        0, "swarm: also return to upload after every this many iterations (0: only when a buffer fills)", ge=0)

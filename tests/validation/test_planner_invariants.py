@@ -14,15 +14,20 @@ from spherex_des.world import build_world
 SMALL = ["cave.resolution_m=0.05", "robots.count=6", "mission.max_iterations=8", "comms.data_product_bytes=1024"]
 
 
-def _positions_after_each_hop(events: list[Event]) -> list[dict[int, np.ndarray]]:
+def _positions_after_each_hop(events: list[Event], skip_returns: bool = False) -> list[dict[int, np.ndarray]]:
+    """Robot positions after every exploring hop (return-to-upload hops left out when asked)."""
     pos: dict[int, np.ndarray] = {}
     out = []
+    returning = False
     for ev in events:
         if ev.kind == "robot_deployed":
             pos[ev.robot] = np.asarray(ev["at"], dtype=float)  # type: ignore[index]
+        elif ev.kind in ("return_start", "return_end"):
+            returning = ev.kind == "return_start"
         elif ev.kind == "hop":
             pos[ev.robot] = np.asarray(ev["to"], dtype=float)  # type: ignore[index]
-            out.append(dict(pos))
+            if not (skip_returns and returning):
+                out.append(dict(pos))
     return out
 
 
@@ -44,7 +49,7 @@ def test_connected_mode_keeps_every_robot_linked_to_the_base(seed: int) -> None:
 def test_swarm_mode_keeps_the_robots_together(seed: int) -> None:
     s = load_scenario("paper_case2", [*SMALL, "planner.mode=swarm"])
     result = simulate(s, seed)
-    for snap in _positions_after_each_hop(result.events):
+    for snap in _positions_after_each_hop(result.events, skip_returns=True):
         pts = np.vstack([snap[i] for i in sorted(snap)])
         g = nx.from_numpy_array(disk_adjacency(pts, s.comms.range_m).astype(int))
         assert nx.is_connected(g)
@@ -71,3 +76,30 @@ def test_same_seed_same_event_log() -> None:
     a, b = simulate(s, 3), simulate(s, 3)
     assert a.metrics["event_log_sha256"] == b.metrics["event_log_sha256"]
     assert simulate(s, 4).metrics["event_log_sha256"] != a.metrics["event_log_sha256"]
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_swarm_returns_to_upload_and_resumes(seed: int) -> None:
+    s = load_scenario("paper_case2", ["cave.resolution_m=0.05", "mission.max_iterations=14",
+                                      "comms.data_product_bytes=65536", "comms.rate_bps=200000",
+                                      "planner.upload_buffer_bytes=196608"])
+    result = simulate(s, seed)
+    kinds = [ev.kind for ev in result.events]
+    assert "return_start" in kinds and "return_end" in kinds
+    base1 = np.array([*s.cave.entrance_xy_m, 0.0])
+    pos: dict[int, np.ndarray] = {}
+    for ev in result.events:
+        if ev.kind == "robot_deployed":
+            pos[ev.robot] = np.asarray(ev["at"], dtype=float)  # type: ignore[index]
+        elif ev.kind == "hop":
+            pos[ev.robot] = np.asarray(ev["to"], dtype=float)  # type: ignore[index]
+        elif ev.kind == "return_end":
+            # the whole group is linked to the base when the upload is over ...
+            pts = np.vstack([base1, *(pos[i] for i in sorted(pos))])
+            g = nx.from_numpy_array(disk_adjacency(pts, s.comms.range_m).astype(int))
+            assert nx.is_connected(g)
+    # ... and every data product made before the last return_end reached Base 0 by then
+    last_end = max(ev.t for ev in result.events if ev.kind == "return_end")
+    made = {ev["msg"] for ev in result.events if ev.kind == "msg_created" and ev.t < last_end}
+    done = {ev["msg"] for ev in result.events if ev.kind == "msg_delivered" and ev.t <= last_end}
+    assert made <= done
