@@ -280,6 +280,6 @@ class Team:
         if not any(rb.can_hop for rb in self.working()):
             self.end_exploration("propellant exhausted")
         elif not moved and not self.returning:
-            self.end_exploration("no safe hop left")
+            self.end_exploration("no frontier left" if self.known.frontier_size == 0 else "no safe hop left")
         elif self.iteration >= self.scenario.mission.max_iterations:
             self.end_exploration("iteration limit")
