@@ -57,3 +57,41 @@ def test_map_edge_counts_as_rock() -> None:
     assert new == 25
     assert (known.state == FREE).all()
     assert known.frontier_cells().size == 0
+
+
+def _reference_visible(occ: np.ndarray, row: int, col: int, radius: float) -> np.ndarray:
+    """Brute-force line of sight: sample every segment densely; a cell is seen if no rock lies before it."""
+    seen = np.zeros_like(occ)
+    for r in range(occ.shape[0]):
+        for c in range(occ.shape[1]):
+            d = np.hypot(r - row, c - col)
+            if d > radius:
+                continue
+            n = int(np.ceil(d * 8)) + 1
+            f = np.linspace(0.0, 1.0, n)[:-1]
+            rr = np.rint(row + f * (r - row)).astype(int)
+            cc = np.rint(col + f * (c - col)).astype(int)
+            before = ~((rr == r) & (cc == c))
+            seen[r, c] = not occ[rr[before], cc[before]].any()
+    return seen
+
+
+def test_raycast_agrees_with_brute_force_line_of_sight() -> None:
+    rng = np.random.default_rng(4)
+    agree, total = 0, 0
+    for _ in range(4):
+        occ = np.zeros((41, 41), dtype=bool)
+        yy, xx = np.mgrid[0:41, 0:41]
+        for _ in range(5):
+            cx, cy, rad = rng.uniform(0, 41), rng.uniform(0, 41), rng.uniform(1.5, 4)
+            if np.hypot(cx - 20, cy - 20) > rad + 2:
+                occ |= (xx - cx) ** 2 + (yy - cy) ** 2 <= rad * rad
+        known = _known(occ)
+        raycast_scan(known, 20.5, 20.5, 18.0)
+        ref = _reference_visible(occ, 20, 20, 18.0)
+        disk = np.hypot(yy - 20, xx - 20) <= 18.0
+        got = known.state != UNKNOWN
+        agree += int((got == ref)[disk].sum())
+        total += int(disk.sum())
+    # the two differ only in cells grazed by a shadow edge
+    assert agree / total > 0.97
