@@ -15,6 +15,9 @@ from spherex_des.planning.hop_planner import HopPlan, PlannerLimits, hop_towards
 from spherex_des.planning.localization import RelativeLocalizer
 from spherex_des.scenario.schema import Scenario
 
+#: End reasons that leave the robots able to fly home first (swarm ``final_return``).
+_DEFERRABLE = frozenset({"iteration limit", "no safe hop left", "no frontier left", "coverage target reached"})
+
 
 class Team:
     """Turn-taking and the exploration stop rules of the paper's Table III.
@@ -70,6 +73,7 @@ class Team:
         self.stop_reason = ""
         self.snapshots: list[dict[str, np.ndarray]] = []
         self.returning = False
+        self.final_reason = ""
         self.trails: dict[int, list[tuple[float, float, float]]] = {}
         self._snapshot_at = set(scenario.mission.snapshot_iterations)
         self._turns: set[int] = set()
@@ -209,12 +213,16 @@ class Team:
                 return plan
         return "trail back blocked"
 
+    def _held_away(self) -> int:
+        """Largest amount of data held by a working robot out of reach of the base, B."""
+        linked = self.mesh.connected_to("base1")
+        return max((self.held_bytes(rb.id) for rb in self.working() if rb.id not in linked), default=0)
+
     def _maybe_start_return(self) -> None:
         p = self.scenario.planner
         if p.mode != "swarm" or self.returning:
             return
-        linked = self.mesh.connected_to("base1")
-        held = max((self.held_bytes(rb.id) for rb in self.working() if rb.id not in linked), default=0)
+        held = self._held_away()
         if held == 0:
             return
         reason = ""
@@ -234,11 +242,30 @@ class Team:
             return
         self.returning = False
         self.log.emit(self.env.now, "return_end", None, reason="uploaded")
+        if self.final_reason:
+            self.end_exploration(self.final_reason, force=True)
 
-    def end_exploration(self, reason: str) -> None:
-        """Stop exploring (once), logging why."""
+    def end_exploration(self, reason: str, force: bool = False) -> None:
+        """Stop exploring (once), logging why.
+
+        In swarm mode with ``planner.final_return``, an end for a reason that leaves the robots able
+        to fly (iterations, coverage, no hop or frontier left) is deferred while robots out of reach
+        hold data: the group returns and uploads first, then exploration ends with that reason.
+        """
         if self.exploration_over:
             return
+        p = self.scenario.planner
+        if not force and reason in _DEFERRABLE and p.mode == "swarm" and p.final_return:
+            if self.final_reason:
+                return  # already on the way home
+            held = self._held_away()
+            if held > 0:
+                self.final_reason = reason
+                if not self.returning:
+                    self.returning = True
+                    self.log.emit(self.env.now, "return_start", None, reason=f"exploration over ({reason})",
+                                  held_bytes=held)
+                return
         self.exploration_over = True
         self.stop_reason = reason
         self.log.emit(self.env.now, "exploration_end", None, reason=reason, iterations=self.iteration,
@@ -276,9 +303,16 @@ class Team:
         moved, self._moved = self._moved, False
         self._turns = set()
         self.check_upload_done()
+        if self.returning and not moved and not self.all_linked_to_base():
+            # a whole iteration without a return hop, and still cut off: give up this return
+            self.returning = False
+            self.log.emit(self.env.now, "return_end", None, reason="return blocked")
+            if self.final_reason:
+                self.end_exploration(self.final_reason, force=True)
+                return
         self._maybe_start_return()
         if not any(rb.can_hop for rb in self.working()):
-            self.end_exploration("propellant exhausted")
+            self.end_exploration("propellant exhausted", force=True)
         elif not moved and not self.returning:
             self.end_exploration("no frontier left" if self.known.frontier_size == 0 else "no safe hop left")
         elif self.iteration >= self.scenario.mission.max_iterations:

@@ -30,3 +30,6 @@ class Planner(StrictModel):
         ge=0)
     upload_every_iterations: int = field(
         0, "swarm: also return to upload after every this many iterations (0: only when a buffer fills)", ge=0)
+    final_return: bool = field(
+        True, "swarm: when exploration ends (iterations, coverage, no hop left) with data still on board, the "
+        "group first returns within reach of the base and uploads")

@@ -103,3 +103,15 @@ def test_swarm_returns_to_upload_and_resumes(seed: int) -> None:
     made = {ev["msg"] for ev in result.events if ev.kind == "msg_created" and ev.t < last_end}
     done = {ev["msg"] for ev in result.events if ev.kind == "msg_delivered" and ev.t <= last_end}
     assert made <= done
+
+
+def test_swarm_brings_every_data_product_home_at_the_end() -> None:
+    s = load_scenario("paper_case2", ["cave.resolution_m=0.05", "mission.max_iterations=10"])
+    result = simulate(s, 1)
+    m = result.metrics
+    assert m["exploration_end"] == "iteration limit"
+    assert m["messages_sent"] == m["messages_delivered"] > 0
+    reasons = [ev["reason"] for ev in result.events if ev.kind == "return_start"]
+    assert reasons[-1] == "exploration over (iteration limit)"
+    off = simulate(s.model_copy(update={"planner": s.planner.model_copy(update={"final_return": False})}), 1)
+    assert off.metrics["messages_delivered"] < off.metrics["messages_sent"]
