@@ -111,7 +111,7 @@ def test_swarm_brings_every_data_product_home_at_the_end() -> None:
     m = result.metrics
     assert m["exploration_end"] == "iteration limit"
     assert m["messages_sent"] == m["messages_delivered"] > 0
-    reasons = [ev["reason"] for ev in result.events if ev.kind == "return_start"]
-    assert reasons[-1] == "exploration over (iteration limit)"
+    kinds = [ev.kind for ev in result.events if ev.kind in ("return_start", "return_end", "exploration_end")]
+    assert kinds[-2:] == ["return_end", "exploration_end"]  # home and uploaded, then the end
     off = simulate(s.model_copy(update={"planner": s.planner.model_copy(update={"final_return": False})}), 1)
     assert off.metrics["messages_delivered"] < off.metrics["messages_sent"]
