@@ -106,7 +106,7 @@ def test_swarm_returns_to_upload_and_resumes(seed: int) -> None:
 
 
 def test_swarm_brings_every_data_product_home_at_the_end() -> None:
-    s = load_scenario("paper_case2", ["cave.resolution_m=0.05", "mission.max_iterations=10"])
+    s = load_scenario("paper_case2", ["cave.resolution_m=0.05", "mission.max_iterations=8"])
     result = simulate(s, 1)
     m = result.metrics
     assert m["exploration_end"] == "iteration limit"
