@@ -85,6 +85,8 @@ class RayStencil:
         Their distance from the origin, cells.
     disk_ray : ndarray of int
         Index of the ray nearest in bearing to each disk cell.
+    ray_flat, disk_flat : ndarray of int
+        The same window cells as flat indices (row-major, width ``2 * half + 1``).
     """
 
     half: int
@@ -95,6 +97,8 @@ class RayStencil:
     disk_cols: npt.NDArray[np.int64]
     disk_rho: npt.NDArray[np.float64]
     disk_ray: npt.NDArray[np.int64]
+    ray_flat: npt.NDArray[np.intp]
+    disk_flat: npt.NDArray[np.intp]
 
 
 @lru_cache(maxsize=32)
@@ -112,7 +116,10 @@ def ray_stencil(radius_cells: float) -> RayStencil:
     rho = np.hypot(drr, dcc).astype(float)
     bearing = np.mod(np.arctan2(drr, dcc), 2.0 * np.pi)
     ray = np.mod(np.rint(bearing / (2.0 * np.pi / n_rays)).astype(np.int64), n_rays)
-    return RayStencil(half, ray_rows, ray_cols, steps, drr + half, dcc + half, rho, ray)
+    size = 2 * half + 1
+    ray_flat = (ray_rows * size + ray_cols).astype(np.intp)
+    disk_flat = ((drr + half) * size + dcc + half).astype(np.intp)
+    return RayStencil(half, ray_rows, ray_cols, steps, drr + half, dcc + half, rho, ray, ray_flat, disk_flat)
 
 
 def raycast_scan(known: KnownMap, x_m: float, y_m: float, radius_m: float) -> int:
@@ -147,14 +154,14 @@ def raycast_scan(known: KnownMap, x_m: float, y_m: float, radius_m: float) -> in
     occ[r_lo - (row - h) : r_hi - (row - h), c_lo - (col - h) : c_hi - (col - h)] = \
         known.truth.occupied[r_lo:r_hi, c_lo:c_hi]
     if st.steps.size:
-        along = occ[st.ray_rows, st.ray_cols]
+        along = occ.ravel()[st.ray_flat]
         first = along.argmax(axis=1)
         stop = np.where(along[np.arange(len(first)), first], st.steps[first], np.inf)
     else:
         stop = np.full(1, np.inf)
     seen_disk = st.disk_rho <= stop[st.disk_ray] + 0.5
     mask = np.zeros((size, size), dtype=bool)
-    mask[st.disk_rows[seen_disk], st.disk_cols[seen_disk]] = True
+    mask.ravel()[st.disk_flat[seen_disk]] = True
     sub = mask[r_lo - (row - h) : r_hi - (row - h), c_lo - (col - h) : c_hi - (col - h)]
     return known.reveal((slice(r_lo, r_hi), slice(c_lo, c_hi)), sub)
 

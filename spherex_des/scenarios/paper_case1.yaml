@@ -31,4 +31,5 @@ comms:
 planner:
   mode: connected
 mission:
+  snapshot_iterations: [0, 2, 5, 10, 15, 20]  # the time steps of the paper's Fig. 8
   max_iterations: 20

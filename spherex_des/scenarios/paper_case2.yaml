@@ -30,4 +30,5 @@ comms:
 planner:
   mode: swarm
 mission:
+  snapshot_iterations: [0, 2, 6, 11, 15, 21]  # the time steps of the paper's Fig. 10
   max_iterations: 21
