@@ -43,6 +43,14 @@ def semantic_issues(s: Scenario) -> list[tuple[str, str]]:
         out.extend(_map_file_issues(s))
     elif not (0.0 <= ex <= c.length_m and 0.0 <= ey <= c.width_m):
         out.append(("cave.entrance_xy_m", f"entrance ({ex}, {ey}) lies outside the {c.length_m} x {c.width_m} m map"))
+    if c.min_ceiling_height_m is not None and c.min_ceiling_height_m > c.ceiling_height_m:
+        out.append(("cave.min_ceiling_height_m", f"lowest ceiling {c.min_ceiling_height_m} m exceeds the ceiling "
+                    f"height {c.ceiling_height_m} m"))
+    if c.ceiling_height_m < 2 * r.radius_m:
+        out.append(("cave.ceiling_height_m", f"a {2 * r.radius_m} m robot does not fit under a "
+                    f"{c.ceiling_height_m} m ceiling"))
+    if c.map_yaml and c.generator != "map_file":
+        out.append(("cave.map_yaml", f"a map file is given but cave.generator is {c.generator!r} (use map_file)"))
     if r.vision_radius_m < c.resolution_m:
         out.append(("robots.vision_radius_m", "vision radius is smaller than one grid cell"))
     for i, fault in enumerate(s.faults):

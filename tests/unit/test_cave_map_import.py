@@ -90,3 +90,12 @@ def test_scenario_names_the_key(tmp_path: Path) -> None:
 
     result = simulate(s.model_copy(update={"mission": s.mission.model_copy(update={"max_iterations": 2})}))
     assert result.metrics["hops"] >= 1
+
+
+def test_cave_cross_checks() -> None:
+    for overrides, key in ((["cave.generator=lava_tube", "cave.min_ceiling_height_m=9.0"], "cave.min_ceiling_height_m"),
+                           (["cave.ceiling_height_m=0.2"], "cave.ceiling_height_m"),
+                           (["cave.map_yaml=x.yaml"], "cave.map_yaml")):
+        with pytest.raises(ScenarioError) as info:
+            load_scenario("paper_case1", overrides)
+        assert key in str(info.value)

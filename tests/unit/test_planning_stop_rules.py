@@ -19,8 +19,8 @@ BASE = ["cave.resolution_m=0.05", "robots.count=4", "comms.data_product_bytes=10
     (["mission.max_iterations=2"], "iteration limit"),
     (["robots.propellant_kg=0.001", "mission.max_iterations=50"], "propellant exhausted"),
     (["mission.duration_s=60", "mission.max_iterations=50"], "mission time limit"),
-    # a 0.19 m ceiling leaves no room for a 0.15 m robot's arc: nobody can hop
-    (["cave.ceiling_height_m=0.19", "mission.max_iterations=50"], "no safe hop left"),
+    # under a 0.35 m ceiling the shortest allowed hop (1 m: apex 0.25 m + radius 0.15 m) does not fit
+    (["cave.ceiling_height_m=0.35", "planner.min_hop_m=1.0", "mission.max_iterations=50"], "no safe hop left"),
 ])
 def test_stop_reason_is_logged(overrides: list[str], reason: str) -> None:
     result = simulate(load_scenario("paper_case1", [*BASE, *overrides]), 1)
