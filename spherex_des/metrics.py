@@ -52,6 +52,7 @@ class _Tally:
         self.no_hops = 0
         self.loc_errors: list[float] = []
         self.loc_chain = 0
+        self.loc_by_chain: dict[int, list[float]] = {}
 
     def add(self, ev: Event) -> bool:
         """Fold one event in; return whether a time-series figure changed."""
@@ -89,6 +90,7 @@ class _Tally:
         elif kind == "localized":
             self.loc_errors.append(float(ev["error_m"]))
             self.loc_chain = max(self.loc_chain, int(ev["chain"]))
+            self.loc_by_chain.setdefault(int(ev["chain"]), []).append(float(ev["error_m"]))
             return False
         else:
             return kind == "msg_forwarded" and "energy_wh" in ev.fields
@@ -150,6 +152,9 @@ def compute_metrics(events: Iterable[Event], run_info: dict[str, Any]) -> dict[s
         "localization_error_m": {"p50": percentile(tally.loc_errors, 50), "p95": percentile(tally.loc_errors, 95),
                                  "max": max(tally.loc_errors) if tally.loc_errors else None},
         "localization_max_chain": tally.loc_chain,
+        "localization_error_by_chain_m": {
+            str(n): {"fixes": len(errs), "mean": sum(errs) / len(errs), "max": max(errs)}
+            for n, errs in sorted(tally.loc_by_chain.items())},
         "mirrors_deployed": tally.mirrors,
         "robots": tally.robots,
         "robots_lost": tally.lost,

@@ -63,3 +63,19 @@ def test_whole_run_zero_noise_estimates_equal_truth() -> None:
                                                    "mission.max_iterations=6", "comms.data_product_bytes=1024"]), 2)
     assert noisy.metrics["localization_error_m"]["max"] > 1e-4
     assert noisy.metrics["localization_max_chain"] >= 2
+
+
+def test_error_by_chain_metric_is_a_pure_function_of_the_fixes() -> None:
+    from spherex_des.events import EventLog
+    from spherex_des.metrics import compute_metrics
+
+    log = EventLog()
+    for chain, err in ((1, 0.1), (1, 0.3), (2, 0.5), (4, 1.0)):
+        log.emit(0.0, "localized", 1, estimate=[0.0, 0.0], truth=[0.0, 0.0], error_m=err, chain=chain,
+                 observer="base1")
+    m = compute_metrics(log.records, {})
+    assert m["localization_error_by_chain_m"] == {
+        "1": {"fixes": 2, "mean": 0.2, "max": 0.3}, "2": {"fixes": 1, "mean": 0.5, "max": 0.5},
+        "4": {"fixes": 1, "mean": 1.0, "max": 1.0}}
+    assert m["localization_error_m"] == {"p50": 0.4, "p95": 0.925, "max": 1.0}
+    assert m["localization_max_chain"] == 4
