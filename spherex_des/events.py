@@ -58,12 +58,16 @@ EVENT_KINDS: Final[dict[str, KindSpec]] = {
     "propellant_exhausted": KindSpec("hops", ("propellant_left_kg",)),
     # power
     "survival_power": KindSpec("mission", ("energy_wh", "energy_left_wh")),
+    "return_start": KindSpec("hops", ("reason", "held_bytes")),
+    "return_end": KindSpec("hops", ("reason",)),
+    "localized": KindSpec("hops", ("estimate", "truth", "error_m", "chain", "observer")),
     # sensing
     "scan": KindSpec("sensing", ("at", "new_cells", "explored_m2", "coverage", "energy_wh")),
     "battery_exhausted": KindSpec("faults", ("energy_left_wh",)),
     # comms
     "msg_created": KindSpec("comms", ("msg", "src", "dst", "size_bytes")),
     "msg_forwarded": KindSpec("comms", ("msg", "node", "next", "duration_s")),
+    "tx_failed": KindSpec("comms", ("msg", "node", "next", "energy_wh")),
     "msg_held": KindSpec("comms", ("msg", "node", "reason")),
     "msg_delivered": KindSpec("comms", ("msg", "src", "size_bytes", "latency_s", "hops")),
     "msg_dropped": KindSpec("comms", ("msg", "node", "size_bytes", "reason")),

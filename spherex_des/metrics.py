@@ -10,7 +10,8 @@ from spherex_des.events import Event
 
 #: The activity an event's ``energy_wh`` is booked under in ``energy_by_activity_wh``.
 ENERGY_ACTIVITY: dict[str, str] = {
-    "hop": "hop", "roll": "roll", "hover": "hover", "scan": "scan", "msg_forwarded": "radio_tx",
+    "hop": "hop", "roll": "roll", "hover": "hover", "scan": "scan",
+    "msg_forwarded": "radio_tx", "tx_failed": "radio_tx",
     "survival_power": "survival",
 }
 
@@ -65,6 +66,9 @@ class _Tally:
         self.rolls = 0
         self.roll_distance = 0.0
         self.energy_by_activity: dict[str, float] = {}
+        self.loc_errors: list[float] = []
+        self.loc_chain = 0
+        self.loc_by_chain: dict[int, list[float]] = {}
 
     def add(self, ev: Event) -> bool:
         """Fold one event in; return whether a time-series figure changed."""
@@ -125,8 +129,13 @@ class _Tally:
             if ev.get("medium") == "optical":
                 self.optical_bytes += int(ev.get("size_bytes", self._sizes.get(int(ev["msg"]), 0)))
             return "energy_wh" in ev.fields
+        elif kind == "localized":
+            self.loc_errors.append(float(ev["error_m"]))
+            self.loc_chain = max(self.loc_chain, int(ev["chain"]))
+            self.loc_by_chain.setdefault(int(ev["chain"]), []).append(float(ev["error_m"]))
+            return False
         else:
-            return kind == "survival_power" and "energy_wh" in ev.fields
+            return kind in ("survival_power", "tx_failed") and "energy_wh" in ev.fields
         return True
 
     def _beam(self, chain_power_w: list[float]) -> None:
@@ -239,6 +248,13 @@ class MetricsObserver:
             "bytes_in_flight": tally.bytes_generated - tally.bytes_delivered - tally.bytes_dropped,
             "latency_s": {"p50": percentile(lat, 50), "p95": percentile(lat, 95),
                           "max": max(lat) if lat else None},
+            "localization_error_m": {"p50": percentile(tally.loc_errors, 50),
+                                     "p95": percentile(tally.loc_errors, 95),
+                                     "max": max(tally.loc_errors) if tally.loc_errors else None},
+            "localization_max_chain": tally.loc_chain,
+            "localization_error_by_chain_m": {
+                str(n): {"fixes": len(errs), "mean": sum(errs) / len(errs), "max": max(errs)}
+                for n, errs in sorted(tally.loc_by_chain.items())},
             "mirrors_deployed": tally.mirrors,
             "beam_power_at_depth_w": tally.beam_power_at_depth,
             "trail_depth_m": max(tally.mirror_depth_m.values()),

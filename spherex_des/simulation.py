@@ -31,6 +31,8 @@ class RunResult:
         Rows of ``timeseries.csv``.
     partial : bool
         Whether the run was interrupted before its end.
+    snapshots : list of dict
+        Map snapshots taken at ``mission.snapshot_iterations`` (arrays by name, see ``docs/design-cave.md``).
     """
 
     scenario: Scenario
@@ -38,6 +40,7 @@ class RunResult:
     events: list[Event] = field(default_factory=list)
     timeseries: list[dict[str, float]] = field(default_factory=list)
     partial: bool = False
+    snapshots: list[dict[str, Any]] = field(default_factory=list)
 
 
 class Simulation:
@@ -100,7 +103,8 @@ class Simulation:
         self.invariants.check_end(metrics)
         if partial:
             metrics["stop_reason"] = "interrupted"
-        return RunResult(self.scenario, metrics, self.log.records, self.tally.finish(), partial)
+        return RunResult(self.scenario, metrics, self.log.records, self.tally.finish(), partial,
+                         list(world.team.snapshots))
 
 
 def simulate(scenario: Scenario, seed: int | None = None) -> RunResult:

@@ -10,7 +10,7 @@ import numpy as np
 import simpy
 
 from spherex_des.agents.battery import Battery
-from spherex_des.cave.sensing import disk_scan
+from spherex_des.cave.sensing import scan as sense
 from spherex_des.physics.ceiling import ceiling_profile, scatter_offset_m
 from spherex_des.physics.energy import roll_duration_s
 from spherex_des.physics.hop import HopTrajectory, InfeasibleHopError, solve_hop
@@ -136,14 +136,28 @@ class Robot:
         yield self.env.timeout(cfg.plan_duration_s)
         if not self.can_hop:
             return False
-        plan = self.team.plan_for(self)
+        returning = self.team.returning
+        if returning:
+            back = self.team.plan_return(self)
+            if back is None:  # linked to the base already: wait for the group's upload
+                if self.team.all_linked_to_base():
+                    yield self.team.mesh.drained()
+                    self.team.check_upload_done()
+                return False
+            plan: HopPlan | str = back
+        else:
+            plan = self.team.plan_for(self)
         if isinstance(plan, str):
             self.team.log.emit(self.env.now, "no_hop", self.id, reason=plan)
             return False
+        start = self.xyz
         flown = yield from self.hop(plan)
         if not flown:
             return False
-        yield from self.scan()
+        self.team.localize(self, start)
+        self.team.landed(self, returning)
+        if not returning:  # the trail back is known ground: no new scan
+            yield from self.scan()
         return True
 
     def floor_z_at(self, x_m: float, y_m: float, default_m: float) -> float:
@@ -298,7 +312,7 @@ class Robot:
         if not self.alive:
             return
         known = self.team.known
-        new = disk_scan(known, self.xyz[0], self.xyz[1], cfg.vision_radius_m)
+        new = sense(known, self.xyz[0], self.xyz[1], cfg.vision_radius_m, self.team.scenario.cave.sensing_model)
         self.team.log.emit(self.env.now, "scan", self.id, at=list(self.xyz), new_cells=new,
                            explored_m2=known.explored_area_m2, coverage=known.coverage, energy_wh=energy_wh)
         self.team.mesh.send(self.id, "base0", self.team.scenario.comms.data_product_bytes)

@@ -193,7 +193,10 @@ class Mesh:
                     yield self.env.timeout(duration_s)
                 energy_wh = self.draw_energy(msg.holder, duration_s)
                 if nxt not in self.positions or not self.graph.has_edge(msg.holder, nxt):
-                    continue  # the receiver moved away or died: try again on the new route
+                    # the receiver moved away or died: the energy is spent, try again on the new route
+                    self.log.emit(self.env.now, "tx_failed", robot_of(msg.holder), msg=msg.msg_id,
+                                  node=str(msg.holder), next=str(nxt), energy_wh=energy_wh)
+                    continue
                 sender = msg.holder
                 msg.holder = nxt
                 msg.hops += 1

@@ -17,7 +17,7 @@ import numpy.typing as npt
 from spherex_des.cave.generators import build_cave
 from spherex_des.cave.grid import CaveMap
 from spherex_des.cave.known import KnownMap
-from spherex_des.cave.sensing import disk_scan
+from spherex_des.cave.sensing import scan as sense
 from spherex_des.events import Event
 from spherex_des.rng import RandomStreams
 from spherex_des.scenario import Scenario
@@ -33,11 +33,11 @@ def ground_truth(scenario: Scenario) -> CaveMap:
 def reveal_scan(known: KnownMap, scan: Event, scenario: Scenario) -> int:
     """Apply one ``scan`` event to ``known``; return the cells it newly revealed.
 
-    This mirrors what the robot's sensor did during the run (currently the paper's disk of
-    ``robots.vision_radius_m`` around the scan position).
+    This repeats what the robot's sensor did during the run: the scenario's ``cave.sensing_model``
+    (line-of-sight ray casting, or the paper's disk) of ``robots.vision_radius_m`` around the scan position.
     """
     at = scan["at"]
-    return disk_scan(known, float(at[0]), float(at[1]), scenario.robots.vision_radius_m)
+    return sense(known, float(at[0]), float(at[1]), scenario.robots.vision_radius_m, scenario.cave.sensing_model)
 
 
 def replay_snapshots(truth: CaveMap, scenario: Scenario, events: Iterable[Event], times_s: Sequence[float],

@@ -91,7 +91,9 @@ def test_exact_opening_trace() -> None:
         (20.0, "scan", 2),
         (20.0, "msg_created", 2),
     ]
-    hop1, scan1, _, hop2 = events[7:11]
+    assert [e.kind for e in events[7:12]] == ["hop", "localized", "scan", "msg_created", "hop"]
+    hop1, fix1, scan1, _, hop2 = events[7:12]
+    assert fix1.t == hop1.t and fix1.robot == 1  # the landing is measured by a stationary neighbour
     g = scenario.body.g_mps2
     turn_s = scenario.robots.attitude_time_s
     # robot 1 plans for 1 s, points its thruster, then flies the 45-degree hop: tau = sqrt(2 d / g)

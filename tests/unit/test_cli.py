@@ -53,8 +53,9 @@ def test_run_writes_a_complete_run_directory(tmp_path: Path, capsys: pytest.Capt
     text = capsys.readouterr().out
     assert "T+00:00:00.0" in text and "mission_start" in text and "hop" in text
     assert str(out) in text  # summary names the run directory
-    assert sorted(p.name for p in out.iterdir()) == ["events.jsonl", "metrics.json", "scenario.yaml",
-                                                   "timeseries.csv"]
+    assert sorted(p.name for p in out.iterdir() if p.is_file()) == ["events.jsonl", "metrics.json", "scenario.yaml",
+                                                                  "timeseries.csv"]
+    assert not any(p.name.startswith(".") for p in out.iterdir())  # no temporary file left behind
     metrics = json.loads((out / "metrics.json").read_text())
     for key in ("scenario", "seed", "sim_time_s", "wall_time_s", "events_processed", "event_log_sha256",
                 "coverage_fraction", "explored_area_m2", "max_depth_m", "hops", "propellant_used_kg",

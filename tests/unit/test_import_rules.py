@@ -58,3 +58,15 @@ def test_matplotlib_only_in_report() -> None:
                  if p.relative_to(PKG).parts[0] != "report"
                  and any(n.startswith("matplotlib") for n in imports_of(p))]
     assert offenders == []
+
+
+def test_pillow_only_for_pictures_and_map_files() -> None:
+    allowed = {("report",), ("cave", "map_import.py")}
+    offenders = []
+    for p in PKG.rglob("*.py"):
+        parts = p.relative_to(PKG).parts
+        if parts[:1] in allowed or parts[:2] in allowed:
+            continue
+        if any(n.split(".")[0] == "PIL" for n in imports_of(p)):
+            offenders.append("/".join(parts))
+    assert offenders == []

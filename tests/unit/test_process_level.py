@@ -33,13 +33,15 @@ def test_same_seed_same_bytes_across_processes(tmp_path: Path, cli_env: dict[str
 
 def test_ctrl_c_leaves_a_consistent_partial_run(tmp_path: Path, cli_env: dict[str, str]) -> None:
     out = tmp_path / "interrupted"
+    # a run far longer than the test: 60 robots in the 420 m tube
     args = cli("run", "lunar_pit", "--quiet", "--out", str(out), "--set", "mission.max_iterations=10000",
-               "--set", "mission.coverage_target=1.0")
+               "--set", "robots.count=60")
     proc = subprocess.Popen(args, env=cli_env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     tmp_events = out / ".events.jsonl.tmp"
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and not (tmp_events.exists() and tmp_events.stat().st_size > 20_000):
         time.sleep(0.05)
+    assert proc.poll() is None, "the run ended before it could be interrupted"
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err.decode()
