@@ -60,6 +60,7 @@ EVENT_KINDS: Final[dict[str, KindSpec]] = {
     "msg_created": KindSpec("comms", ("msg", "src", "dst", "size_bytes")),
     "msg_forwarded": KindSpec("comms", ("msg", "node", "next", "duration_s")),
     "msg_held": KindSpec("comms", ("msg", "node", "reason")),
+    "msg_rerouted": KindSpec("comms", ("msg", "node", "old_next", "new_next")),
     "msg_delivered": KindSpec("comms", ("msg", "src", "size_bytes", "latency_s", "hops")),
     "msg_dropped": KindSpec("comms", ("msg", "node", "size_bytes", "reason")),
     "link_change": KindSpec("comms", ("edges", "connected_to_base")),

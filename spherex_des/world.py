@@ -104,7 +104,7 @@ def build_world(scenario: Scenario, seed: int, log: EventLog) -> World:
         return robot.draw_energy(scenario.robots.radio_tx_power_w, duration_s) if robot else 0.0
 
     fixed = (("base0", "base1"),) if scenario.comms.skylight_link else ()
-    mesh = Mesh(env, log, scenario.comms, fixed, draw_radio_energy)
+    mesh = Mesh(env, log, scenario.comms, fixed, draw_radio_energy, cave, streams["comms"])
     mesh.add_node("base0", base0)
     mesh.add_node("base1", base1)
     team = Team(env, scenario, log, cave, known, mesh, streams["planner"], base1)

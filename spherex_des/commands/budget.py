@@ -8,7 +8,9 @@ from __future__ import annotations
 
 from typing import Any
 
-CALCULATORS: list[Any] = []
+from spherex_des.commands import budget_link, budget_transfer
+
+CALCULATORS: list[Any] = [budget_link, budget_transfer]
 
 
 def add_parser(sub: Any) -> None:

@@ -1,21 +1,35 @@
-"""Which nodes can talk to each other: link models as pure functions of positions."""
+"""Which nodes can talk to each other, and how well: link models as pure functions of positions.
+
+:func:`link_table` evaluates every pair of radios under the scenario's link model (disk, free
+space or log-distance, with optional rock blocking by ray casting on the cave's occupancy grid)
+and returns the received power, SNR, rate and packet error rate of each pair.
+:func:`link_adjacency` is the boolean matrix the planner checks connectivity with.
+"""
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
 
+from spherex_des.cave.grid import CaveMap
+from spherex_des.comms import budget
+from spherex_des.scenario.comms import Comms
+
 Positions = npt.NDArray[np.float64]
+FloatMatrix = npt.NDArray[np.float64]
+BoolMatrix = npt.NDArray[np.bool_]
 
 
-def pairwise_distance_m(positions: Positions) -> npt.NDArray[np.float64]:
+def pairwise_distance_m(positions: Positions) -> FloatMatrix:
     """Euclidean distance matrix of ``(n, 3)`` positions, m."""
     diff = positions[:, None, :] - positions[None, :, :]
-    dist: npt.NDArray[np.float64] = np.sqrt(np.einsum("ijk,ijk->ij", diff, diff))
+    dist: FloatMatrix = np.sqrt(np.einsum("ijk,ijk->ij", diff, diff))
     return dist
 
 
-def disk_adjacency(positions: Positions, range_m: float) -> npt.NDArray[np.bool_]:
+def disk_adjacency(positions: Positions, range_m: float) -> BoolMatrix:
     """Links of the disk model: nodes closer than ``range_m`` (no self-links).
 
     Parameters
@@ -30,8 +44,132 @@ def disk_adjacency(positions: Positions, range_m: float) -> npt.NDArray[np.bool_
     return adj
 
 
-def in_range_of(points: Positions, others: Positions, range_m: float) -> npt.NDArray[np.bool_]:
+def in_range_of(points: Positions, others: Positions, range_m: float) -> BoolMatrix:
     """``(m, n)`` mask: candidate point ``i`` is within ``range_m`` of node ``j``."""
     diff = points[:, None, :] - others[None, :, :]
-    mask: npt.NDArray[np.bool_] = np.einsum("ijk,ijk->ij", diff, diff) <= range_m * range_m
+    mask: BoolMatrix = np.einsum("ijk,ijk->ij", diff, diff) <= range_m * range_m
     return mask
+
+
+def rock_length_m(cave: CaveMap, a_xy: npt.ArrayLike, b_xy: npt.ArrayLike) -> float:
+    """Length of the straight segment ``a -> b`` (plan view) that runs through rock, m.
+
+    The segment is sampled every half cell; a sample off the map counts as rock.
+    """
+    a = np.asarray(a_xy, dtype=float)[:2]
+    b = np.asarray(b_xy, dtype=float)[:2]
+    length = float(np.hypot(*(b - a)))
+    geo = cave.geometry
+    if length == 0.0:
+        return 0.0
+    n = max(2, int(np.ceil(2.0 * length / geo.resolution_m)) + 1)
+    s = (np.arange(n) + 0.5) / n
+    pts = a[None, :] + s[:, None] * (b - a)[None, :]
+    cols = np.floor((pts[:, 0] - geo.origin_xy_m[0]) / geo.resolution_m).astype(np.int64)
+    rows = np.floor((pts[:, 1] - geo.origin_xy_m[1]) / geo.resolution_m).astype(np.int64)
+    inside = (rows >= 0) & (rows < geo.shape[0]) & (cols >= 0) & (cols < geo.shape[1])
+    rock = ~inside
+    rock[inside] = cave.occupied[rows[inside], cols[inside]]
+    return float(np.count_nonzero(rock)) * length / n
+
+
+@dataclass(frozen=True)
+class LinkTable:
+    """Every pair of radios under a link model (all ``(n, n)`` matrices, symmetric).
+
+    Attributes
+    ----------
+    adjacency : ndarray of bool
+        Whether the link exists (no self-links).
+    distance_m : ndarray
+        Distance, m.
+    path_loss_db : ndarray
+        Path loss including rock, dB (the disk model reports free-space loss).
+    rx_power_dbm : ndarray
+        Received power after antenna gain and losses, dBm.
+    snr_db : ndarray
+        SNR after the pointing loss, dB.
+    rate_bps : ndarray
+        Full-band data rate, bit/s.
+    per : ndarray
+        Packet error rate of one transmission.
+    """
+
+    adjacency: BoolMatrix
+    distance_m: FloatMatrix
+    path_loss_db: FloatMatrix
+    rx_power_dbm: FloatMatrix
+    snr_db: FloatMatrix
+    rate_bps: FloatMatrix
+    per: FloatMatrix
+
+
+def link_table(positions_xyz: npt.ArrayLike, config: Comms, cave: CaveMap | None = None) -> LinkTable:
+    """Evaluate every pair of ``(n, 3)`` positions (m) under ``config``'s link model.
+
+    Parameters
+    ----------
+    positions_xyz : array_like, shape (n, 3)
+        Radio positions, m.
+    config : Comms
+        The scenario's ``comms`` section.
+    cave : CaveMap, optional
+        Ground truth for rock blocking; without it ``rock_model`` is ignored.
+    """
+    xyz = np.asarray(positions_xyz, dtype=float).reshape(-1, 3)
+    n = xyz.shape[0]
+    dist = pairwise_distance_m(xyz)
+    safe = np.maximum(dist, 1e-3)
+    if config.link_model == "log_distance":
+        loss = np.asarray(budget.log_distance_loss_db(safe, config.frequency_hz, config.path_loss_exponent,
+                                                      config.reference_distance_m), dtype=float)
+    else:
+        loss = np.asarray(budget.fspl_db(safe, config.frequency_hz), dtype=float)
+    mpl = budget.max_path_loss_db(config.tx_power_dbm, config.antenna_gain_db, config.rx_sensitivity_dbm,
+                                  config.losses_db)
+    adj = dist <= config.range_m if config.link_model == "disk" else loss <= mpl
+    np.fill_diagonal(adj, False)
+    if cave is not None and config.rock_model != "none":
+        for i, j in zip(*np.nonzero(np.triu(adj, 1)), strict=True):
+            rock = rock_length_m(cave, xyz[i], xyz[j])
+            if rock <= 0.0:
+                continue
+            if config.rock_model == "block":
+                adj[i, j] = adj[j, i] = False
+            else:
+                loss[i, j] = loss[j, i] = loss[i, j] + config.rock_loss_db_per_m * rock
+                if config.link_model != "disk" and loss[i, j] > mpl:
+                    adj[i, j] = adj[j, i] = False
+    rx = config.tx_power_dbm + config.antenna_gain_db - config.losses_db - loss
+    snr = rx - config.pointing_loss_db - budget.noise_power_dbm(config.noise_temperature_k, config.bandwidth_hz)
+    if config.rate_model == "shannon":
+        rate = np.asarray(budget.link_rate_bps(snr, config.bandwidth_hz, config.min_ebn0_db), dtype=float)
+    else:
+        rate = np.full((n, n), config.rate_bps)
+    if config.packet_error_rate is not None:
+        per = np.full((n, n), config.packet_error_rate)
+    else:
+        ebn0 = budget.ebn0_db(snr, config.bandwidth_hz, rate)
+        per = np.asarray(budget.packet_error_rate(budget.bpsk_ber(ebn0), config.packet_bits), dtype=float)
+    return LinkTable(adj, dist, loss, rx, snr, rate, per)
+
+
+def link_adjacency(positions_xyz: npt.ArrayLike, config: Comms, cave: CaveMap | None = None) -> BoolMatrix:
+    """Boolean link matrix of ``(n, 3)`` positions (m) under the scenario's link model.
+
+    This is the call the planner makes to check connectivity; with ``link_model: disk`` and no
+    rock model it equals :func:`disk_adjacency` with ``config.range_m``.
+    """
+    return link_table(positions_xyz, config, cave).adjacency
+
+
+def link_range_m(config: Comms) -> float:
+    """Longest possible link of the model (no rock), m: ``range_m`` for the disk, else the budget range."""
+    if config.link_model == "disk":
+        return config.range_m
+    mpl = budget.max_path_loss_db(config.tx_power_dbm, config.antenna_gain_db, config.rx_sensitivity_dbm,
+                                  config.losses_db)
+    if config.link_model == "log_distance":
+        return budget.log_distance_range_m(mpl, config.frequency_hz, config.path_loss_exponent,
+                                           config.reference_distance_m)
+    return budget.fspl_range_m(mpl, config.frequency_hz)

@@ -1,69 +1,52 @@
-"""Store-and-forward transport of data products over the mesh (SimPy processes).
+"""Store-and-forward packet transport of data products over the mesh (SimPy).
 
-Each message is a SimPy process that moves it hop by hop along the current Dijkstra route
-to its destination.  A node's radio is a ``simpy.Resource`` of capacity one, so a relay that
-carries everybody's traffic serialises it and becomes the bottleneck.  The route is recomputed
-at every hop, so a message follows the topology as robots move; when no route exists the
-message is held at its current node (store-carry-forward) until the topology changes, or
-dropped, as the scenario's ``unreachable_policy`` says.  Every byte is accounted for:
-generated = delivered + dropped + in flight.
+:class:`Mesh` owns the topology (a networkx graph rebuilt whenever a radio is added, moves or is
+removed), the Dijkstra next hops towards the destination, the messages in flight and every
+node's packet queue.  Time is advanced by one of two engines that share this state:
+
+* :class:`~spherex_des.comms.packet_engine.PacketEngine` (``fidelity: packet``) -- every packet
+  transmission attempt is its own SimPy event (the reference);
+* :class:`~spherex_des.comms.burst_engine.BurstEngine` (``fidelity: burst``) -- the departure
+  times of whole trains of packets are computed at once while the channel allocation stays
+  unchanged, and re-planned when it changes.
+
+A node holds a share of the channel while some message is *present* at it (its first packet has
+arrived and its last has not left); shares come from :mod:`spherex_des.comms.scheduler`.  When the
+topology changes, a packet whose next hop changed is rerouted (the attempt in progress is lost);
+packets at a node with no route are held (store-carry-forward) or their messages dropped, as
+``unreachable_policy`` says, and the log says which.  A packet that fails ``1 + arq_max_retries``
+attempts drops its message.  Every byte is accounted for: generated = delivered + dropped + in
+flight, at every moment.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Generator, Hashable
-from dataclasses import dataclass
+from collections.abc import Callable, Hashable
 from typing import Any
 
 import networkx as nx
+import numpy as np
 import simpy
 
-from spherex_des.comms.routing import build_topology, route
+from spherex_des.cave.grid import CaveMap
+from spherex_des.comms.packets import Message, NodeQueue, split_packets
+from spherex_des.comms.routing import build_topology, next_hops
+from spherex_des.comms.scheduler import allocate_shares
 from spherex_des.events import EventLog
 from spherex_des.scenario.comms import Comms
 
 Node = Hashable
 
-
-@dataclass
-class Message:
-    """A data product on its way to the base.
-
-    Attributes
-    ----------
-    msg_id : int
-        Sequence number, unique in the run.
-    src, dst : Node
-        Origin and destination nodes.
-    size_bytes : int
-        Payload size, B.
-    created_s : float
-        Creation time, s.
-    holder : Node
-        Node that currently stores the message.
-    hops : int
-        Links crossed so far.
-    held : bool
-        Whether it is waiting for a route.
-    """
-
-    msg_id: int
-    src: Node
-    dst: Node
-    size_bytes: int
-    created_s: float
-    holder: Node
-    hops: int = 0
-    held: bool = False
+__all__ = ["Mesh", "Message", "robot_of"]
 
 
 def robot_of(node: Node) -> int | None:
     """The robot id of a mesh node (robots are ints; bases are named strings)."""
-    return node if isinstance(node, int) else None
+    return node if isinstance(node, int) and not isinstance(node, bool) else None
 
 
 class Mesh:
-    """The radio network: topology, radios and the messages in flight.
+    """The radio network: topology, queues and the messages in flight.
 
     Parameters
     ----------
@@ -74,57 +57,117 @@ class Mesh:
     config : Comms
         The scenario's ``comms`` section.
     fixed_links : tuple of (Node, Node)
-        Links that exist whatever the distance (the skylight link).
+        Links that exist whatever the link model says (the skylight link).
     draw_energy : callable
         ``draw_energy(node, duration_s) -> energy_wh`` charges a transmitter's battery and returns
         the energy used (0 for bases).
+    cave : CaveMap, optional
+        Ground truth for the rock models of the link budget.
+    rng : numpy.random.Generator, optional
+        The ``comms`` random stream (packet errors); required when links can lose packets.
     """
 
     def __init__(self, env: simpy.Environment, log: EventLog, config: Comms,
                  fixed_links: tuple[tuple[Node, Node], ...],
-                 draw_energy: Callable[[Node, float], float]) -> None:
+                 draw_energy: Callable[[Node, float], float], cave: CaveMap | None = None,
+                 rng: np.random.Generator | None = None) -> None:
+        from spherex_des.comms.burst_engine import BurstEngine
+        from spherex_des.comms.packet_engine import PacketEngine
+
         self.env = env
         self.log = log
         self.config = config
         self.fixed_links = fixed_links
         self.draw_energy = draw_energy
+        self.cave = cave
+        self.rng = rng if rng is not None else np.random.default_rng(0)
         self.positions: dict[Node, tuple[float, float, float]] = {}
-        self.radios: dict[Node, simpy.Resource] = {}
         self.graph: nx.Graph = nx.Graph()
         self.in_flight: dict[int, Message] = {}
-        self._procs: dict[int, simpy.Process] = {}
+        self.messages: dict[int, Message] = {}
+        self.queues: dict[Node, NodeQueue] = {}
+        self.rank: dict[Node, int] = {}
+        self.sink: Node | None = None
+        self.next_hop: dict[Node, Node] = {}
+        self.route_cost: dict[Node, float] = {}
+        self.shares: dict[Node, float] = {}
+        self.generated_bytes = 0
+        self.delivered_bytes = 0
+        self.dropped_bytes = 0
         self._next_id = 0
-        self._changed = env.event()
+        self._busy = False
+        self._deferred: list[Callable[[], None]] = []
         self._drained = env.event()
+        self.engine: PacketEngine | BurstEngine = (
+            PacketEngine(self) if config.fidelity == "packet" else BurstEngine(self))
 
-    # -- topology -----------------------------------------------------------------------------
+    # -- the guarded entry point ------------------------------------------------------------------
+    def run_guarded(self, action: Callable[[], None], full_sync: bool = True) -> None:
+        """Bring the state to ``env.now``, apply ``action``, then let the engine re-plan.
+
+        Actions requested while one is running (a robot whose battery dies while its packet is
+        being logged) are queued and applied right after, at the same time.
+        """
+        if self._busy:
+            self._deferred.append(action)
+            return
+        self._busy = True
+        try:
+            self.engine.sync(full_sync)
+            action()
+            while self._deferred:
+                self._deferred.pop(0)()
+            self.engine.changed()
+            self._check_drained()
+        finally:
+            self._busy = False
+
+    # -- topology ---------------------------------------------------------------------------------
     def add_node(self, node: Node, xyz: tuple[float, float, float]) -> None:
         """Bring a radio online at a position (m)."""
-        self.positions[node] = xyz
-        self.radios[node] = simpy.Resource(self.env, capacity=1)
-        self._rebuild()
+        def action() -> None:
+            self.positions[node] = xyz
+            self.queues.setdefault(node, NodeQueue())
+            self.rank.setdefault(node, len(self.rank))
+            self._topology_changed()
+        self.run_guarded(action)
 
     def move_node(self, node: Node, xyz: tuple[float, float, float]) -> None:
         """Update a node's position after it moved (m)."""
-        if node in self.positions:
-            self.positions[node] = xyz
-            self._rebuild()
-
-    def remove_node(self, node: Node, reason: str) -> None:
-        """Take a node off the mesh; the messages it stored are dropped."""
         if node not in self.positions:
             return
-        del self.positions[node]
-        self._rebuild()
-        for msg in [m for m in self.in_flight.values() if m.holder == node]:
-            proc = self._procs.get(msg.msg_id)
-            if proc is not None and proc.is_alive:
-                proc.interrupt(reason)
+        moved = dict(self.positions)
+        moved[node] = xyz
+        graph = build_topology(moved, self.config, self.cave, self.fixed_links)
+        nxt, cost = self._routes_of(graph)
+        if not self._busy and self._signature(graph, nxt) == self._signature(self.graph, self.next_hop):
+            # same next hops at the same rates and error rates: the transport is unaffected
+            self.positions[node] = xyz
+            self.graph, self.next_hop, self.route_cost = graph, nxt, cost
+            return
 
-    def _rebuild(self) -> None:
-        self.graph = build_topology(self.positions, self.config.range_m, self.fixed_links)
-        changed, self._changed = self._changed, self.env.event()
-        changed.succeed()
+        def action() -> None:
+            self.positions[node] = xyz
+            self._topology_changed(graph)
+        self.run_guarded(action)
+
+    def remove_node(self, node: Node, reason: str) -> None:
+        """Take a node off the mesh; the messages whose packets it stored are dropped."""
+        if node not in self.positions:
+            return
+
+        def action() -> None:
+            if node not in self.positions:
+                return
+            del self.positions[node]
+            queue = self.queues.get(node)
+            if queue is not None:
+                for msg_id in sorted(queue.counts):
+                    self.drop_message(self.messages[msg_id], node, reason)
+            for msg in self.in_flight.values():
+                msg.present.discard(node)
+            self._topology_changed()
+        self.run_guarded(action)
 
     def connected_to(self, node: Node) -> set[Node]:
         """Nodes with a path to ``node``."""
@@ -132,7 +175,101 @@ class Mesh:
             return set()
         return set(nx.node_connected_component(self.graph, node))
 
-    # -- traffic ------------------------------------------------------------------------------
+    def _signature(self, graph: nx.Graph, nxt: dict[Node, Node]) -> list[tuple[Any, ...]]:
+        """What the transport sees of a topology: each node's next hop, its rate and error rate."""
+        out = []
+        for node in sorted(nxt, key=self.rank.__getitem__):
+            edge = graph.edges[node, nxt[node]]
+            out.append((node, nxt[node], edge["rate_bps"], edge["per"]))
+        return out
+
+    def _routes_of(self, graph: nx.Graph) -> tuple[dict[Node, Node], dict[Node, float]]:
+        if self.sink is None or self.sink not in graph:
+            return {}, {}
+        return next_hops(graph, self.sink, self.config.routing_weight)
+
+    def _topology_changed(self, graph: nx.Graph | None = None) -> None:
+        """Rebuild the graph and next hops; reroute, hold or drop the packets they affect."""
+        old_next = dict(self.next_hop)
+        if graph is None or graph.number_of_nodes() != len(self.positions):
+            graph = build_topology(self.positions, self.config, self.cave, self.fixed_links)
+        self.graph = graph
+        self._update_routes()
+        cfg = self.config
+        for node in sorted(self.queues, key=self.rank.__getitem__):
+            queue = self.queues[node]
+            if not queue or node == self.sink:
+                continue
+            new = self.next_hop.get(node)
+            old = old_next.get(node)
+            if new is not None:
+                if new != old:
+                    if queue.work_left is not None:
+                        self._charge_partial(node, queue)
+                        queue.reset_head()
+                    for msg_id in sorted(queue.counts):
+                        msg = self.messages[msg_id]
+                        msg.held = False
+                        self.log.emit(self.env.now, "msg_rerouted", robot_of(node), msg=msg_id, node=str(node),
+                                      old_next=None if old is None else str(old), new_next=str(new))
+                continue
+            if queue.work_left is not None:
+                self._charge_partial(node, queue)
+                queue.reset_head()
+            for msg_id in sorted(queue.counts):
+                msg = self.messages[msg_id]
+                if cfg.unreachable_policy == "drop":
+                    self.drop_message(msg, node, "no route to destination")
+                elif not msg.held and all(self.next_hop.get(n) is None for n in self._locations(msg)):
+                    msg.held = True
+                    self.log.emit(self.env.now, "msg_held", robot_of(node), msg=msg_id, node=str(node),
+                                  reason="no route to destination")
+        self._prune_presence()
+
+    def _update_routes(self) -> None:
+        self.next_hop, self.route_cost = self._routes_of(self.graph)
+
+    def _locations(self, msg: Message) -> list[Node]:
+        return [n for n, q in self.queues.items() if n in self.positions and msg.msg_id in q.counts]
+
+    def _prune_presence(self) -> None:
+        """After a topology change a message stays present only where its packets are or will pass."""
+        for msg in self.in_flight.values():
+            ahead: set[Node] = set()
+            for node in self._locations(msg):
+                hop: Node | None = node
+                while hop is not None and hop not in ahead and hop != msg.dst:
+                    ahead.add(hop)
+                    hop = self.next_hop.get(hop)
+            msg.present &= ahead
+
+    # -- channel access ---------------------------------------------------------------------------
+    def active_links(self) -> list[tuple[Node, Node]]:
+        """Links that hold a share of the channel: ``(node, next hop)`` where a message is present."""
+        present: set[Node] = set()
+        for msg in self.in_flight.values():
+            present |= msg.present
+        out = [(n, self.next_hop[n]) for n in present if n in self.next_hop and n in self.positions]
+        return sorted(out, key=lambda link: self.rank[link[0]])
+
+    def allocate(self) -> dict[Node, float]:
+        """Shares of the channel for the active links (see :mod:`spherex_des.comms.scheduler`)."""
+        links = self.active_links()
+        backlog = {u: self.queues[u].bits_queued(self.env.now) for u, _ in links}
+        return allocate_shares(links, backlog, self.config)
+
+    def link(self, node: Node) -> tuple[Node, dict[str, Any]] | None:
+        """``(next hop, edge data)`` of a node's route, or ``None``."""
+        nxt = self.next_hop.get(node)
+        if nxt is None or node not in self.positions:
+            return None
+        return nxt, self.graph.edges[node, nxt]
+
+    def order_key(self, node: Node) -> tuple[float, int]:
+        """Processing order of simultaneous events: farthest from the destination first, then by rank."""
+        return (-self.route_cost.get(node, 0.0), self.rank[node])
+
+    # -- traffic ----------------------------------------------------------------------------------
     @property
     def active(self) -> int:
         """Messages in flight that are not waiting for a route."""
@@ -146,63 +283,119 @@ class Mesh:
             return ev
         return self._drained
 
-    def send(self, src: Node, dst: Node, size_bytes: int) -> Message:
-        """Create a message at ``src`` and start moving it to ``dst``."""
-        self._next_id += 1
-        msg = Message(self._next_id, src, dst, size_bytes, self.env.now, src)
-        self.in_flight[msg.msg_id] = msg
-        self.log.emit(self.env.now, "msg_created", robot_of(src), msg=msg.msg_id, src=str(src), dst=str(dst),
-                      size_bytes=size_bytes)
-        self._procs[msg.msg_id] = self.env.process(self.deliver(msg))
-        return msg
-
-    def _finish(self, msg: Message) -> None:
-        self.in_flight.pop(msg.msg_id, None)
-        self._procs.pop(msg.msg_id, None)
-        self._check_drained()
-
     def _check_drained(self) -> None:
         if self.active == 0 and not self._drained.triggered:
             drained, self._drained = self._drained, self.env.event()
             drained.succeed()
 
-    def deliver(self, msg: Message) -> Generator[simpy.Event, Any, None]:
-        """Move one message hop by hop to its destination (the message's process)."""
-        cfg = self.config
-        try:
-            while msg.holder != msg.dst:
-                path = route(self.graph, msg.holder, msg.dst, cfg.routing_weight)
-                if path is None:
-                    if cfg.unreachable_policy == "drop":
-                        self.log.emit(self.env.now, "msg_dropped", robot_of(msg.holder), msg=msg.msg_id,
-                                      node=str(msg.holder), size_bytes=msg.size_bytes, reason="no route")
-                        self._finish(msg)
-                        return
-                    if not msg.held:
-                        msg.held = True
-                        self.log.emit(self.env.now, "msg_held", robot_of(msg.holder), msg=msg.msg_id,
-                                      node=str(msg.holder), reason="no route to destination")
-                        self._check_drained()
-                    yield self._changed
-                    continue
-                msg.held = False
-                nxt = path[1]
-                with self.radios[msg.holder].request() as req:
-                    yield req
-                    duration_s = msg.size_bytes * 8 / cfg.rate_bps
-                    yield self.env.timeout(duration_s)
-                energy_wh = self.draw_energy(msg.holder, duration_s)
-                if nxt not in self.positions or not self.graph.has_edge(msg.holder, nxt):
-                    continue  # the receiver moved away or died: try again on the new route
-                sender = msg.holder
-                msg.holder = nxt
-                msg.hops += 1
-                self.log.emit(self.env.now, "msg_forwarded", robot_of(sender), msg=msg.msg_id, node=str(sender),
-                              next=str(nxt), duration_s=duration_s, energy_wh=energy_wh)
-            self.log.emit(self.env.now, "msg_delivered", robot_of(msg.src), msg=msg.msg_id, src=str(msg.src),
-                          size_bytes=msg.size_bytes, latency_s=self.env.now - msg.created_s, hops=msg.hops)
-            self._finish(msg)
-        except simpy.Interrupt as interrupt:
-            self.log.emit(self.env.now, "msg_dropped", robot_of(msg.holder), msg=msg.msg_id, node=str(msg.holder),
-                          size_bytes=msg.size_bytes, reason=str(interrupt.cause))
-            self._finish(msg)
+    def send(self, src: Node, dst: Node, size_bytes: int) -> Message:
+        """Create a message at ``src`` and start moving it to ``dst``.
+
+        All messages in flight share one destination (the base); a second destination is refused
+        until the first one's messages are gone.
+        """
+        if self.in_flight and dst != self.sink:
+            raise ValueError(f"messages to {self.sink!r} are in flight; one destination at a time (got {dst!r})")
+        count, last_bits = split_packets(size_bytes, self.config.packet_bits)
+        self._next_id += 1
+        msg = Message(self._next_id, src, dst, size_bytes, self.env.now, count, last_bits, src)
+
+        def action() -> None:
+            if dst != self.sink:
+                self.sink = dst
+                self._update_routes()
+            self.messages[msg.msg_id] = msg
+            self.in_flight[msg.msg_id] = msg
+            self.generated_bytes += size_bytes
+            self.log.emit(self.env.now, "msg_created", robot_of(src), msg=msg.msg_id, src=str(src), dst=str(dst),
+                          size_bytes=size_bytes, packets=count)
+            if src == dst:
+                msg.delivered_packets = count
+                self.delivered(msg)
+                return
+            if src not in self.positions:
+                self.drop_message(msg, src, "source is not on the mesh")
+                return
+            queue = self.queues[src]
+            now = self.env.now
+            bits = np.full(count, float(self.config.packet_bits))
+            bits[-1] = float(last_bits)
+            queue.extend(msg.msg_id, bits, now)
+            msg.present.add(src)
+            if self.next_hop.get(src) is None:
+                if self.config.unreachable_policy == "drop":
+                    self.drop_message(msg, src, "no route to destination")
+                else:
+                    msg.held = True
+                    self.log.emit(now, "msg_held", robot_of(src), msg=msg.msg_id, node=str(src),
+                                  reason="no route to destination")
+        self.run_guarded(action)
+        return msg
+
+    # -- what the engines report ------------------------------------------------------------------
+    def _charge_partial(self, node: Node, queue: NodeQueue) -> None:
+        """Book the airtime of an attempt that is abandoned (reroute), s."""
+        if queue and queue.work_left is not None:
+            msg = self.messages[queue.head()[0]]
+            msg.airtime_s[node] = msg.airtime_s.get(node, 0.0) + max(0.0, self.env.now - queue.mark_s)
+
+    def forwarded(self, msg: Message, node: Node, nxt: Node, extra_airtime_s: float = 0.0,
+                  extra_retx: int = 0) -> None:
+        """The last packet of ``msg`` has crossed ``node -> nxt``: log it and charge the sender."""
+        if msg.msg_id not in self.in_flight:
+            return
+        duration_s = msg.airtime_s.pop(node, 0.0) + extra_airtime_s
+        retx = msg.retransmissions.pop(node, 0) + extra_retx
+        energy_wh = self.draw_energy(node, duration_s)
+        msg.holder = nxt
+        msg.hops += 1
+        self.log.emit(self.env.now, "msg_forwarded", robot_of(node), msg=msg.msg_id, node=str(node), next=str(nxt),
+                      duration_s=duration_s, energy_wh=energy_wh, retransmissions=retx)
+
+    def delivered(self, msg: Message) -> None:
+        """Every packet of ``msg`` reached its destination."""
+        if msg.msg_id not in self.in_flight:
+            return
+        self.delivered_bytes += msg.size_bytes
+        self.log.emit(self.env.now, "msg_delivered", robot_of(msg.src), msg=msg.msg_id, src=str(msg.src),
+                      size_bytes=msg.size_bytes, latency_s=self.env.now - msg.created_s, hops=msg.hops)
+        self._finish(msg)
+
+    def drop_message(self, msg: Message, node: Node, reason: str) -> None:
+        """Drop a message: its packets disappear from every queue and the log says why."""
+        if msg.msg_id not in self.in_flight:
+            return
+        for queue in self.queues.values():
+            queue.remove_message(msg.msg_id)
+        msg.present.clear()
+        self.dropped_bytes += msg.size_bytes
+        self.log.emit(self.env.now, "msg_dropped", robot_of(node), msg=msg.msg_id, node=str(node),
+                      size_bytes=msg.size_bytes, reason=reason)
+        self._finish(msg)
+
+    def _finish(self, msg: Message) -> None:
+        self.in_flight.pop(msg.msg_id, None)
+        self.messages.pop(msg.msg_id, None)
+        self._check_drained()
+
+    # -- bookkeeping ------------------------------------------------------------------------------
+    def sync(self) -> None:
+        """Bring the packet state up to ``env.now`` (the burst engine updates it lazily)."""
+        self.run_guarded(lambda: None)
+
+    def accounting(self) -> dict[str, int]:
+        """Bytes generated, delivered, dropped and in flight, and bits queued per message.
+
+        ``queued_bits + delivered_bits`` must equal the size of every message in flight.
+        """
+        self.sync()
+        in_flight_bytes = sum(m.size_bytes for m in self.in_flight.values())
+        queued = 0
+        for queue in self.queues.values():
+            queued += int(queue.arrays()[2].sum())
+        delivered_bits = 0
+        for msg in self.in_flight.values():
+            delivered_bits += sum(msg.bits_of(s, self.config.packet_bits) for s in range(msg.delivered_packets))
+        return {"generated_bytes": self.generated_bytes, "delivered_bytes": self.delivered_bytes,
+                "dropped_bytes": self.dropped_bytes, "in_flight_bytes": in_flight_bytes,
+                "queued_bits": queued, "delivered_bits_in_flight": delivered_bits}

@@ -8,19 +8,67 @@ from spherex_des.scenario.base import StrictModel, field
 
 
 class Comms(StrictModel):
-    """Links, routing and the data products robots send home."""
+    """Link budget, link model, routing, OFDMA channel and packet transport."""
 
-    link_model: Literal["disk"] = field(
-        "disk", "disk: a link exists when two nodes are closer than range_m")
+    # -- which links exist ------------------------------------------------------------------------
+    link_model: Literal["disk", "free_space", "log_distance"] = field(
+        "disk", "disk: a link exists closer than range_m (the paper's planner); free_space / log_distance: "
+        "a link exists where the received power reaches rx_sensitivity_dbm")
     range_m: float = field(5.0, "Link range of the disk model (the paper's planner uses 5 m)", "m", gt=0.0)
+    path_loss_exponent: float = field(3.0, "Exponent n of the log-distance model (2 is free space)", "",
+                                      ge=1.0, le=8.0)
+    reference_distance_m: float = field(1.0, "Reference distance d0 of the log-distance model (free space "
+                                        "below it)", "m", gt=0.0)
+    rock_model: Literal["none", "attenuate", "block"] = field(
+        "none", "Rock on the straight line between two radios (ray cast on the cave grid): ignored, adds "
+        "rock_loss_db_per_m per metre of rock, or removes the link")
+    rock_loss_db_per_m: float = field(25.0, "Extra path loss per metre of rock crossed (attenuate model)",
+                                      "dB/m", ge=0.0)
     skylight_link: bool = field(
         True, "Base 0 (pit rim) and Base 1 (pit floor) always see each other up the skylight")
+    # -- link budget (Table I) --------------------------------------------------------------------
+    tx_power_dbm: float = field(25.0, "Transmitted power (Table I)", "dBm", ge=-50.0, le=60.0)
+    antenna_gain_db: float = field(1.0, "Antenna gain of the link, the patch's worst direction (Table I)",
+                                   "dB", ge=-30.0, le=40.0)
+    rx_sensitivity_dbm: float = field(-80.0, "Receiver sensitivity (Table I)", "dBm", ge=-200.0, le=0.0)
+    frequency_hz: float = field(2.4e9, "Carrier frequency (Table I)", "Hz", gt=0.0)
+    losses_db: float = field(12.0, "Cable (3 dB) and cave channel (9 dB) losses (Table I)", "dB", ge=0.0)
+    # -- capacity (Table II) ----------------------------------------------------------------------
+    noise_temperature_k: float = field(200.0, "System noise temperature (Table II)", "K", gt=0.0)
     bandwidth_hz: float = field(20_000.0, "Channel bandwidth (Table II)", "Hz", gt=0.0)
-    rate_bps: float = field(20_000.0, "Data rate of every link", "bit/s", gt=0.0)
+    pointing_loss_db: float = field(18.0, "Antenna pointing loss (Table II)", "dB", ge=0.0)
+    min_ebn0_db: float = field(10.0, "Minimum Eb/N0 for reception (Table II); caps the rate", "dB")
+    rate_model: Literal["fixed", "shannon"] = field(
+        "fixed", "fixed: every link carries rate_bps; shannon: each link's rate from its SNR, capped so "
+        "that Eb/N0 >= min_ebn0_db")
+    rate_bps: float = field(20_000.0, "Full-band data rate of every link (fixed rate model)", "bit/s", gt=0.0)
+    # -- data and packets -------------------------------------------------------------------------
     data_product_bytes: int = field(1_048_576, "Size of the data product made by each scan (1 MiB)", "B",
                                     ge=1)
     packet_bits: int = field(1024, "Packet size (Table II)", "bit", ge=8)
-    routing_weight: Literal["distance", "hops"] = field(
-        "distance", "Edge cost for Dijkstra: link length or one per hop")
+    packet_error_rate: float | None = field(
+        None, "Fixed packet error rate of every link; null: from the link's Eb/N0 (uncoded BPSK)", "",
+        ge=0.0, lt=1.0)
+    arq_max_retries: int = field(7, "Retransmissions of a failed packet before its message is dropped", "",
+                                 ge=0, le=1000)
+    # -- channel access ---------------------------------------------------------------------------
+    channel: Literal["ofdma", "per_link"] = field(
+        "ofdma", "ofdma: all active links share one band of resource units; per_link: every link has a "
+        "full-band channel of its own (the paper's Fig. 4 assumption)")
+    resource_units: int = field(64, "OFDMA resource units (subcarrier groups) the band is divided into", "",
+                                ge=1, le=4096)
+    scheduler: Literal["equal", "backlog"] = field(
+        "equal", "Share of the band per active link: equal, or proportional to the bits it has queued")
+    half_duplex: bool = field(
+        True, "A relay does not transmit and receive at once (per_link channel; OFDMA shares are disjoint "
+        "resource units, so it holds there by construction)")
+    fidelity: Literal["burst", "packet"] = field(
+        "burst", "packet: one event per packet transmission (reference); burst: trains of packets on an "
+        "unchanged allocation in one step (exact, faster)")
+    # -- routing ----------------------------------------------------------------------------------
+    routing_weight: Literal["signal", "ett", "hops", "distance"] = field(
+        "signal", "Dijkstra edge cost: path loss in dB (the paper's signal-strength cost), expected "
+        "transmission time of a packet, one per hop, or link length")
     unreachable_policy: Literal["hold", "drop"] = field(
-        "hold", "A message whose next hop is unreachable is held (store-carry-forward) or dropped")
+        "hold", "Packets with no route to the destination are held (store-carry-forward) or their message "
+        "is dropped")

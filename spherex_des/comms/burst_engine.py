@@ -1,0 +1,438 @@
+"""``fidelity: burst`` -- exact event-saving transport: whole packet trains per allocation.
+
+While the channel allocation does not change, every node is a constant-rate FIFO server, so the
+departure time of each of its packets follows from the arrivals in closed form
+(:func:`~spherex_des.comms.trains.fifo_departures`).  The engine therefore *plans*: it computes the
+trains of all nodes at once, farthest from the destination first (a node's departures are the next
+hop's arrivals), finds the *horizon* -- the first moment the allocation of a transmitting node would
+change (a message appears at or leaves a node and the scheduler's shares change), or a packet
+exhausts its retries -- and sleeps until the next message-level record (a message has crossed a
+link) or the horizon.  At the horizon, or when the topology changes or a message is created, the
+state is *committed* at the current time (which packet is where, how many bits of the packet in
+progress are left) and re-planned.
+
+Lossless, this reproduces the packet engine's per-packet times up to rounding; with loss the
+number of attempts of each packet is drawn at once (geometric, truncated at the retry limit), so
+the two agree in distribution.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Hashable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import numpy.typing as npt
+
+from spherex_des.comms.scheduler import allocate_shares
+from spherex_des.comms.trains import fifo_departures, first_index_by_id, last_index_by_id, sum_by_id
+
+if TYPE_CHECKING:
+    from spherex_des.comms.transport import Mesh
+
+Node = Hashable
+
+#: Packets planned per node and plan; beyond them the plan ends (keeps re-planning cheap under huge backlogs).
+LOOKAHEAD_PACKETS = 16384
+
+IntArray = npt.NDArray[np.int64]
+FloatArray = npt.NDArray[np.float64]
+BoolArray = npt.NDArray[np.bool_]
+
+
+@dataclass
+class _Train:
+    """One node's planned packets, in FIFO order."""
+
+    node: Node
+    nxt: Node | None
+    rate_bps: float
+    msg: IntArray
+    seq: IntArray
+    bits: FloatArray
+    ready: FloatArray
+    start: FloatArray
+    depart: FloatArray
+    attempts: IntArray
+    doomed: BoolArray
+    own: BoolArray
+    head_in_progress: bool
+    head_work0: float
+    head_attempts0: int
+    tail: tuple[IntArray, IntArray, FloatArray, FloatArray, BoolArray] | None = None
+
+    def all_entries(self) -> tuple[IntArray, FloatArray, BoolArray]:
+        """``(msg, ready, own)`` of the planned entries and of the tail beyond the lookahead."""
+        if self.tail is None:
+            return self.msg, self.ready, self.own
+        return (np.concatenate([self.msg, self.tail[0]]), np.concatenate([self.ready, self.tail[3]]),
+                np.concatenate([self.own, self.tail[4]]))
+
+    @property
+    def paused(self) -> bool:
+        return self.rate_bps <= 0.0
+
+
+@dataclass(frozen=True)
+class _Record:
+    """A message whose last packet crosses a link (``kind`` 0) or that is complete (``kind`` 1) at ``t_s``."""
+
+    t_s: float
+    key: tuple[float, int]
+    kind: int
+    msg_id: int
+    node: Node
+    nxt: Node
+    airtime_s: float
+    retx: int
+
+
+class BurstEngine:
+    """Advances the mesh train by train (see the module docstring).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The state it advances.
+    """
+
+    def __init__(self, mesh: Mesh) -> None:
+        self.mesh = mesh
+        self.env = mesh.env
+        self.plans = 0
+        self._t0 = 0.0
+        self._trains: list[_Train] = []
+        self._records: list[_Record] = []
+        self._next_record = 0
+        self._dooms: list[tuple[float, int, Node, str]] = []
+        self._horizon = math.inf
+        self._dirty = True
+        self._wake = self.env.event()
+        self.proc = self.env.process(self.transmit())
+
+    # -- the process ------------------------------------------------------------------------------
+    def transmit(self) -> Any:
+        """Sleep until the next record or the horizon, then let the mesh catch up (the engine's process)."""
+        while True:
+            wake = self._wake
+            t_next = self._horizon
+            if self._next_record < len(self._records):
+                t_next = min(t_next, self._records[self._next_record].t_s)
+            if math.isinf(t_next):
+                yield wake
+            else:
+                yield self.env.timeout(max(0.0, t_next - self.env.now)) | wake
+            self.mesh.run_guarded(lambda: None, full_sync=False)
+
+    # -- engine interface -------------------------------------------------------------------------
+    def sync(self, full: bool = True) -> None:
+        """Emit the records due by now; commit the state at now if asked or at the horizon."""
+        if self._dirty:
+            return
+        now = self.env.now
+        self._emit_due(now)
+        if now >= self._horizon or (full and now > self._t0):
+            self._commit(now)
+            for t_s, msg_id, node, reason in self._dooms:
+                msg = self.mesh.in_flight.get(msg_id)
+                if t_s <= now and msg is not None:
+                    self.mesh.drop_message(msg, node, reason)
+            self._dirty = True
+        elif full:
+            self._dirty = True
+
+    def changed(self) -> None:
+        """Re-plan if the state was committed (or changed) since the last plan."""
+        if not self._dirty:
+            return
+        self._plan()
+        self._dirty = False
+        wake, self._wake = self._wake, self.env.event()
+        if not wake.triggered:
+            wake.succeed()
+
+    # -- records ----------------------------------------------------------------------------------
+    def _emit_due(self, now: float) -> None:
+        while self._next_record < len(self._records) and self._records[self._next_record].t_s <= now:
+            rec = self._records[self._next_record]
+            self._next_record += 1
+            msg = self.mesh.in_flight.get(rec.msg_id)
+            if msg is None:
+                continue
+            if rec.kind == 0:
+                self.mesh.forwarded(msg, rec.node, rec.nxt, rec.airtime_s, rec.retx)
+            else:
+                self.mesh.delivered(msg)
+
+    # -- planning ---------------------------------------------------------------------------------
+    def _present_sets(self) -> dict[Node, set[int]]:
+        present: dict[Node, set[int]] = {}
+        for msg in self.mesh.in_flight.values():
+            for node in msg.present:
+                present.setdefault(node, set()).add(msg.msg_id)
+        return present
+
+    def _links_of(self, present: dict[Node, set[int]]) -> list[tuple[Node, Node]]:
+        mesh = self.mesh
+        links = [(n, mesh.next_hop[n]) for n, ms in present.items()
+                 if ms and n in mesh.next_hop and n in mesh.positions]
+        return sorted(links, key=lambda link: mesh.rank[link[0]])
+
+    def _guess_shares(self, present: dict[Node, set[int]]) -> dict[Node, float] | None:
+        """Shares for the set of nodes the traffic will reach, if they hold for the nodes active now."""
+        mesh, cfg = self.mesh, self.mesh.config
+        if cfg.scheduler != "equal":
+            return None
+        reach: set[Node] = set()
+        for node, ms in present.items():
+            hop: Node | None = node
+            while ms and hop is not None and hop not in reach and hop != mesh.sink and hop in mesh.next_hop:
+                reach.add(hop)
+                hop = mesh.next_hop.get(hop)
+        links = sorted(((n, mesh.next_hop[n]) for n in reach), key=lambda link: mesh.rank[link[0]])
+        guess = allocate_shares(links, {}, cfg)
+        now_links = self._links_of(present)
+        now = allocate_shares(now_links, {}, cfg)
+        if any(guess.get(u) != share for u, share in now.items()):
+            return None
+        return guess
+
+    def _plan(self) -> None:
+        mesh = self.mesh
+        self.plans += 1
+        self._t0 = self.env.now
+        self._trains, self._records, self._next_record, self._dooms = [], [], 0, []
+        self._horizon = math.inf
+        mesh.shares = actual = mesh.allocate()
+        if not mesh.in_flight:
+            return
+        present = self._present_sets()
+        guess = self._guess_shares(present)
+        shares = guess if guess is not None else actual
+        self._build_trains(shares)
+        self._find_horizon(shares, present)
+
+    def _build_trains(self, shares: dict[Node, float]) -> None:
+        mesh, cfg, t0 = self.mesh, self.mesh.config, self._t0
+        max_attempts = 1 + cfg.arq_max_retries
+        nodes = sorted((n for n in mesh.queues if n in mesh.positions and n != mesh.sink), key=mesh.order_key)
+        incoming: dict[Node, list[tuple[IntArray, IntArray, FloatArray, FloatArray]]] = {}
+        for node in nodes:
+            queue = mesh.queues[node]
+            n_own = len(queue)
+            parts = incoming.pop(node, [])
+            if n_own == 0 and not parts:
+                continue
+            msg, seq, bits, ready = queue.arrays()
+            own = np.ones(n_own, dtype=bool)
+            if parts:
+                msg = np.concatenate([msg, *(p[0] for p in parts)])
+                seq = np.concatenate([seq, *(p[1] for p in parts)])
+                bits = np.concatenate([bits, *(p[2] for p in parts)])
+                ready = np.concatenate([ready, *(p[3] for p in parts)])
+                own = np.concatenate([own, np.zeros(len(msg) - n_own, dtype=bool)])
+                if ready.size > 1 and bool(np.any(ready[1:] < ready[:-1])):
+                    order = np.argsort(ready, kind="stable")
+                    msg, seq, bits, ready, own = msg[order], seq[order], bits[order], ready[order], own[order]
+            link = mesh.link(node)
+            tail = None
+            if link is not None and shares.get(node, 0.0) > 0.0 and len(msg) > LOOKAHEAD_PACKETS:
+                cut = LOOKAHEAD_PACKETS
+                tail = (msg[cut:], seq[cut:], bits[cut:], ready[cut:], own[cut:])
+                msg, seq, bits, ready, own = msg[:cut], seq[:cut], bits[:cut], ready[:cut], own[:cut]
+            n = len(msg)
+            head_ip = queue.work_left is not None and n_own > 0
+            work0 = float(queue.work_left) if head_ip and queue.work_left is not None else 0.0
+            rate = shares.get(node, 0.0) * float(link[1]["rate_bps"]) if link is not None else 0.0
+            if link is None or rate <= 0.0:
+                inf = np.full(n, np.inf)
+                self._trains.append(_Train(node, None if link is None else link[0], 0.0, msg, seq, bits, ready, inf,
+                                           inf, np.zeros(n, np.int64), np.zeros(n, bool), own, head_ip, work0,
+                                           queue.attempts))
+                continue
+            nxt, edge = link
+            per = float(edge["per"])
+            if per > 0.0:
+                draws = mesh.rng.geometric(1.0 - per, size=n).astype(np.int64)
+                allowed = np.full(n, max_attempts, dtype=np.int64)
+                if head_ip:
+                    allowed[0] = max(1, max_attempts - queue.attempts + 1)
+                doomed = draws > allowed
+                attempts = np.minimum(draws, allowed)
+            else:
+                attempts = np.ones(n, dtype=np.int64)
+                doomed = np.zeros(n, dtype=bool)
+            work = attempts * bits
+            if head_ip:
+                work[0] = work0 + (attempts[0] - 1) * bits[0]
+            service = work / rate
+            depart = fifo_departures(ready, service, t0)
+            start = depart - service
+            if head_ip:
+                start[0] = t0
+            self._trains.append(_Train(node, nxt, rate, msg, seq, bits, ready, start, depart, attempts, doomed, own,
+                                       head_ip, work0, queue.attempts, tail))
+            if tail is not None:   # beyond the lookahead this node's future is not planned
+                self._horizon = min(self._horizon, float(depart[-1]))
+            if nxt != mesh.sink:
+                hit = np.flatnonzero(doomed)
+                k = int(hit[0]) if hit.size else n
+                incoming.setdefault(nxt, []).append((msg[:k], seq[:k], bits[:k], depart[:k]))
+
+    def _find_horizon(self, shares: dict[Node, float], present: dict[Node, set[int]]) -> None:
+        mesh, cfg = self.mesh, self.mesh.config
+        events: list[tuple[float, int, int, Node]] = []   # (t, +1 arrive / -1 leave, msg, node)
+        records: list[_Record] = []
+        arrivals: dict[int, list[tuple[FloatArray, tuple[float, int], Node]]] = {}
+        for tr in self._trains:
+            all_msg, all_ready, all_own = tr.all_entries()
+            inc = np.flatnonzero(~all_own)
+            if inc.size:
+                for m, i in first_index_by_id(all_msg[inc]).items():
+                    msg = mesh.in_flight.get(m)
+                    if msg is not None and tr.node not in msg.present:
+                        events.append((float(all_ready[inc[i]]), 1, m, tr.node))
+            if tr.paused or tr.nxt is None:
+                continue
+            hit = np.flatnonzero(tr.doomed)
+            if hit.size:
+                k = int(hit[0])
+                self._dooms.append((float(tr.depart[k]), int(tr.msg[k]), tr.node,
+                                    f"packet {int(tr.seq[k])} lost after {1 + cfg.arq_max_retries} attempts (ARQ)"))
+                self._horizon = min(self._horizon, float(tr.depart[k]))
+            airtime = sum_by_id(tr.msg, tr.depart - tr.start)
+            retx = sum_by_id(tr.msg, (tr.attempts - 1).astype(np.float64))
+            key = mesh.order_key(tr.node)
+            for m, i in last_index_by_id(tr.msg).items():
+                msg = mesh.in_flight.get(m)
+                if msg is None or int(tr.seq[i]) != msg.packets - 1 or bool(tr.doomed[i]):
+                    continue
+                t_s = float(tr.depart[i])
+                events.append((t_s, -1, m, tr.node))
+                records.append(_Record(t_s, key, 0, m, tr.node, tr.nxt, airtime[m], int(round(retx[m]))))
+            if tr.nxt == mesh.sink:
+                ok = ~tr.doomed
+                done = sum_by_id(tr.msg[ok], np.ones(int(ok.sum())))
+                for m in done:
+                    arrivals.setdefault(m, []).append((tr.depart[ok & (tr.msg == m)], key, tr.node))
+        for m, parts in arrivals.items():
+            msg = mesh.in_flight.get(m)
+            if msg is None:
+                continue
+            needed = msg.packets - msg.delivered_packets
+            times = np.concatenate([p[0] for p in parts])
+            if needed <= 0 or times.size < needed:
+                continue
+            owner = np.concatenate([np.full(p[0].size, i) for i, p in enumerate(parts)])
+            order = np.argsort(times, kind="stable")
+            at = int(order[needed - 1])
+            part = parts[int(owner[at])]
+            records.append(_Record(float(times[at]), part[1], 1, m, part[2], mesh.sink, 0.0, 0))
+        events.sort(key=lambda e: e[0])
+        live = {node: set(ms) for node, ms in present.items()}
+        current = self._links_of(live)
+        i = 0
+        while i < len(events) and events[i][0] < self._horizon:
+            t_s = events[i][0]
+            while i < len(events) and events[i][0] == t_s:
+                _, kind, m, node = events[i]
+                if kind > 0:
+                    live.setdefault(node, set()).add(m)
+                else:
+                    live.get(node, set()).discard(m)
+                i += 1
+            links = self._links_of(live)
+            if links == current:
+                continue
+            current = links
+            if cfg.scheduler != "equal":
+                self._horizon = t_s
+                break
+            true = allocate_shares(links, {}, cfg)
+            if any(shares.get(u) != s for u, s in true.items()):
+                self._horizon = t_s
+                break
+        records.sort(key=lambda r: (r.t_s, r.key, r.kind))
+        self._records = [r for r in records if r.t_s <= self._horizon]
+
+    # -- committing -------------------------------------------------------------------------------
+    def _commit(self, t_s: float) -> None:
+        """Write the planned state at ``t_s`` back into the mesh's queues and messages."""
+        mesh = self.mesh
+        cfg = mesh.config
+        for tr in self._trains:
+            queue = mesh.queues.get(tr.node)
+            if queue is None:
+                continue
+            arrived = tr.ready <= t_s
+            gone = tr.depart <= t_s
+            keep = arrived & ~gone
+            all_msg, all_ready, all_own = tr.all_entries()
+            for m in first_index_by_id(all_msg[(all_ready <= t_s) & ~all_own]):
+                msg = mesh.in_flight.get(m)
+                if msg is not None:
+                    msg.present.add(tr.node)
+            if gone.any():
+                g_msg, g_seq = tr.msg[gone], tr.seq[gone]
+                air = sum_by_id(g_msg, (tr.depart - tr.start)[gone])
+                retx = sum_by_id(g_msg, (tr.attempts[gone] - 1).astype(np.float64))
+                count = sum_by_id(g_msg, (~tr.doomed[gone]).astype(np.float64))
+                last_at = last_index_by_id(g_msg)
+                for m in air:
+                    msg = mesh.in_flight.get(m)
+                    if msg is None:
+                        continue
+                    if tr.nxt == mesh.sink:
+                        msg.delivered_packets += int(round(count[m]))
+                    if int(g_seq[last_at[m]]) == msg.packets - 1:
+                        msg.present.discard(tr.node)   # its record carried the airtime
+                        continue
+                    msg.airtime_s[tr.node] = msg.airtime_s.get(tr.node, 0.0) + air[m]
+                    msg.retransmissions[tr.node] = msg.retransmissions.get(tr.node, 0) + int(round(retx[m]))
+            idx = np.flatnonzero(keep)
+            k_msg, k_seq, k_bits, k_ready = tr.msg[idx], tr.seq[idx], tr.bits[idx], tr.ready[idx]
+            if tr.tail is not None:
+                came = tr.tail[3] <= t_s
+                k_msg = np.concatenate([k_msg, tr.tail[0][came]])
+                k_seq = np.concatenate([k_seq, tr.tail[1][came]])
+                k_bits = np.concatenate([k_bits, tr.tail[2][came]])
+                k_ready = np.concatenate([k_ready, tr.tail[3][came]])
+            kept = sum_by_id(k_msg, np.ones(k_msg.size))
+            queue.replace(k_msg, k_seq, k_bits, k_ready, {m: int(round(c)) for m, c in kept.items()})
+            if tr.paused:
+                if not (tr.head_in_progress and idx.size and idx[0] == 0):
+                    queue.reset_head()
+                continue
+            if idx.size and tr.start[idx[0]] < t_s:
+                k = int(idx[0])
+                first = k == 0 and tr.head_in_progress
+                bits = float(tr.bits[k])
+                w0 = tr.head_work0 if first else bits
+                a0 = tr.head_attempts0 if first else 1
+                done = (t_s - float(tr.start[k])) * tr.rate_bps
+                if done < w0:
+                    attempts, work_left = a0, w0 - done
+                else:
+                    extra = done - w0
+                    more = int(extra // bits)
+                    attempts = a0 + 1 + more
+                    work_left = bits - (extra - more * bits)
+                    if attempts > 1 + cfg.arq_max_retries:
+                        attempts, work_left = 1 + cfg.arq_max_retries, min(work_left, bits)
+                work_left = min(max(work_left, 0.0), bits)
+                msg = mesh.in_flight.get(int(tr.msg[k]))
+                if msg is not None:
+                    msg.airtime_s[tr.node] = msg.airtime_s.get(tr.node, 0.0) + (t_s - float(tr.start[k]))
+                    msg.retransmissions[tr.node] = msg.retransmissions.get(tr.node, 0) + (attempts - a0)
+                queue.work_left = work_left
+                queue.attempts = attempts
+                queue.mark_s = t_s
+                queue.rate_bps = tr.rate_bps
+                queue.token += 1
+            else:
+                queue.reset_head()
+        self._trains, self._records, self._next_record = [], [], 0
+        self._horizon = math.inf
+        self._t0 = t_s

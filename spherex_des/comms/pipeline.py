@@ -1,0 +1,37 @@
+"""Closed forms of store-and-forward transfers over a chain of identical links (pure).
+
+A message of ``N`` packets crosses ``K`` links of rate ``R``; every link has a channel of its own
+and relays are full duplex.  Packet ``k`` leaves hop ``j`` at ``d(k, j) = max(d(k-1, j), d(k, j-1)) + s_k``;
+with all packets but the last of ``T = L / R`` seconds the last one arrives at
+
+``(N + K - 2) T + s_last = (K - 1) T + size / R``
+
+(the pipeline fills in ``K - 1`` packet times, then the source's whole message streams through).
+When each of the ``K`` robots of the chain sends its own message, the link next to the base is
+never idle, so the last bit arrives after ``K size / R``.
+"""
+
+from __future__ import annotations
+
+from spherex_des.comms.packets import split_packets
+
+
+def packet_time_s(packet_bits: int, rate_bps: float) -> float:
+    """Time to send one packet, s."""
+    return packet_bits / rate_bps
+
+
+def pipeline_time_s(hops: int, size_bytes: int, packet_bits: int, rate_bps: float) -> float:
+    """Time for one message to cross ``hops`` links, store-and-forward, pipelined, lossless, s."""
+    if hops < 1:
+        raise ValueError("a transfer needs at least one link")
+    count, last_bits = split_packets(size_bytes, packet_bits)
+    first = packet_bits if count > 1 else last_bits
+    return (hops - 1) * first / rate_bps + 8 * size_bytes / rate_bps
+
+
+def all_send_time_s(hops: int, size_bytes: int, rate_bps: float) -> float:
+    """Time until every robot of a ``hops``-link chain has delivered its own message, s."""
+    if hops < 1:
+        raise ValueError("a transfer needs at least one link")
+    return hops * 8 * size_bytes / rate_bps

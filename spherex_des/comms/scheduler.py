@@ -1,0 +1,80 @@
+"""Channel access: which share of its link's full-band rate each active transmitter gets (pure).
+
+Two channel models:
+
+* ``ofdma`` -- every active link is in one collision domain (cave distances are far below the
+  radio range) and the band's ``resource_units`` are split among them, one unit each and the rest
+  by the largest-remainder method on the weights (equal, or the bits each has queued).  With more
+  active links than units the units are time-shared in proportion to the weights.  Shares are
+  disjoint, so no node ever transmits and receives on the same unit.
+* ``per_link`` -- every link has a full-band channel of its own (perfect reuse, the paper's
+  Fig. 4 assumption).  A half-duplex node splits its airtime among all its active links (in and
+  out); a full-duplex node splits it among its outgoing links and, separately, its incoming ones.
+  A link gets the smallest of the shares its two ends can give it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Hashable, Mapping, Sequence
+
+from spherex_des.scenario.comms import Comms
+
+Node = Hashable
+Link = tuple[Node, Node]
+
+
+def largest_remainder(weights: Sequence[float], units: int) -> list[int]:
+    """Split ``units`` integer units in proportion to ``weights``, at least one each.
+
+    Requires ``len(weights) <= units``.  Ties in the remainders go to the earlier entry.
+    """
+    n = len(weights)
+    if n == 0:
+        return []
+    if n > units:
+        raise ValueError(f"{n} links cannot each get one of {units} units")
+    spare = units - n
+    total = float(sum(weights))
+    ideal = [spare * (w / total if total > 0 else 1.0 / n) for w in weights]
+    base = [int(x) for x in ideal]
+    left = spare - sum(base)
+    order = sorted(range(n), key=lambda i: (-(ideal[i] - base[i]), i))
+    for i in order[:left]:
+        base[i] += 1
+    return [1 + b for b in base]
+
+
+def allocate_shares(links: Sequence[Link], backlog_bits: Mapping[Node, float], config: Comms) -> dict[Node, float]:
+    """Share (0..1] of the full-band rate for the transmitter of each active link.
+
+    Parameters
+    ----------
+    links : sequence of (sender, receiver)
+        The active links, one per transmitting node, in a deterministic order.
+    backlog_bits : mapping
+        Bits queued at each sender, bit (used by the ``backlog`` scheduler).
+    config : Comms
+        ``channel``, ``scheduler``, ``resource_units``, ``half_duplex``.
+    """
+    if not links:
+        return {}
+    if config.scheduler == "backlog":
+        weights = [max(float(backlog_bits.get(u, 0.0)), 1.0) for u, _ in links]
+    else:
+        weights = [1.0] * len(links)
+    if config.channel == "ofdma":
+        units = config.resource_units
+        if len(links) <= units:
+            rus = largest_remainder(weights, units)
+            return {u: ru / units for (u, _), ru in zip(links, rus, strict=True)}
+        total = sum(weights)
+        return {u: w / total for (u, _), w in zip(links, weights, strict=True)}
+    groups: dict[tuple[str, Node], float] = {}
+    keys: list[list[tuple[str, Node]]] = []
+    for (u, v), w in zip(links, weights, strict=True):
+        mine = [("node", u), ("node", v)] if config.half_duplex else [("out", u), ("in", v)]
+        keys.append(mine)
+        for k in mine:
+            groups[k] = groups.get(k, 0.0) + w
+    return {u: min(w / groups[k] for k in mine)
+            for (u, _), w, mine in zip(links, weights, keys, strict=True)}

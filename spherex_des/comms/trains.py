@@ -1,0 +1,94 @@
+"""Departure times of a FIFO train of packets on a constant-rate server (pure numpy).
+
+A node sends packet ``k`` as soon as it has arrived (``ready[k]``) and the previous one has left:
+``d[k] = max(ready[k], d[k-1]) + service[k]`` with ``d[-1] = free_at``.  With ``S[k]`` the running
+sum of service times this max-plus recursion has the closed form
+``d[k] = S[k] + max(free_at, max_{j<=k} (ready[j] - S[j-1]))``, one cumulative sum and one
+cumulative maximum for the whole train.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+
+FloatArray = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.int64]
+
+
+def fifo_departures(ready_s: FloatArray, service_s: FloatArray, free_at_s: float) -> FloatArray:
+    """Departure times of a FIFO train, s (see the module docstring).
+
+    Parameters
+    ----------
+    ready_s : ndarray
+        Arrival time of each packet at the node, in queue order, s.
+    service_s : ndarray
+        Time each packet occupies the transmitter (all its attempts), s.
+    free_at_s : float
+        Earliest time the transmitter may start, s.
+    """
+    if ready_s.size == 0:
+        return np.empty(0)
+    total = np.cumsum(service_s)
+    before = total - service_s
+    start_bound = np.maximum.accumulate(np.maximum(ready_s - before, free_at_s))
+    out: FloatArray = total + start_bound
+    return out
+
+
+def fifo_departures_loop(ready_s: list[float], service_s: list[float], free_at_s: float) -> list[float]:
+    """The same recursion one packet at a time (the reference the closed form is tested against)."""
+    out: list[float] = []
+    last = free_at_s
+    for r, s in zip(ready_s, service_s, strict=True):
+        last = max(r, last) + s
+        out.append(last)
+    return out
+
+
+def runs(ids: IntArray) -> tuple[IntArray, IntArray, IntArray]:
+    """Runs of equal consecutive ids: ``(id of each run, start index, length)``."""
+    if ids.size == 0:
+        empty = np.empty(0, np.int64)
+        return empty, empty, empty
+    starts = np.concatenate([np.zeros(1, np.int64), np.flatnonzero(ids[1:] != ids[:-1]).astype(np.int64) + 1])
+    lengths = np.diff(np.append(starts, ids.size)).astype(np.int64)
+    return ids[starts], starts, lengths
+
+
+#: Above this many runs, grouping sorts instead of folding runs in Python.
+_MANY_RUNS = 64
+
+
+def sum_by_id(ids: IntArray, values: FloatArray) -> dict[int, float]:
+    """Sum ``values`` per distinct id (packets of a message usually come in long runs)."""
+    run_ids, starts, _ = runs(ids)
+    if run_ids.size == 0:
+        return {}
+    if run_ids.size > _MANY_RUNS:
+        uniq, inv = np.unique(ids, return_inverse=True)
+        sums = np.bincount(inv, weights=values, minlength=uniq.size)
+        return dict(zip(uniq.tolist(), sums.tolist(), strict=True))
+    out: dict[int, float] = {}
+    for m, v in zip(run_ids.tolist(), np.add.reduceat(values, starts).tolist(), strict=True):
+        out[m] = out.get(m, 0.0) + v
+    return out
+
+
+def first_index_by_id(ids: IntArray) -> dict[int, int]:
+    """Index of the first occurrence of each distinct id."""
+    run_ids, starts, _ = runs(ids)
+    if run_ids.size > _MANY_RUNS:
+        uniq, first = np.unique(ids, return_index=True)
+        return dict(zip(uniq.tolist(), first.tolist(), strict=True))
+    out: dict[int, int] = {}
+    for m, i in zip(run_ids.tolist(), starts.tolist(), strict=True):
+        out.setdefault(m, i)
+    return out
+
+
+def last_index_by_id(ids: IntArray) -> dict[int, int]:
+    """Index of the last occurrence of each distinct id."""
+    rev = first_index_by_id(ids[::-1])
+    return {m: ids.size - 1 - i for m, i in rev.items()}

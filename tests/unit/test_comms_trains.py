@@ -1,0 +1,27 @@
+"""The closed-form FIFO train against the packet-by-packet recursion."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from spherex_des.comms.trains import fifo_departures, fifo_departures_loop, first_index_by_id, sum_by_id
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_closed_form_equals_recursion(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    n = 500
+    ready = np.sort(rng.uniform(0, 50, n))
+    service = rng.uniform(0.01, 0.3, n)
+    got = fifo_departures(ready, service, 3.0)
+    want = fifo_departures_loop(ready.tolist(), service.tolist(), 3.0)
+    assert np.allclose(got, want, rtol=0, atol=1e-9)
+
+
+def test_grouping_helpers() -> None:
+    ids = np.array([4, 4, 7, 7, 7, 4, 9], dtype=np.int64)
+    assert sum_by_id(ids, np.arange(7, dtype=float)) == {4: 0 + 1 + 5, 7: 2 + 3 + 4, 9: 6}
+    assert first_index_by_id(ids) == {4: 0, 7: 2, 9: 6}
+    many = np.tile(np.array([1, 2], dtype=np.int64), 100)
+    assert sum_by_id(many, np.ones(200)) == {1: 100.0, 2: 100.0}
