@@ -5,7 +5,7 @@ from __future__ import annotations
 from benchmarks import Row, case
 from spherex_des.comms.budget import link_budget
 from spherex_des.comms.chain import chain_config, simulate_chain
-from spherex_des.comms.pipeline import pipeline_time_s
+from spherex_des.comms.pipeline import all_send_time_s, pipeline_time_s
 
 MIB = 1_048_576
 
@@ -20,7 +20,8 @@ def _pair(hops: int, size_bytes: int, channel: str, half_duplex: bool, all_send:
     worst = max(abs(p.delivered_s[k] - b.delivered_s[k]) for k in p.delivered_s)
     return {"hops": hops, "size_bytes": size_bytes, "channel": channel, "half_duplex": half_duplex,
             "all_send": all_send, "rate_bps": rate,
-            "analytic_time_s": pipeline_time_s(hops, size_bytes, 1024, rate),
+            "analytic_time_s": (all_send_time_s(hops, size_bytes, rate) if all_send
+                                else pipeline_time_s(hops, size_bytes, 1024, rate)),
             "packet_time_s": p.time_s, "burst_time_s": b.time_s, "max_delivery_diff_s": worst,
             "packet_events": p.events, "burst_events": b.events,
             "packet_wall_s": p.wall_time_s, "burst_wall_s": b.wall_time_s,

@@ -50,6 +50,10 @@ class _Tally:
         self.latencies: list[float] = []
         self.iterations = 0
         self.no_hops = 0
+        self.rerouted = 0
+        self.held = 0
+        self.retransmissions = 0
+        self.airtime = 0.0
 
     def add(self, ev: Event) -> bool:
         """Fold one event in; return whether a time-series figure changed."""
@@ -84,7 +88,16 @@ class _Tally:
             self.iterations = ev["k"]
         elif kind == "no_hop":
             self.no_hops += 1
+        elif kind == "msg_rerouted":
+            self.rerouted += 1
+            return False
+        elif kind == "msg_held":
+            self.held += 1
+            return False
         else:
+            if kind == "msg_forwarded":
+                self.retransmissions += int(ev.fields.get("retransmissions", 0))
+                self.airtime += float(ev["duration_s"])
             return kind == "msg_forwarded" and "energy_wh" in ev.fields
         return True
 
@@ -140,6 +153,10 @@ def compute_metrics(events: Iterable[Event], run_info: dict[str, Any]) -> dict[s
         "bytes_delivered": tally.bytes_delivered,
         "bytes_dropped": tally.bytes_dropped,
         "bytes_in_flight": tally.bytes_generated - tally.bytes_delivered - tally.bytes_dropped,
+        "messages_rerouted": tally.rerouted,
+        "messages_held": tally.held,
+        "packet_retransmissions": tally.retransmissions,
+        "radio_airtime_s": tally.airtime,
         "latency_s": {"p50": percentile(lat, 50), "p95": percentile(lat, 95), "max": max(lat) if lat else None},
         "mirrors_deployed": tally.mirrors,
         "robots": tally.robots,

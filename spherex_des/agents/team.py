@@ -8,6 +8,7 @@ import simpy
 from spherex_des.agents.robot import Robot
 from spherex_des.cave.grid import CaveMap
 from spherex_des.cave.known import KnownMap
+from spherex_des.comms.links import link_range_m
 from spherex_des.comms.transport import Mesh
 from spherex_des.events import EventLog
 from spherex_des.planning.hop_planner import HopPlan, PlannerLimits, plan_hop
@@ -63,7 +64,7 @@ class Team:
         r, p, c = scenario.robots, scenario.planner, scenario.comms
         self.limits = PlannerLimits(
             hop_range_m=r.hop_range_m, min_hop_m=p.min_hop_m, step_m=p.distance_step_m,
-            footprint_m=r.radius_m + p.clearance_m, separation_m=2.0 * r.radius_m, range_m=c.range_m,
+            footprint_m=r.radius_m + p.clearance_m, separation_m=2.0 * r.radius_m, range_m=link_range_m(c),
             tries=p.direction_tries)
 
     def working(self) -> list[Robot]:
