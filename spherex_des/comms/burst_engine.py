@@ -283,7 +283,7 @@ class BurstEngine:
 
     def _find_horizon(self, shares: dict[Node, float], present: dict[Node, set[int]]) -> None:
         mesh, cfg = self.mesh, self.mesh.config
-        events: list[tuple[float, int, int, Node]] = []   # (t, +1 arrive / -1 leave, msg, node)
+        events: list[tuple[float, int, int, Node]] = []   # (t, +1 arrive / -1 leave / 0 done, msg, node)
         records: list[_Record] = []
         arrivals: dict[int, list[tuple[FloatArray, tuple[float, int], Node]]] = {}
         for tr in self._trains:
@@ -330,6 +330,7 @@ class BurstEngine:
             at = int(order[needed - 1])
             part = parts[int(owner[at])]
             records.append(_Record(float(times[at]), part[1], 1, m, part[2], mesh.sink, 0.0, 0))
+            events.append((float(times[at]), 0, m, part[2]))   # delivered: present nowhere any more
         events.sort(key=lambda e: e[0])
         live = {node: set(ms) for node, ms in present.items()}
         current = self._links_of(live)
@@ -340,8 +341,11 @@ class BurstEngine:
                 _, kind, m, node = events[i]
                 if kind > 0:
                     live.setdefault(node, set()).add(m)
-                else:
+                elif kind < 0:
                     live.get(node, set()).discard(m)
+                else:
+                    for ms in live.values():
+                        ms.discard(m)
                 i += 1
             links = self._links_of(live)
             if links == current:

@@ -21,3 +21,21 @@ def test_free_space_with_rock_blocking_runs() -> None:
                                       "comms.rock_model=block", "comms.rate_model=shannon"])
     m = simulate(s).metrics
     assert m["messages_sent"] >= 4 and m["messages_delivered"] >= 1
+
+
+def test_paper_case2_swarm_same_trace_with_packet_and_burst() -> None:
+    """The swarm loses the base and comes back: holds and reroutes; times agree to rounding."""
+    runs = []
+    for fidelity in ("packet", "burst"):
+        s = load_scenario("paper_case2", ["mission.max_iterations=2", "robots.count=4",
+                                          f"comms.fidelity={fidelity}"])
+        runs.append(simulate(s).events)
+    a, b = runs
+    assert len(a) == len(b)
+    for x, y in zip(a, b, strict=True):
+        assert (x.kind, x.robot) == (y.kind, y.robot)
+        assert abs(x.t - y.t) <= 1e-12 * max(1.0, x.t)
+        assert {k: v for k, v in x.fields.items() if not isinstance(v, float)} == \
+               {k: v for k, v in y.fields.items() if not isinstance(v, float)}
+    kinds = {e.kind for e in a}
+    assert "msg_delivered" in kinds
