@@ -27,7 +27,7 @@ import numpy as np
 import numpy.typing as npt
 
 from spherex_des.comms.scheduler import allocate_shares
-from spherex_des.comms.trains import fifo_departures, first_index_by_id, last_index_by_id, sum_by_id
+from spherex_des.comms.trains import fifo_departures, first_index_by_id, sum_by_id
 
 if TYPE_CHECKING:
     from spherex_des.comms.transport import Mesh
@@ -87,6 +87,7 @@ class _Record:
     nxt: Node
     airtime_s: float
     retx: int
+    extra: dict[Node, tuple[float, int, Node]] | None = None
 
 
 class BurstEngine:
@@ -164,7 +165,7 @@ class BurstEngine:
             if rec.kind == 0:
                 self.mesh.forwarded(msg, rec.node, rec.nxt, rec.airtime_s, rec.retx)
             else:
-                self.mesh.delivered(msg)
+                self.mesh.delivered(msg, rec.extra)
 
     # -- planning ---------------------------------------------------------------------------------
     def _present_sets(self) -> dict[Node, set[int]]:
@@ -286,13 +287,14 @@ class BurstEngine:
         events: list[tuple[float, int, int, Node]] = []   # (t, +1 arrive / -1 leave / 0 done, msg, node)
         records: list[_Record] = []
         arrivals: dict[int, list[tuple[FloatArray, tuple[float, int], Node]]] = {}
+        partial: dict[int, dict[Node, tuple[float, int, Node]]] = {}
         for tr in self._trains:
             all_msg, all_ready, all_own = tr.all_entries()
             inc = np.flatnonzero(~all_own)
             if inc.size:
                 for m, i in first_index_by_id(all_msg[inc]).items():
                     msg = mesh.in_flight.get(m)
-                    if msg is not None and tr.node not in msg.present:
+                    if msg is not None and tr.node not in msg.present and tr.node not in msg.passed:
                         events.append((float(all_ready[inc[i]]), 1, m, tr.node))
             if tr.paused or tr.nxt is None:
                 continue
@@ -302,16 +304,30 @@ class BurstEngine:
                 self._dooms.append((float(tr.depart[k]), int(tr.msg[k]), tr.node,
                                     f"packet {int(tr.seq[k])} lost after {1 + cfg.arq_max_retries} attempts (ARQ)"))
                 self._horizon = min(self._horizon, float(tr.depart[k]))
-            airtime = sum_by_id(tr.msg, tr.depart - tr.start)
-            retx = sum_by_id(tr.msg, (tr.attempts - 1).astype(np.float64))
+            air_each = tr.depart - tr.start
+            retx_each = (tr.attempts - 1).astype(np.float64)
+            airtime = sum_by_id(tr.msg, air_each)
+            retx = sum_by_id(tr.msg, retx_each)
             key = mesh.order_key(tr.node)
-            for m, i in last_index_by_id(tr.msg).items():
+            for m in airtime:
                 msg = mesh.in_flight.get(m)
-                if msg is None or int(tr.seq[i]) != msg.packets - 1 or bool(tr.doomed[i]):
+                if msg is None:
                     continue
+                mine = tr.msg == m
+                hit = np.flatnonzero(mine & (tr.seq == msg.packets - 1) & ~tr.doomed)
+                if not hit.size:
+                    partial.setdefault(m, {})[tr.node] = (airtime[m], int(round(retx[m])), tr.nxt)
+                    continue
+                i = int(hit[0])
+                upto = mine[:i + 1]
+                air_rec = float(air_each[:i + 1][upto].sum())
+                retx_rec = int(round(float(retx_each[:i + 1][upto].sum())))
                 t_s = float(tr.depart[i])
                 events.append((t_s, -1, m, tr.node))
-                records.append(_Record(t_s, key, 0, m, tr.node, tr.nxt, airtime[m], int(round(retx[m]))))
+                records.append(_Record(t_s, key, 0, m, tr.node, tr.nxt, air_rec, retx_rec))
+                if np.any(mine[i + 1:]):   # overtaken packets of the message leave after its last one
+                    partial.setdefault(m, {})[tr.node] = (airtime[m] - air_rec, int(round(retx[m])) - retx_rec,
+                                                          tr.nxt)
             if tr.nxt == mesh.sink:
                 ok = ~tr.doomed
                 done = sum_by_id(tr.msg[ok], np.ones(int(ok.sum())))
@@ -329,7 +345,7 @@ class BurstEngine:
             order = np.argsort(times, kind="stable")
             at = int(order[needed - 1])
             part = parts[int(owner[at])]
-            records.append(_Record(float(times[at]), part[1], 1, m, part[2], mesh.sink, 0.0, 0))
+            records.append(_Record(float(times[at]), part[1], 1, m, part[2], mesh.sink, 0.0, 0, partial.get(m)))
             events.append((float(times[at]), 0, m, part[2]))   # delivered: present nowhere any more
         events.sort(key=lambda e: e[0])
         live = {node: set(ms) for node, ms in present.items()}
@@ -373,28 +389,38 @@ class BurstEngine:
             arrived = tr.ready <= t_s
             gone = tr.depart <= t_s
             keep = arrived & ~gone
-            all_msg, all_ready, all_own = tr.all_entries()
-            for m in first_index_by_id(all_msg[(all_ready <= t_s) & ~all_own]):
-                msg = mesh.in_flight.get(m)
-                if msg is not None:
-                    msg.present.add(tr.node)
             if gone.any():
                 g_msg, g_seq = tr.msg[gone], tr.seq[gone]
                 air = sum_by_id(g_msg, (tr.depart - tr.start)[gone])
                 retx = sum_by_id(g_msg, (tr.attempts[gone] - 1).astype(np.float64))
                 count = sum_by_id(g_msg, (~tr.doomed[gone]).astype(np.float64))
-                last_at = last_index_by_id(g_msg)
+                g_air = (tr.depart - tr.start)[gone]
+                g_retx = (tr.attempts[gone] - 1).astype(np.float64)
                 for m in air:
                     msg = mesh.in_flight.get(m)
                     if msg is None:
                         continue
+                    if tr.nxt is not None:
+                        msg.next_of[tr.node] = tr.nxt
                     if tr.nxt == mesh.sink:
                         msg.delivered_packets += int(round(count[m]))
-                    if int(g_seq[last_at[m]]) == msg.packets - 1:
-                        msg.present.discard(tr.node)   # its record carried the airtime
-                        continue
-                    msg.airtime_s[tr.node] = msg.airtime_s.get(tr.node, 0.0) + air[m]
-                    msg.retransmissions[tr.node] = msg.retransmissions.get(tr.node, 0) + int(round(retx[m]))
+                    add_air, add_retx = air[m], retx[m]
+                    mine = g_msg == m
+                    hit = np.flatnonzero(mine & (g_seq == msg.packets - 1))
+                    if hit.size:   # its record carried the airtime up to the last packet
+                        msg.present.discard(tr.node)
+                        msg.passed.add(tr.node)
+                        after = mine.copy()
+                        after[:int(hit[0]) + 1] = False
+                        add_air, add_retx = float(g_air[after].sum()), float(g_retx[after].sum())
+                    if add_air > 0.0 or add_retx > 0.0:
+                        msg.airtime_s[tr.node] = msg.airtime_s.get(tr.node, 0.0) + add_air
+                        msg.retransmissions[tr.node] = msg.retransmissions.get(tr.node, 0) + int(round(add_retx))
+            all_msg, all_ready, all_own = tr.all_entries()
+            for m in first_index_by_id(all_msg[(all_ready <= t_s) & ~all_own]):
+                msg = mesh.in_flight.get(m)
+                if msg is not None and tr.node not in msg.passed:
+                    msg.present.add(tr.node)
             idx = np.flatnonzero(keep)
             k_msg, k_seq, k_bits, k_ready = tr.msg[idx], tr.seq[idx], tr.bits[idx], tr.ready[idx]
             if tr.tail is not None:

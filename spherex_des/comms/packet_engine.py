@@ -145,13 +145,16 @@ class PacketEngine:
                     mesh.drop_message(msg, node, f"packet {seq} lost after {queue.attempts} attempts (ARQ)")
                 continue
             msg_id, seq, bits = queue.popleft()
+            msg.next_of[node] = nxt
             if nxt == msg.dst:
                 msg.delivered_packets += 1
             else:
                 mesh.queues[nxt].append(msg_id, seq, bits, now)
-                msg.present.add(nxt)
+                if nxt not in msg.passed:
+                    msg.present.add(nxt)
             if seq == msg.packets - 1:
                 msg.present.discard(node)
+                msg.passed.add(node)
                 mesh.forwarded(msg, node, nxt)
             if msg.delivered_packets == msg.packets:
                 mesh.delivered(msg)

@@ -52,6 +52,11 @@ class Message:
         Time spent transmitting the message's packets, per sender, s.
     retransmissions : dict
         Failed attempts per sender.
+    next_of : dict
+        Next hop each sender last used for the message.
+    passed : set
+        Nodes the message's last packet has left; packets overtaken on another route that reach
+        them later do not make the message present there again.
     """
 
     msg_id: int
@@ -68,6 +73,8 @@ class Message:
     present: set[Node] = field(default_factory=set)
     airtime_s: dict[Node, float] = field(default_factory=dict)
     retransmissions: dict[Node, int] = field(default_factory=dict)
+    next_of: dict[Node, Node] = field(default_factory=dict)
+    passed: set[Node] = field(default_factory=set)
 
     def bits_of(self, seq: int, packet_bits: int) -> int:
         """Size of packet ``seq``, bit."""

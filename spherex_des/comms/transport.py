@@ -339,23 +339,39 @@ class Mesh:
             msg = self.messages[queue.head()[0]]
             msg.airtime_s[node] = msg.airtime_s.get(node, 0.0) + max(0.0, self.env.now - queue.mark_s)
 
-    def forwarded(self, msg: Message, node: Node, nxt: Node, extra_airtime_s: float = 0.0,
-                  extra_retx: int = 0) -> None:
-        """The last packet of ``msg`` has crossed ``node -> nxt``: log it and charge the sender."""
+    def forwarded(self, msg: Message, node: Node, nxt: Node | None, extra_airtime_s: float = 0.0,
+                  extra_retx: int = 0, partial: bool = False) -> None:
+        """The last packet of ``msg`` has crossed ``node -> nxt``: log it and charge the sender.
+
+        ``partial`` records a node that sent part of the message only (its route changed before the
+        last packet came); it does not count as a hop.
+        """
         if msg.msg_id not in self.in_flight:
             return
         duration_s = msg.airtime_s.pop(node, 0.0) + extra_airtime_s
         retx = msg.retransmissions.pop(node, 0) + extra_retx
         energy_wh = self.draw_energy(node, duration_s)
-        msg.holder = nxt
-        msg.hops += 1
-        self.log.emit(self.env.now, "msg_forwarded", robot_of(node), msg=msg.msg_id, node=str(node), next=str(nxt),
-                      duration_s=duration_s, energy_wh=energy_wh, retransmissions=retx)
+        if not partial:
+            msg.holder = nxt if nxt is not None else msg.holder
+            msg.hops += 1
+        fields = {"partial": True} if partial else {}
+        self.log.emit(self.env.now, "msg_forwarded", robot_of(node), msg=msg.msg_id, node=str(node),
+                      next=None if nxt is None else str(nxt), duration_s=duration_s, energy_wh=energy_wh,
+                      retransmissions=retx, **fields)
 
-    def delivered(self, msg: Message) -> None:
-        """Every packet of ``msg`` reached its destination."""
+    def _flush_partial(self, msg: Message, extra: dict[Node, tuple[float, int, Node]] | None = None) -> None:
+        """Log (and charge) the airtime of nodes that sent part of ``msg`` and no longer will."""
+        extra = extra or {}
+        nodes = (set(msg.airtime_s) | set(extra)) & set(self.positions)
+        for node in sorted(nodes, key=self.order_key):
+            air, retx, nxt = extra.get(node, (0.0, 0, msg.next_of.get(node, self.next_hop.get(node))))
+            self.forwarded(msg, node, nxt, air, retx, partial=True)
+
+    def delivered(self, msg: Message, extra: dict[Node, tuple[float, int, Node]] | None = None) -> None:
+        """Every packet of ``msg`` reached its destination (``extra``: airtime not yet booked, per node)."""
         if msg.msg_id not in self.in_flight:
             return
+        self._flush_partial(msg, extra)
         self.delivered_bytes += msg.size_bytes
         self.log.emit(self.env.now, "msg_delivered", robot_of(msg.src), msg=msg.msg_id, src=str(msg.src),
                       size_bytes=msg.size_bytes, latency_s=self.env.now - msg.created_s, hops=msg.hops)
@@ -368,6 +384,7 @@ class Mesh:
         for queue in self.queues.values():
             queue.remove_message(msg.msg_id)
         msg.present.clear()
+        self._flush_partial(msg)
         self.dropped_bytes += msg.size_bytes
         self.log.emit(self.env.now, "msg_dropped", robot_of(node), msg=msg.msg_id, node=str(node),
                       size_bytes=msg.size_bytes, reason=reason)

@@ -146,8 +146,9 @@ def test_relay_death_drops_what_it_held_and_reroutes_the_rest() -> None:
         assert [(e["msg"], e["node"], e["reason"]) for e in dropped] == [(1, "r1", "relay lost")]
         rerouted = [e for e in events if e.kind == "msg_rerouted"]
         assert [(e["msg"], e["node"], e["old_next"], e["new_next"]) for e in rerouted] == [(2, "s", "r1", "r2")]
-        fw = [(e["msg"], e["node"], e["next"]) for e in events if e.kind == "msg_forwarded"]
-        assert fw == [(2, "s", "r2"), (2, "r2", "base")]
+        fw = [(e["msg"], e["node"], e["next"], e.get("partial", False)) for e in events if e.kind == "msg_forwarded"]
+        # the part of message 1 that s had sent is booked (and charged) when the message is dropped
+        assert fw == [(1, "s", "r1", True), (2, "s", "r2", False), (2, "r2", "base", False)]
         delivered = [e for e in events if e.kind == "msg_delivered"]
         assert [e["msg"] for e in delivered] == [2] and delivered[0]["hops"] == 2
         assert not mesh.in_flight
@@ -205,3 +206,39 @@ def test_arq_exhaustion_drops_the_message() -> None:
         dropped = [e for e in res.log if e.kind == "msg_dropped"]
         assert len(dropped) == 1 and "ARQ" in dropped[0]["reason"]
         assert res.mesh is not None and not res.mesh.in_flight
+
+
+def relay_moves(fidelity: str) -> list[Event]:
+    """r1 carries the transfer, then moves out of s's reach (still next to the base): s reroutes via r2."""
+    env = simpy.Environment()
+    log = EventLog()
+    cfg = Comms.model_validate({"link_model": "disk", "range_m": 1.3, "rate_bps": RATE, "channel": "ofdma",
+                                "fidelity": fidelity, "routing_weight": "distance"})
+    mesh = Mesh(env, log, cfg, (), lambda n, d: 0.0)
+    for node, xyz in [("base", (0.0, 0.0, 0.0)), ("r1", (1.0, 0.1, 0.0)), ("r2", (1.0, -0.6, 0.0)),
+                      ("s", (2.0, 0.0, 0.0))]:
+        mesh.add_node(node, xyz)
+    mesh.send("s", "base", 20_000)
+
+    def move(env: simpy.Environment, mesh: Mesh) -> Generator[simpy.Event, Any, None]:
+        yield env.timeout(0.2)
+        mesh.move_node("r1", (0.0, 1.0, 0.0))
+
+    env.process(move(env, mesh))
+    env.run()
+    assert not mesh.in_flight
+    return list(log)
+
+
+def test_relay_moving_away_splits_the_message_over_two_routes() -> None:
+    for fidelity in ("packet", "burst"):
+        events = relay_moves(fidelity)
+        assert [(e["node"], e["old_next"], e["new_next"]) for e in events if e.kind == "msg_rerouted"] == [
+            ("s", "r1", "r2")]
+        delivered = [e for e in events if e.kind == "msg_delivered"]
+        assert len(delivered) == 1 and not any(e.kind == "msg_dropped" for e in events)
+        fw = [(e["node"], e["next"], e.get("partial", False)) for e in events if e.kind == "msg_forwarded"]
+        # r1 sent part of the message only: its airtime is booked when the message is complete
+        assert fw == [("s", "r2", False), ("r2", "base", False), ("r1", "base", True)]
+        assert delivered[0]["hops"] == 2
+    assert_same_trace(relay_moves("packet"), relay_moves("burst"))
