@@ -57,38 +57,31 @@ def runs(ids: IntArray) -> tuple[IntArray, IntArray, IntArray]:
     return ids[starts], starts, lengths
 
 
-#: Above this many runs, grouping sorts instead of folding runs in Python.
-_MANY_RUNS = 64
-
-
 def sum_by_id(ids: IntArray, values: FloatArray) -> dict[int, float]:
-    """Sum ``values`` per distinct id (packets of a message usually come in long runs)."""
-    run_ids, starts, _ = runs(ids)
-    if run_ids.size == 0:
+    """Sum ``values`` per distinct id (ids are small non-negative integers: message numbers)."""
+    if ids.size == 0:
         return {}
-    if run_ids.size > _MANY_RUNS:
-        uniq, inv = np.unique(ids, return_inverse=True)
-        sums = np.bincount(inv, weights=values, minlength=uniq.size)
-        return dict(zip(uniq.tolist(), sums.tolist(), strict=True))
-    out: dict[int, float] = {}
-    for m, v in zip(run_ids.tolist(), np.add.reduceat(values, starts).tolist(), strict=True):
-        out[m] = out.get(m, 0.0) + v
-    return out
+    counts = np.bincount(ids)
+    sums = np.bincount(ids, weights=values, minlength=counts.size)
+    present = np.flatnonzero(counts)
+    return dict(zip(present.tolist(), sums[present].tolist(), strict=True))
 
 
 def first_index_by_id(ids: IntArray) -> dict[int, int]:
-    """Index of the first occurrence of each distinct id."""
-    run_ids, starts, _ = runs(ids)
-    if run_ids.size > _MANY_RUNS:
-        uniq, first = np.unique(ids, return_index=True)
-        return dict(zip(uniq.tolist(), first.tolist(), strict=True))
-    out: dict[int, int] = {}
-    for m, i in zip(run_ids.tolist(), starts.tolist(), strict=True):
-        out.setdefault(m, i)
-    return out
+    """Index of the first occurrence of each distinct id (small non-negative integers)."""
+    if ids.size == 0:
+        return {}
+    first = np.full(int(ids.max()) + 1, ids.size, dtype=np.int64)
+    np.minimum.at(first, ids, np.arange(ids.size, dtype=np.int64))
+    present = np.flatnonzero(first < ids.size)
+    return dict(zip(present.tolist(), first[present].tolist(), strict=True))
 
 
 def last_index_by_id(ids: IntArray) -> dict[int, int]:
     """Index of the last occurrence of each distinct id."""
-    rev = first_index_by_id(ids[::-1])
-    return {m: ids.size - 1 - i for m, i in rev.items()}
+    if ids.size == 0:
+        return {}
+    last = np.full(int(ids.max()) + 1, -1, dtype=np.int64)
+    np.maximum.at(last, ids, np.arange(ids.size, dtype=np.int64))
+    present = np.flatnonzero(last >= 0)
+    return dict(zip(present.tolist(), last[present].tolist(), strict=True))
