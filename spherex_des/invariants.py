@@ -36,7 +36,7 @@ class InvariantMonitor:
 
     state: dict[int, str] = field(default_factory=dict)
     size: dict[int, int] = field(default_factory=dict)
-    lost: set[int] = field(default_factory=set)
+    lost: dict[int, float] = field(default_factory=dict)
     bytes_generated: int = 0
     bytes_delivered: int = 0
     bytes_dropped: int = 0
@@ -46,11 +46,15 @@ class InvariantMonitor:
 
     def __call__(self, event: Event) -> None:
         kind = event.kind
-        if event.robot in self.lost and kind in ACTIVE_KINDS and not (
-                kind == "msg_forwarded" and event.get("node") != str(event.robot)):
+        booking = kind == "msg_forwarded" and (event.get("partial") or event.get("node") != str(event.robot))
+        lost_at = self.lost.get(event.robot) if event.robot is not None else None
+        if lost_at is not None and event.t > lost_at and kind in ACTIVE_KINDS and not booking:
+            # a partial hop is booked when its message completes or is dropped: a record of airtime the
+            # robot spent while it was alive, not a new action; what ends at the instant of the loss
+            # (the transmission whose energy emptied the battery) is not an action after it
             self._fail(event, "a lost robot acted")
         if kind == "robot_lost" and event.robot is not None:
-            self.lost.add(event.robot)
+            self.lost.setdefault(event.robot, event.t)
         elif kind == "msg_created":
             msg = int(event["msg"])
             if msg in self.state:

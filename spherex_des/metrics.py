@@ -69,6 +69,10 @@ class _Tally:
         self.loc_errors: list[float] = []
         self.loc_chain = 0
         self.loc_by_chain: dict[int, list[float]] = {}
+        self.rerouted = 0
+        self.held = 0
+        self.retransmissions = 0
+        self.airtime = 0.0
 
     def add(self, ev: Event) -> bool:
         """Fold one event in; return whether a time-series figure changed."""
@@ -128,7 +132,15 @@ class _Tally:
         elif kind == "msg_forwarded":
             if ev.get("medium") == "optical":
                 self.optical_bytes += int(ev.get("size_bytes", self._sizes.get(int(ev["msg"]), 0)))
+            self.retransmissions += int(ev.fields.get("retransmissions", 0))
+            self.airtime += float(ev["duration_s"])
             return "energy_wh" in ev.fields
+        elif kind == "msg_rerouted":
+            self.rerouted += 1
+            return False
+        elif kind == "msg_held":
+            self.held += 1
+            return False
         elif kind == "localized":
             self.loc_errors.append(float(ev["error_m"]))
             self.loc_chain = max(self.loc_chain, int(ev["chain"]))
@@ -246,6 +258,10 @@ class MetricsObserver:
             "bytes_delivered": tally.bytes_delivered,
             "bytes_dropped": tally.bytes_dropped,
             "bytes_in_flight": tally.bytes_generated - tally.bytes_delivered - tally.bytes_dropped,
+            "messages_rerouted": tally.rerouted,
+            "messages_held": tally.held,
+            "packet_retransmissions": tally.retransmissions,
+            "radio_airtime_s": tally.airtime,
             "latency_s": {"p50": percentile(lat, 50), "p95": percentile(lat, 95),
                           "max": max(lat) if lat else None},
             "localization_error_m": {"p50": percentile(tally.loc_errors, 50),

@@ -6,6 +6,7 @@ from collections.abc import Hashable
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 import simpy
 
 from spherex_des.agents.faults import FaultInjector
@@ -16,6 +17,7 @@ from spherex_des.agents.team import Team
 from spherex_des.cave.generators import build_cave
 from spherex_des.cave.grid import CaveMap
 from spherex_des.cave.known import KnownMap
+from spherex_des.comms.links import link_adjacency
 from spherex_des.comms.transport import Mesh
 from spherex_des.events import EventLog
 from spherex_des.planning.connectivity import disk_model
@@ -108,11 +110,16 @@ def build_world(scenario: Scenario, seed: int, log: EventLog) -> World:
         return robot.draw_energy(scenario.robots.radio_tx_power_w, duration_s) if robot else 0.0
 
     fixed = (("base0", "base1"),) if scenario.comms.skylight_link else ()
-    mesh = Mesh(env, log, scenario.comms, fixed, draw_radio_energy)
+    mesh = Mesh(env, log, scenario.comms, fixed, draw_radio_energy, cave, streams["comms"])
     mesh.add_node("base0", base0)
     mesh.add_node("base1", base1)
-    # the planner's link model; the comms link model plugs in here
-    adjacency = disk_model(scenario.comms.range_m)
+    # the planner checks connectivity with the same link model as the mesh
+    comms = scenario.comms
+    if comms.link_model == "disk" and comms.rock_model == "none":
+        adjacency = disk_model(comms.range_m)  # the same links, without the budget tables
+    else:
+        def adjacency(positions: npt.NDArray[np.float64]) -> npt.NDArray[np.bool_]:
+            return link_adjacency(positions, comms, cave)
     p = scenario.planner
     localizer = RelativeLocalizer(streams["localization"], p.localization_range_sigma_m,
                                   p.localization_bearing_sigma_rad, p.localization_heading_sigma_rad)

@@ -8,9 +8,9 @@ from __future__ import annotations
 
 from typing import Any
 
-from spherex_des.commands import budget_hops
+from spherex_des.commands import budget_hops, budget_link, budget_transfer
 
-CALCULATORS: list[Any] = [budget_hops]
+CALCULATORS: list[Any] = [budget_hops, budget_link, budget_transfer]
 
 
 def add_parser(sub: Any) -> None:

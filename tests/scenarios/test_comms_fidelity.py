@@ -1,0 +1,41 @@
+"""A bundled scenario gives the same event log with either transport fidelity, and other link models run."""
+
+from __future__ import annotations
+
+from spherex_des import load_scenario, simulate
+
+
+def test_paper_case1_same_log_with_packet_and_burst() -> None:
+    common = ["mission.max_iterations=1", "mission.duration_s=900", "robots.count=6"]
+    hashes = []
+    for fidelity in ("packet", "burst"):
+        result = simulate(load_scenario("paper_case1", [*common, f"comms.fidelity={fidelity}"]))
+        m = result.metrics
+        assert m["bytes_generated"] == m["bytes_delivered"] + m["bytes_dropped"] + m["bytes_in_flight"]
+        hashes.append(m["event_log_sha256"])
+    assert hashes[0] == hashes[1]
+
+
+def test_free_space_with_rock_blocking_runs() -> None:
+    s = load_scenario("paper_case1", ["mission.max_iterations=1", "robots.count=4", "comms.link_model=free_space",
+                                      "comms.rock_model=block", "comms.rate_model=shannon"])
+    m = simulate(s).metrics
+    assert m["messages_sent"] >= 4 and m["messages_delivered"] >= 1
+
+
+def test_paper_case2_swarm_same_trace_with_packet_and_burst() -> None:
+    """The swarm loses the base and comes back: holds and reroutes; times agree to rounding."""
+    runs = []
+    for fidelity in ("packet", "burst"):
+        s = load_scenario("paper_case2", ["mission.max_iterations=2", "robots.count=4",
+                                          f"comms.fidelity={fidelity}"])
+        runs.append(simulate(s).events)
+    a, b = runs
+    assert len(a) == len(b)
+    for x, y in zip(a, b, strict=True):
+        assert (x.kind, x.robot) == (y.kind, y.robot)
+        assert abs(x.t - y.t) <= 1e-12 * max(1.0, x.t)
+        assert {k: v for k, v in x.fields.items() if not isinstance(v, float)} == \
+               {k: v for k, v in y.fields.items() if not isinstance(v, float)}
+    kinds = {e.kind for e in a}
+    assert "msg_delivered" in kinds
