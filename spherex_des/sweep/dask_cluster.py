@@ -48,6 +48,7 @@ class DaskExecutor:
         self.label = "".join(c if c.isalnum() else "-" for c in label) or "sweep"
         self.fn = fn
         self.client: Any = None
+        self._cluster: Any = None
 
     def _connect(self) -> tuple[Any, Any]:
         import dask
@@ -58,15 +59,37 @@ class DaskExecutor:
         with dask.config.set({"distributed.scheduler.allowed-failures": self.retries}):
             cluster = LocalCluster(  # type: ignore[no-untyped-call]
                 n_workers=self.workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                dashboard_address=None, silence_logs=logging.ERROR)
+                dashboard_address="127.0.0.1:0",
+                worker_dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR)
         return cluster, Client(cluster)  # type: ignore[no-untyped-call]
 
+    def __enter__(self) -> DaskExecutor:
+        """Start (or connect to) the cluster once for several :meth:`run` calls."""
+        self._cluster, self.client = self._connect()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._close()
+
+    def _close(self) -> None:
+        client, cluster = self.client, self._cluster
+        self.client = self._cluster = None
+        if client is not None:
+            client.close()
+        if cluster is not None:
+            cluster.close()
+
     def run(self, tasks: Sequence[RunTask], on_outcome: OutcomeSink) -> None:
-        """Submit every task, deliver outcomes as they complete, close what was started."""
+        """Submit every task and deliver outcomes as they complete.
+
+        Outside a ``with`` block the cluster is started for this call and closed after it.
+        """
         from distributed import as_completed
 
-        cluster, client = self._connect()
-        self.client = client
+        owned = self.client is None
+        if owned:
+            self._cluster, self.client = self._connect()
+        client = self.client
         token = uuid.uuid4().hex[:8]
         futures: dict[str, tuple[Any, RunTask]] = {}
         try:
@@ -87,7 +110,5 @@ class DaskExecutor:
                 client.cancel([f for f, _ in futures.values()], force=True)
             raise
         finally:
-            self.client = None
-            client.close()
-            if cluster is not None:
-                cluster.close()
+            if owned:
+                self._close()

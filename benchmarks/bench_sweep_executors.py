@@ -1,0 +1,76 @@
+"""Sweep executors side by side: serial vs process pool vs Dask LocalCluster on paper_case1.
+
+The full ``paper_case1`` (20 iterations) takes several seconds per run, so the sweep uses the
+paper's grid and 15 robots with ``mission.max_iterations`` reduced (default 4, about a second per
+run here) and 40 replications. Times include starting the pool or the cluster, as a user sees them.
+The three stored results are checked to be identical (same seeds, same event-log hashes).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+from spherex_des.sweep.dask_cluster import DaskExecutor
+from spherex_des.sweep.executor import Executor
+from spherex_des.sweep.process_pool import ProcessExecutor
+from spherex_des.sweep.runner import run_sweep
+from spherex_des.sweep.serial import SerialExecutor
+from spherex_des.sweep.spec import SweepSpec, spec_from_data
+from spherex_des.sweep.store import ResultStore
+
+
+def bench_spec(runs: int, max_iterations: int) -> SweepSpec:
+    """``runs`` replications of paper_case1 with ``max_iterations`` planner iterations."""
+    return spec_from_data({"name": "bench", "scenario": "paper_case1", "parameters": {"robots.count": [15]},
+                           "fixed": {"mission.max_iterations": max_iterations}, "replications": runs,
+                           "seed": 2026}, "bench_sweep_executors")
+
+
+def _timed(spec: SweepSpec, executor: Executor, out: Path) -> tuple[float, list[tuple[Any, ...]], float]:
+    t0 = time.perf_counter()
+    report = run_sweep(spec, out, executor)
+    elapsed = time.perf_counter() - t0
+    assert report.all_ok, f"{executor.name}: {report.failed} runs failed"
+    with ResultStore(out / "results.sqlite") as store:
+        rows = store.rows()
+    results = [(r.index, r.seed, (r.metrics or {}).get("event_log_sha256")) for r in rows]
+    mean_run = sum(r.wall_time_s for r in rows) / len(rows)
+    return elapsed, results, mean_run
+
+
+def main(argv: list[str]) -> int:
+    """Run the benchmark and print wall times and ratios."""
+    parser = argparse.ArgumentParser(prog="python -m benchmarks sweep_executors --")
+    parser.add_argument("--runs", type=int, default=40)
+    parser.add_argument("--max-iterations", type=int, default=4)
+    parser.add_argument("--workers", type=int, default=2)
+    args = parser.parse_args(argv)
+    spec = bench_spec(args.runs, args.max_iterations)
+    executors: list[Executor] = [SerialExecutor(), ProcessExecutor(args.workers),
+                                 DaskExecutor(args.workers, label="bench")]
+    times: dict[str, float] = {}
+    reference = None
+    print(f"{args.runs} runs of paper_case1 with mission.max_iterations={args.max_iterations}, "
+          f"{args.workers} workers; load average before: {os.getloadavg()[0]:.2f}")
+    with tempfile.TemporaryDirectory() as tmp:
+        for executor in executors:
+            elapsed, results, mean_run = _timed(spec, executor, Path(tmp) / executor.name)
+            times[executor.name] = elapsed
+            if reference is None:
+                reference = results
+            identical = results == reference
+            print(f"{executor.name:8s} {elapsed:7.1f} s  ({len(results)} runs, mean run {mean_run:.2f} s, "
+                  f"results identical to serial: {identical})")
+            if not identical:
+                return 1
+    print(f"load average after: {os.getloadavg()[0]:.2f}")
+    speedup = times["serial"] / times["process"]
+    dask_ratio = times["dask"] / times["process"]
+    print(f"process speed-up over serial: {speedup:.2f}x (target >= 1.7x)")
+    print(f"dask / process wall time:     {dask_ratio:.2f}x (target <= 1.3x)")
+    return 0 if speedup >= 1.7 and dask_ratio <= 1.3 else 1
