@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import argparse
 import os
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -43,12 +45,30 @@ def _timed(spec: SweepSpec, executor: Executor, out: Path) -> tuple[float, list[
     return elapsed, results, mean_run
 
 
+_SPIN = ("import time\nt = time.perf_counter()\nx = 0\nfor i in range(8_000_000):\n    x += i\n"
+         "print(time.perf_counter() - t)")
+
+
+def available_parallelism(workers: int) -> float:
+    """How many CPU-bound processes this machine runs at full speed right now (shared machines: < cores).
+
+    ``workers`` copies of a pure-Python loop run at once; the result is ``workers * t_alone / t_together``.
+    """
+    alone = float(subprocess.run([sys.executable, "-c", _SPIN], capture_output=True, text=True, check=True).stdout)
+    procs = [subprocess.Popen([sys.executable, "-c", _SPIN], stdout=subprocess.PIPE, text=True)
+             for _ in range(workers)]
+    together = max(float(p.communicate()[0]) for p in procs)
+    return workers * alone / together
+
+
 def main(argv: list[str]) -> int:
     """Run the benchmark and print wall times and ratios."""
     parser = argparse.ArgumentParser(prog="python -m benchmarks sweep_executors --")
     parser.add_argument("--runs", type=int, default=40)
     parser.add_argument("--max-iterations", type=int, default=4)
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--rounds", type=int, default=1,
+                        help="repeat serial/process/dask in turn; the best time of each is compared")
     args = parser.parse_args(argv)
     spec = bench_spec(args.runs, args.max_iterations)
     executors: list[Executor] = [SerialExecutor(), ProcessExecutor(args.workers),
@@ -56,19 +76,23 @@ def main(argv: list[str]) -> int:
     times: dict[str, float] = {}
     reference = None
     print(f"{args.runs} runs of paper_case1 with mission.max_iterations={args.max_iterations}, "
-          f"{args.workers} workers; load average before: {os.getloadavg()[0]:.2f}")
+          f"{args.workers} workers; load average before: {os.getloadavg()[0]:.2f}; CPU-bound processes at full "
+          f"speed: {available_parallelism(args.workers):.2f} of {args.workers}")
     with tempfile.TemporaryDirectory() as tmp:
-        for executor in executors:
-            elapsed, results, mean_run = _timed(spec, executor, Path(tmp) / executor.name)
-            times[executor.name] = elapsed
-            if reference is None:
-                reference = results
-            identical = results == reference
-            print(f"{executor.name:8s} {elapsed:7.1f} s  ({len(results)} runs, mean run {mean_run:.2f} s, "
-                  f"results identical to serial: {identical})")
-            if not identical:
-                return 1
-    print(f"load average after: {os.getloadavg()[0]:.2f}")
+        for round_ in range(args.rounds):
+            for executor in executors:
+                elapsed, results, mean_run = _timed(spec, executor, Path(tmp) / f"{executor.name}-{round_}")
+                times[executor.name] = min(elapsed, times.get(executor.name, elapsed))
+                if reference is None:
+                    reference = results
+                identical = results == reference
+                print(f"round {round_ + 1} {executor.name:8s} {elapsed:7.1f} s  ({len(results)} runs, mean run "
+                      f"{mean_run:.2f} s, results identical to serial: {identical})")
+                if not identical:
+                    return 1
+    print("best of " + ", ".join(f"{name} {t:.1f} s" for name, t in times.items()))
+    print(f"load average after: {os.getloadavg()[0]:.2f}; CPU-bound processes at full speed: "
+          f"{available_parallelism(args.workers):.2f} of {args.workers}")
     speedup = times["serial"] / times["process"]
     dask_ratio = times["dask"] / times["process"]
     print(f"process speed-up over serial: {speedup:.2f}x (target >= 1.7x)")

@@ -20,7 +20,7 @@ from spherex_des.sweep.process_pool import ProcessExecutor
 from spherex_des.sweep.progress import SweepProgress
 from spherex_des.sweep.runner import AGGREGATE_CSV, RUNS_CSV, STORE_NAME, SweepReport, run_sweep
 from spherex_des.sweep.serial import SerialExecutor
-from spherex_des.sweep.spec import RunTask, SweepSpec, load_spec
+from spherex_des.sweep.spec import RunTask, SweepSpec, load_spec, resolve_spec_path
 from spherex_des.sweep.worker import STATUS_OK, RunOutcome
 
 EXECUTORS = ("serial", "process", "dask")
@@ -99,7 +99,7 @@ def handle(args: argparse.Namespace, ctx: Context) -> int:
     spec = load_spec(args.spec)
     out: Path = args.out if args.out is not None else Path("runs") / f"sweep-{spec.name}"
     try:
-        spec_text = Path(args.spec).read_text(encoding="utf-8") if Path(args.spec).is_file() else None
+        spec_text: str | None = resolve_spec_path(args.spec).read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError):
         spec_text = None
     executor = make_executor(args, spec)

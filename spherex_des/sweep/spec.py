@@ -539,6 +539,26 @@ def bundled_sweeps_dir() -> FsPath:
     return FsPath(str(resources.files("spherex_des") / "sweeps"))
 
 
+def resolve_spec_path(name_or_path: str | FsPath) -> FsPath:
+    """The spec file for a path, or for a bundled spec name (``fig9``).
+
+    Raises
+    ------
+    ScenarioError
+        If there is no such file and no bundled spec of that name.
+    """
+    text = str(name_or_path)
+    path = FsPath(text)
+    if not path.is_file() and path.suffix == "" and "/" not in text:
+        bundled = bundled_sweeps_dir() / f"{text}.yaml"
+        if bundled.is_file():
+            return bundled
+    if not path.is_file():
+        known = ", ".join(sorted(p.stem for p in bundled_sweeps_dir().glob("*.yaml")))
+        raise ScenarioError([Issue(text, "", f"no such sweep spec file (bundled: {known})")])
+    return path
+
+
 def load_spec(name_or_path: str | FsPath) -> SweepSpec:
     """Read and validate a sweep spec file (or a bundled spec by name, e.g. ``fig9``).
 
@@ -548,14 +568,7 @@ def load_spec(name_or_path: str | FsPath) -> SweepSpec:
         Naming the spec file, key path and line of every problem.
     """
     text = str(name_or_path)
-    path = FsPath(text)
-    if not path.is_file() and path.suffix == "" and "/" not in text:
-        bundled = bundled_sweeps_dir() / f"{text}.yaml"
-        if bundled.is_file():
-            path = bundled
-    if not path.is_file():
-        known = ", ".join(sorted(p.stem for p in bundled_sweeps_dir().glob("*.yaml")))
-        raise ScenarioError([Issue(text, "", f"no such sweep spec file (bundled: {known})")])
+    path = resolve_spec_path(text)
     try:
         raw = path.read_bytes()
     except OSError as exc:

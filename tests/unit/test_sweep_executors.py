@@ -66,6 +66,16 @@ def test_serial_process_and_dask_give_identical_runs(tmp_path: Path, dask_execut
         assert (tmp_path / name / "aggregate.csv").read_text().count("\n") == 5
 
 
+def test_dask_executor_connects_to_a_running_scheduler(tmp_path: Path, dask_executor: DaskExecutor) -> None:
+    address = dask_executor.client.scheduler.address
+    assert address.startswith("tcp://127.0.0.1:")
+    spec = tiny_spec(replications=1)
+    run_sweep(spec, tmp_path / "remote", DaskExecutor(scheduler=address, label="remote"))
+    run_sweep(spec, tmp_path / "serial", SerialExecutor())
+    assert stored(tmp_path / "remote") == stored(tmp_path / "serial")
+    assert dask_executor.client.status == "running"  # connecting and closing a client leaves the cluster up
+
+
 def _slower_spec() -> SweepSpec:
     fixed = {"mission.max_iterations": 6, "cave.resolution_m": 0.05, "robots.count": 5}
     return spec_from_data({"scenario": "paper_case1", "parameters": {"planner.mode": ["connected", "swarm"]},
