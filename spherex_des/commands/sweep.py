@@ -57,12 +57,17 @@ def make_executor(args: argparse.Namespace, spec: SweepSpec) -> Executor:
     return DaskExecutor(args.workers, args.scheduler, args.retries, label=spec.name)
 
 
-def _fmt(value: Any) -> str:
+def _fmt(value: Any, digits: int = 4) -> str:
     if value is None:
         return "—"
     if isinstance(value, float):
-        return f"{value:.4g}"
+        return f"{value:,.0f}" if abs(value) >= 10**digits else f"{value:.{digits}g}"
     return str(value)
+
+
+def _header(key: str) -> str:
+    # one line per dotted component, so narrow terminals wrap the header instead of cutting it
+    return key.replace(".", ".\n")
 
 
 def aggregate_table(spec: SweepSpec, table: list[dict[str, Any]]) -> Table:
@@ -70,16 +75,16 @@ def aggregate_table(spec: SweepSpec, table: list[dict[str, Any]]) -> Table:
     metrics = list(spec.metrics[:SHOWN_METRICS])
     out = Table(title=f"sweep {spec.name}: mean ± 95 % interval over replications", title_style="bold")
     for key in spec.parameter_keys:
-        out.add_column(key, style="bold")
+        out.add_column(_header(key), style="bold")
     out.add_column("ok", justify="right")
     out.add_column("failed", justify="right")
     for metric in metrics:
-        out.add_column(metric, justify="right")
+        out.add_column(_header(metric), justify="right")
     for row in table:
         cells = [_fmt(row[k]) for k in spec.parameter_keys] + [str(row["ok"]), str(row["failed"])]
         for metric in metrics:
             mean, hi = row[f"{metric}_mean"], row[f"{metric}_ci95_hi"]
-            cells.append(_fmt(mean) if hi is None or mean is None else f"{_fmt(mean)} ± {_fmt(hi - mean)}")
+            cells.append(_fmt(mean) if hi is None or mean is None else f"{_fmt(mean)} ± {_fmt(hi - mean, 2)}")
         out.add_row(*cells)
     return out
 

@@ -85,3 +85,18 @@ def test_store_keeps_each_run_once(tmp_path: Path) -> None:
     with sqlite3.connect(path) as db:
         assert db.execute("SELECT run_index, status FROM runs ORDER BY run_index").fetchall() == [(1, "ok"),
                                                                                                   (2, "failed")]
+
+
+def test_csv_export_and_optional_parquet(tmp_path: Path) -> None:
+    from spherex_des.sweep.export import PARQUET_HINT, csv_text, parquet_available, write_parquet
+
+    rows = [{"a": 1, "b": None, "c": {"p50": 2.0}}, {"a": 2.5, "b": "x"}]
+    assert csv_text(rows, ["a", "b", "c"]) == 'a,b,c\n1,,"{""p50"": 2.0}"\n2.5,x,\n'
+    if parquet_available():
+        pq = pytest.importorskip("pyarrow.parquet")
+        write_parquet(rows, ["a", "b"], tmp_path / "t.parquet")
+        assert pq.read_table(tmp_path / "t.parquet").to_pylist() == [{"a": 1.0, "b": None}, {"a": 2.5, "b": "x"}]
+    else:
+        with pytest.raises(RuntimeError, match="pip install pyarrow"):
+            write_parquet(rows, ["a"], tmp_path / "t.parquet")
+        assert "pyarrow" in PARQUET_HINT
