@@ -33,6 +33,13 @@ def bench_spec(runs: int, max_iterations: int) -> SweepSpec:
                            "seed": 2026}, "bench_sweep_executors")
 
 
+def overhead_spec() -> SweepSpec:
+    """8 runs of a few hundredths of a second: a sweep's time is then the executor's fixed cost."""
+    return spec_from_data({"name": "overhead", "scenario": "paper_case1", "parameters": {"robots.count": [2, 3]},
+                           "fixed": {"mission.max_iterations": 2, "cave.resolution_m": 0.1}, "replications": 4,
+                           "seed": 1}, "bench_sweep_executors")
+
+
 def _timed(spec: SweepSpec, executor: Executor, out: Path) -> tuple[float, list[tuple[Any, ...]], float]:
     t0 = time.perf_counter()
     report = run_sweep(spec, out, executor)
@@ -90,6 +97,8 @@ def main(argv: list[str]) -> int:
                       f"{mean_run:.2f} s, results identical to serial: {identical})")
                 if not identical:
                     return 1
+        fixed = {e.name: _timed(overhead_spec(), e, Path(tmp) / f"{e.name}-overhead")[0] for e in executors}
+    print("fixed cost (8 runs of ~0.02 s): " + ", ".join(f"{name} {t:.2f} s" for name, t in fixed.items()))
     print("best of " + ", ".join(f"{name} {t:.1f} s" for name, t in times.items()))
     print(f"load average after: {os.getloadavg()[0]:.2f}; CPU-bound processes at full speed: "
           f"{available_parallelism(args.workers):.2f} of {args.workers}")
