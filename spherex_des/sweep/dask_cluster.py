@@ -56,7 +56,12 @@ class DaskExecutor:
 
         if self.scheduler is not None:
             return None, Client(self.scheduler, timeout="20s")  # type: ignore[no-untyped-call]
-        with dask.config.set({"distributed.scheduler.allowed-failures": self.retries}):
+        # runs are CPU-bound pure Python: the workers' sampling profiler and GIL monitor would only
+        # compete with them for the GIL, so the LocalCluster runs without them
+        settings = {"distributed.scheduler.allowed-failures": self.retries,
+                    "distributed.worker.profile.enabled": False,
+                    "distributed.admin.system-monitor.gil.enabled": False}
+        with dask.config.set(settings):
             cluster = LocalCluster(  # type: ignore[no-untyped-call]
                 n_workers=self.workers, threads_per_worker=1, processes=True, host="127.0.0.1",
                 dashboard_address="127.0.0.1:0",
