@@ -17,6 +17,8 @@ import time
 from pathlib import Path
 from typing import Any
 
+import yaml
+
 from spherex_des.sweep.dask_cluster import DaskExecutor
 from spherex_des.sweep.executor import Executor
 from spherex_des.sweep.process_pool import ProcessExecutor
@@ -26,11 +28,29 @@ from spherex_des.sweep.spec import SweepSpec, spec_from_data
 from spherex_des.sweep.store import ResultStore
 
 
-def bench_spec(runs: int, max_iterations: int) -> SweepSpec:
-    """``runs`` replications of paper_case1 with ``max_iterations`` planner iterations."""
+def bench_spec(runs: int, max_iterations: int, extra: dict[str, Any] | None = None) -> SweepSpec:
+    """``runs`` replications of paper_case1 with ``max_iterations`` planner iterations (and ``extra`` keys)."""
+    fixed = {"mission.max_iterations": max_iterations, **(extra or {})}
     return spec_from_data({"name": "bench", "scenario": "paper_case1", "parameters": {"robots.count": [15]},
-                           "fixed": {"mission.max_iterations": max_iterations}, "replications": runs,
-                           "seed": 2026}, "bench_sweep_executors")
+                           "fixed": fixed, "replications": runs, "seed": 2026}, "bench_sweep_executors")
+
+
+_ONE_RUN = ("import sys, time\nfrom spherex_des.scenario import load_scenario\n"
+            "from spherex_des.simulation import Simulation\nsc = load_scenario('paper_case1', sys.argv[1:])\n"
+            "t = time.perf_counter()\nSimulation(sc, 1).run()\nprint(time.perf_counter() - t)")
+
+
+def workload_parallelism(overrides: list[str], workers: int) -> float:
+    """Like :func:`available_parallelism`, with one run of the benchmarked scenario as the workload.
+
+    Large grids are limited by memory bandwidth as much as by CPU: this is the speed-up any
+    executor can reach for these runs on this machine at this moment.
+    """
+    cmd = [sys.executable, "-c", _ONE_RUN, *overrides]
+    alone = float(subprocess.run(cmd, capture_output=True, text=True, check=True).stdout)
+    procs = [subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True) for _ in range(workers)]
+    together = max(float(p.communicate()[0]) for p in procs)
+    return workers * alone / together
 
 
 def overhead_spec() -> SweepSpec:
@@ -74,17 +94,25 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--runs", type=int, default=40)
     parser.add_argument("--max-iterations", type=int, default=4)
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                        help="extra scenario override for every run, e.g. cave.resolution_m=0.05")
     parser.add_argument("--rounds", type=int, default=1,
                         help="repeat serial/process/dask in turn; the best time of each is compared")
     args = parser.parse_args(argv)
-    spec = bench_spec(args.runs, args.max_iterations)
+    extra = {}
+    for text in args.overrides:
+        key, _, value = text.partition("=")
+        extra[key] = yaml.safe_load(value)
+    spec = bench_spec(args.runs, args.max_iterations, extra)
+    probe_overrides = list(spec.overrides_for({"robots.count": 15}))
     executors: list[Executor] = [SerialExecutor(), ProcessExecutor(args.workers),
                                  DaskExecutor(args.workers, label="bench")]
     times: dict[str, float] = {}
     reference = None
-    print(f"{args.runs} runs of paper_case1 with mission.max_iterations={args.max_iterations}, "
-          f"{args.workers} workers; load average before: {os.getloadavg()[0]:.2f}; CPU-bound processes at full "
-          f"speed: {available_parallelism(args.workers):.2f} of {args.workers}")
+    print(f"{args.runs} runs of paper_case1 with {', '.join(probe_overrides)}, {args.workers} workers")
+    print(f"before: load average {os.getloadavg()[0]:.2f}; pure-Python processes at full speed "
+          f"{available_parallelism(args.workers):.2f} of {args.workers}; these runs at full speed "
+          f"{workload_parallelism(probe_overrides, args.workers):.2f} of {args.workers}")
     with tempfile.TemporaryDirectory() as tmp:
         for round_ in range(args.rounds):
             for executor in executors:
@@ -100,8 +128,9 @@ def main(argv: list[str]) -> int:
         fixed = {e.name: _timed(overhead_spec(), e, Path(tmp) / f"{e.name}-overhead")[0] for e in executors}
     print("fixed cost (8 runs of ~0.02 s): " + ", ".join(f"{name} {t:.2f} s" for name, t in fixed.items()))
     print("best of " + ", ".join(f"{name} {t:.1f} s" for name, t in times.items()))
-    print(f"load average after: {os.getloadavg()[0]:.2f}; CPU-bound processes at full speed: "
-          f"{available_parallelism(args.workers):.2f} of {args.workers}")
+    print(f"after: load average {os.getloadavg()[0]:.2f}; pure-Python processes at full speed "
+          f"{available_parallelism(args.workers):.2f} of {args.workers}; these runs at full speed "
+          f"{workload_parallelism(probe_overrides, args.workers):.2f} of {args.workers}")
     speedup = times["serial"] / times["process"]
     dask_ratio = times["dask"] / times["process"]
     print(f"process speed-up over serial: {speedup:.2f}x (target >= 1.7x)")
