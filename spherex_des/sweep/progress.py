@@ -26,7 +26,7 @@ class SweepProgress:
     total : int
         Runs in the sweep.
     already : int
-        Runs already stored; the ETA counts only the runs of this session.
+        Runs already stored; the ETA counts only the runs of this invocation.
     failed : int
         Failed runs among ``already``.
     """

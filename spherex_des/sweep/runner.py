@@ -31,7 +31,7 @@ STORE_NAME, RUNS_CSV, AGGREGATE_CSV, SPEC_COPY = "results.sqlite", "runs.csv", "
 
 @dataclass
 class SweepReport:
-    """What a sweep session did.
+    """What one invocation of a sweep did.
 
     Attributes
     ----------
@@ -40,7 +40,7 @@ class SweepReport:
     skipped : int
         Runs found already stored (resume).
     ran : int
-        Runs finished in this session.
+        Runs finished in this invocation.
     stored : int
         Runs in the store at the end.
     failed : int
