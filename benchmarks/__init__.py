@@ -1,7 +1,11 @@
 """Benchmarks, run with ``python -m benchmarks [NAME ...]`` (or ``make bench``).
 
-Each benchmark module registers its cases with :func:`case`; list the module in :data:`MODULES`.
-A case returns a list of result rows (dicts); ratios are measured side by side in one run.
+Speed is measured as ratios side by side in one run. A benchmark is one of:
+
+- a case registered with :func:`case` in a module listed in :data:`MODULES`; it returns result rows
+  (dicts) printed as JSON lines;
+- a module listed in :data:`TEXT_CASES` with ``run() -> str`` (its report);
+- a module ``bench_*.py`` with ``main(argv) -> int`` (exit code 1 when a target is missed).
 """
 
 from __future__ import annotations
@@ -11,8 +15,11 @@ from typing import Any
 
 Row = dict[str, Any]
 
-#: Modules whose cases ``python -m benchmarks`` knows.
+#: Modules whose registered cases ``python -m benchmarks`` knows.
 MODULES: list[str] = ["benchmarks.transport"]
+
+#: Modules with ``run() -> str``, by benchmark name.
+TEXT_CASES: dict[str, str] = {"exploration": "benchmarks.exploration"}
 
 #: Registered cases by name.
 REGISTRY: dict[str, Callable[[], list[Row]]] = {}

@@ -1,37 +1,71 @@
-"""Run the registered benchmarks and print one JSON line per result row."""
+"""``python -m benchmarks [NAME ...] [-- ARGS]``: run all benchmarks, or those whose name starts with NAME."""
 
 from __future__ import annotations
 
-import argparse
 import importlib
 import json
+import pkgutil
 import platform
 import sys
+from collections.abc import Callable
+from pathlib import Path
 
-from benchmarks import MODULES, REGISTRY
+from benchmarks import MODULES, REGISTRY, TEXT_CASES
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Run the named cases (all when none are named)."""
-    parser = argparse.ArgumentParser(prog="python -m benchmarks")
-    parser.add_argument("names", nargs="*", help="cases to run (default: all); a prefix selects a group")
-    parser.add_argument("--list", action="store_true", help="list the cases")
-    args = parser.parse_args(argv)
+def discover() -> dict[str, Callable[[list[str]], int]]:
+    """Every benchmark by name, as a callable taking the extra arguments and returning an exit code."""
     for module in MODULES:
         importlib.import_module(module)
-    if args.list:
-        print("\n".join(sorted(REGISTRY)))
+    found: dict[str, Callable[[list[str]], int]] = {}
+
+    def registered(name: str) -> Callable[[list[str]], int]:
+        def run(_: list[str]) -> int:
+            for row in REGISTRY[name]():
+                print(json.dumps({"case": name, **row}), flush=True)
+            return 0
+        return run
+
+    def text(module: str) -> Callable[[list[str]], int]:
+        def run(_: list[str]) -> int:
+            print(importlib.import_module(module).run(), flush=True)
+            return 0
+        return run
+
+    def bench(module: str) -> Callable[[list[str]], int]:
+        def run(argv: list[str]) -> int:
+            code = importlib.import_module(module).main(argv)
+            return int(code or 0)
+        return run
+
+    for name in REGISTRY:
+        found[name] = registered(name)
+    for name, module in TEXT_CASES.items():
+        found[name] = text(module)
+    for info in pkgutil.iter_modules([str(Path(__file__).parent)]):
+        if info.name.startswith("bench_"):
+            found[info.name.removeprefix("bench_")] = bench(f"benchmarks.{info.name}")
+    return dict(sorted(found.items()))
+
+
+def main(argv: list[str]) -> int:
+    """Run the named benchmarks (all when none are named); arguments after ``--`` go to each."""
+    names, extra = (argv[: argv.index("--")], argv[argv.index("--") + 1:]) if "--" in argv else (argv, [])
+    found = discover()
+    if names == ["--list"]:
+        print("\n".join(found))
         return 0
-    chosen = [n for n in sorted(REGISTRY) if not args.names or any(n.startswith(p) for p in args.names)]
+    chosen = [n for n in found if not names or any(n.startswith(p) for p in names)]
     if not chosen:
-        print(f"no such benchmark: {' '.join(args.names)}", file=sys.stderr)
+        sys.stderr.write(f"no such benchmark: {' '.join(names)}; known: {', '.join(found)}\n")
         return 2
     print(json.dumps({"python": platform.python_version(), "machine": platform.machine()}))
+    code = 0
     for name in chosen:
-        for row in REGISTRY[name]():
-            print(json.dumps({"case": name, **row}), flush=True)
-    return 0
+        print(f"== {name}", flush=True)
+        code = max(code, found[name](extra))
+    return code
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(main(sys.argv[1:]))

@@ -1,6 +1,6 @@
 """Constrained hop: the closed-form solver against the scipy reference it replaces, side by side.
 
-Run: ``.venv/bin/python -m benchmarks.bench_hop_solver``.
+Run: ``.venv/bin/python -m benchmarks hop_solver``.
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ def cases(n: int, seed: int = 0) -> list[tuple[float, float, float]]:
     return list(zip(d.tolist(), rise.tolist(), ceiling.tolist(), strict=True))
 
 
-def main(n: int = 200) -> None:
+def main(argv: list[str] | None = None, n: int = 200) -> int:
     """Time both solvers on the same hops and print the ratio and the worst disagreement."""
     hops = cases(n)
     t0 = time.perf_counter()
@@ -33,7 +33,8 @@ def main(n: int = 200) -> None:
     worst = max(abs(a.delta_v_mps - b.delta_v_mps) / b.delta_v_mps for a, b in zip(fast, ref, strict=True))
     print(f"{n} hops: closed form {1e6 * (t1 - t0) / n:.1f} us/hop, scipy SLSQP {1e3 * (t2 - t1) / n:.2f} ms/hop, "
           f"ratio {(t2 - t1) / (t1 - t0):.0f}x, worst relative delta-v difference {worst:.1e}")
+    return 0 if worst < 1e-5 else 1
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

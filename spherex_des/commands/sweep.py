@@ -20,7 +20,7 @@ from spherex_des.sweep.process_pool import ProcessExecutor
 from spherex_des.sweep.progress import SweepProgress
 from spherex_des.sweep.runner import AGGREGATE_CSV, RUNS_CSV, STORE_NAME, SweepReport, run_sweep
 from spherex_des.sweep.serial import SerialExecutor
-from spherex_des.sweep.spec import RunTask, SweepSpec, load_spec
+from spherex_des.sweep.spec import RunTask, SweepSpec, load_spec, resolve_spec_path
 from spherex_des.sweep.worker import STATUS_OK, RunOutcome
 
 EXECUTORS = ("serial", "process", "dask")
@@ -57,12 +57,17 @@ def make_executor(args: argparse.Namespace, spec: SweepSpec) -> Executor:
     return DaskExecutor(args.workers, args.scheduler, args.retries, label=spec.name)
 
 
-def _fmt(value: Any) -> str:
+def _fmt(value: Any, digits: int = 4) -> str:
     if value is None:
         return "—"
     if isinstance(value, float):
-        return f"{value:.4g}"
+        return f"{value:,.0f}" if abs(value) >= 10**digits else f"{value:.{digits}g}"
     return str(value)
+
+
+def _header(key: str) -> str:
+    # one line per dotted component, so narrow terminals wrap the header instead of cutting it
+    return key.replace(".", ".\n")
 
 
 def aggregate_table(spec: SweepSpec, table: list[dict[str, Any]]) -> Table:
@@ -70,16 +75,16 @@ def aggregate_table(spec: SweepSpec, table: list[dict[str, Any]]) -> Table:
     metrics = list(spec.metrics[:SHOWN_METRICS])
     out = Table(title=f"sweep {spec.name}: mean ± 95 % interval over replications", title_style="bold")
     for key in spec.parameter_keys:
-        out.add_column(key, style="bold")
+        out.add_column(_header(key), style="bold")
     out.add_column("ok", justify="right")
     out.add_column("failed", justify="right")
     for metric in metrics:
-        out.add_column(metric, justify="right")
+        out.add_column(_header(metric), justify="right")
     for row in table:
         cells = [_fmt(row[k]) for k in spec.parameter_keys] + [str(row["ok"]), str(row["failed"])]
         for metric in metrics:
             mean, hi = row[f"{metric}_mean"], row[f"{metric}_ci95_hi"]
-            cells.append(_fmt(mean) if hi is None or mean is None else f"{_fmt(mean)} ± {_fmt(hi - mean)}")
+            cells.append(_fmt(mean) if hi is None or mean is None else f"{_fmt(mean)} ± {_fmt(hi - mean, 2)}")
         out.add_row(*cells)
     return out
 
@@ -99,7 +104,7 @@ def handle(args: argparse.Namespace, ctx: Context) -> int:
     spec = load_spec(args.spec)
     out: Path = args.out if args.out is not None else Path("runs") / f"sweep-{spec.name}"
     try:
-        spec_text = Path(args.spec).read_text(encoding="utf-8") if Path(args.spec).is_file() else None
+        spec_text: str | None = resolve_spec_path(args.spec).read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError):
         spec_text = None
     executor = make_executor(args, spec)

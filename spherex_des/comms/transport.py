@@ -163,7 +163,9 @@ class Mesh:
             queue = self.queues.get(node)
             if queue is not None:
                 for msg_id in sorted(queue.counts):
-                    self.drop_message(self.messages[msg_id], node, reason)
+                    msg = self.messages.get(msg_id)
+                    if msg is not None:  # a message that completed at this very instant is not lost
+                        self.drop_message(msg, node, reason)
             for msg in self.in_flight.values():
                 msg.present.discard(node)
             self._topology_changed()
@@ -208,6 +210,8 @@ class Mesh:
                         self._charge_partial(node, queue)
                         queue.reset_head()
                     for msg_id in sorted(queue.counts):
+                        if msg_id not in self.messages:
+                            continue  # completed at this instant (its last bookkeeping is under way)
                         msg = self.messages[msg_id]
                         msg.held = False
                         self.log.emit(self.env.now, "msg_rerouted", robot_of(node), msg=msg_id, node=str(node),
@@ -217,6 +221,8 @@ class Mesh:
                 self._charge_partial(node, queue)
                 queue.reset_head()
             for msg_id in sorted(queue.counts):
+                if msg_id not in self.messages:
+                    continue  # completed at this instant
                 msg = self.messages[msg_id]
                 if cfg.unreachable_policy == "drop":
                     self.drop_message(msg, node, "no route to destination")
@@ -336,7 +342,9 @@ class Mesh:
     def _charge_partial(self, node: Node, queue: NodeQueue) -> None:
         """Book the airtime of an attempt that is abandoned (reroute), s."""
         if queue and queue.work_left is not None:
-            msg = self.messages[queue.head()[0]]
+            msg = self.messages.get(queue.head()[0])
+            if msg is None:
+                return  # its message finished at this instant: nothing left to book
             msg.airtime_s[node] = msg.airtime_s.get(node, 0.0) + max(0.0, self.env.now - queue.mark_s)
 
     def forwarded(self, msg: Message, node: Node, nxt: Node | None, extra_airtime_s: float = 0.0,
@@ -391,6 +399,8 @@ class Mesh:
         self._finish(msg)
 
     def _finish(self, msg: Message) -> None:
+        for queue in self.queues.values():
+            queue.remove_message(msg.msg_id)  # nothing of a finished message stays queued
         self.in_flight.pop(msg.msg_id, None)
         self.messages.pop(msg.msg_id, None)
         self._check_drained()

@@ -32,7 +32,7 @@ robots:
 comms:
   link_model: disk
   range_m: 20.0
-  rate_bps: 100000.0
+  rate_model: shannon    # Table II: B log2(1 + SNR), capped so that Eb/N0 >= 10 dB
   data_product_bytes: 1048576
 planner:
   mode: connected

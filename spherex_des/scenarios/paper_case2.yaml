@@ -25,8 +25,9 @@ robots:
   hop_range_m: 7.0
   vision_radius_m: 2.0
 comms:
-  link_model: disk
+  link_model: disk       # the paper's planner: 5 m links
   range_m: 5.0
+  rate_model: shannon    # Table II: B log2(1 + SNR), capped so that Eb/N0 >= 10 dB
 planner:
   mode: swarm
 mission:

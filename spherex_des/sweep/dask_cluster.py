@@ -19,6 +19,9 @@ from spherex_des.sweep.executor import OutcomeSink, RunFunction
 from spherex_des.sweep.spec import RunTask
 from spherex_des.sweep.worker import RunOutcome, execute_run, failed_outcome
 
+#: Environment of the LocalCluster's worker processes: one thread per numeric library.
+SINGLE_THREADED_ENV = {"OMP_NUM_THREADS": 1, "MKL_NUM_THREADS": 1, "OPENBLAS_NUM_THREADS": 1}
+
 
 class DaskExecutor:
     """Run tasks on a Dask cluster.
@@ -48,6 +51,7 @@ class DaskExecutor:
         self.label = "".join(c if c.isalnum() else "-" for c in label) or "sweep"
         self.fn = fn
         self.client: Any = None
+        self._cluster: Any = None
 
     def _connect(self) -> tuple[Any, Any]:
         import dask
@@ -55,18 +59,48 @@ class DaskExecutor:
 
         if self.scheduler is not None:
             return None, Client(self.scheduler, timeout="20s")  # type: ignore[no-untyped-call]
-        with dask.config.set({"distributed.scheduler.allowed-failures": self.retries}):
+        # runs are CPU-bound Python and numpy: the workers' sampling profiler and GIL monitor would
+        # only compete with them for the GIL, and dask's default MALLOC_TRIM_THRESHOLD_ turns off
+        # glibc's adaptive mmap threshold, so every large temporary array is a fresh mmap (about
+        # 17 % slower runs on the 1 cm paper grid); the thread limits of the default are kept
+        settings = {"distributed.scheduler.allowed-failures": self.retries,
+                    "distributed.worker.profile.enabled": False,
+                    "distributed.admin.system-monitor.gil.enabled": False,
+                    "distributed.nanny.pre-spawn-environ": dict(SINGLE_THREADED_ENV)}
+        with dask.config.set(settings):
             cluster = LocalCluster(  # type: ignore[no-untyped-call]
                 n_workers=self.workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                dashboard_address=None, silence_logs=logging.ERROR)
+                dashboard_address="127.0.0.1:0",
+                worker_dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR)
         return cluster, Client(cluster)  # type: ignore[no-untyped-call]
 
+    def __enter__(self) -> DaskExecutor:
+        """Start (or connect to) the cluster once for several :meth:`run` calls."""
+        self._cluster, self.client = self._connect()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._close()
+
+    def _close(self) -> None:
+        client, cluster = self.client, self._cluster
+        self.client = self._cluster = None
+        if client is not None:
+            client.close()
+        if cluster is not None:
+            cluster.close()
+
     def run(self, tasks: Sequence[RunTask], on_outcome: OutcomeSink) -> None:
-        """Submit every task, deliver outcomes as they complete, close what was started."""
+        """Submit every task and deliver outcomes as they complete.
+
+        Outside a ``with`` block the cluster is started for this call and closed after it.
+        """
         from distributed import as_completed
 
-        cluster, client = self._connect()
-        self.client = client
+        owned = self.client is None
+        if owned:
+            self._cluster, self.client = self._connect()
+        client = self.client
         token = uuid.uuid4().hex[:8]
         futures: dict[str, tuple[Any, RunTask]] = {}
         try:
@@ -87,7 +121,5 @@ class DaskExecutor:
                 client.cancel([f for f, _ in futures.values()], force=True)
             raise
         finally:
-            self.client = None
-            client.close()
-            if cluster is not None:
-                cluster.close()
+            if owned:
+                self._close()

@@ -6,7 +6,9 @@ from spherex_des import load_scenario, simulate
 
 
 def test_paper_case1_same_log_with_packet_and_burst() -> None:
-    common = ["mission.max_iterations=1", "mission.duration_s=900", "robots.count=6"]
+    # with the fixed 20 kbit/s rate every packet time is exact in binary, so the logs agree to the byte;
+    # with Shannon rates they agree to rounding (the swarm test below)
+    common = ["mission.max_iterations=1", "mission.duration_s=900", "robots.count=6", "comms.rate_model=fixed"]
     hashes = []
     for fidelity in ("packet", "burst"):
         result = simulate(load_scenario("paper_case1", [*common, f"comms.fidelity={fidelity}"]))
