@@ -22,7 +22,7 @@ STYLE = {
 
 #: Kinds left out of the default timeline (too many to read), with the one filter that shows them
 #: (``None``: never shown; they are in events.jsonl all the same).
-QUIET_KINDS: dict[str, str | None] = {"msg_forwarded": "comms", "tx_failed": "comms", "survival_power": None}
+QUIET_KINDS: dict[str, str | None] = {"msg_forwarded": "comms", "localized": "hops", "survival_power": None}
 
 #: Which categories each ``--timeline`` choice shows.
 FILTERS: dict[str, frozenset[str]] = {
@@ -70,7 +70,11 @@ FORMATS: dict[str, Callable[[Event], str]] = {
     "battery_exhausted": lambda e: "battery exhausted",
     "msg_created": lambda e: f"msg #{e['msg']} {_mib(e['size_bytes'])} → {e['dst']}",
     "msg_forwarded": lambda e: f"msg #{e['msg']} {e['node']} → {e['next']} in {_dur(e['duration_s'])}",
-    "tx_failed": lambda e: f"msg #{e['msg']} {e['node']} → {e['next']} lost: receiver out of reach",
+    "msg_rerouted": lambda e: f"msg #{e['msg']} rerouted at {e['node']}: {e['old_next']} → {e['new_next']}",
+    "localized": lambda e: (f"fix by {e['observer']}: error {e['error_m']:.3f} m after {e['chain']} "
+                            f"transformations"),
+    "return_start": lambda e: f"swarm returns to upload: {e['reason']} ({_mib(int(e['held_bytes']))} held)",
+    "return_end": lambda e: f"swarm return ends: {e['reason']}",
     "msg_held": lambda e: f"msg #{e['msg']} held at {e['node']}: {e['reason']}",
     "msg_delivered": lambda e: (f"msg #{e['msg']} from {e['src']} delivered after {_dur(e['latency_s'])} "
                                 f"({e['hops']} hops)"),
