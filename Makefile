@@ -36,7 +36,7 @@ scenario: $(RUN_STAMP)
 	$(BIN)/spherex-des run $(NAME) $(ARGS)
 
 lint: $(DEV_STAMP)
-	$(BIN)/ruff check spherex_des tests
+	$(BIN)/ruff check spherex_des tests benchmarks tools
 
 typecheck: $(DEV_STAMP)
 	$(BIN)/mypy spherex_des
