@@ -52,7 +52,11 @@ def handle(args: argparse.Namespace, ctx: Context) -> int:
     if not run_dir.is_dir():
         raise bad_input(str(run_dir), "no such directory")
     if is_sweep_dir(run_dir):
-        raise bad_input(str(run_dir), "sweep reports are not available yet")
+        from spherex_des.report.sweep import write_sweep_report
+
+        for path in write_sweep_report(run_dir):
+            ctx.out.print(f"wrote {path}", soft_wrap=True)
+        return EXIT_OK
     if not is_run_dir(run_dir):
         raise bad_input(str(run_dir), "not a run directory (no events.jsonl)")
     write_and_list(run_dir, iterations, args.gif, ctx)
