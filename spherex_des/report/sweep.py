@@ -137,9 +137,9 @@ def render_sweep_html(agg: Aggregate, images: Sequence[tuple[str, Path]], label:
 
 def write_sweep_report(path: Path) -> list[Path]:
     """Write ``sweep_<metric>.png`` for every aggregated metric and ``report.html``; return the files."""
-    from spherex_des.rundir import atomic_write_text
-
     import yaml
+
+    from spherex_des.rundir import atomic_write_text
 
     agg = read_aggregate(path / "aggregate.csv")
     spec = path / "spec.yaml"
