@@ -51,6 +51,7 @@ EVENT_KINDS: Final[dict[str, KindSpec]] = {
         ("from", "to", "distance_m", "flight_time_s", "delta_v_mps", "propellant_kg",
          "propellant_left_kg", "depth_m"),
     ),
+    "plan": KindSpec("hops", ("energy_wh",)),
     "no_hop": KindSpec("hops", ("reason",)),
     "hop_refused": KindSpec("hops", ("reason", "target")),
     "roll": KindSpec("hops", ("from", "to", "distance_m", "duration_s", "energy_wh", "depth_m")),

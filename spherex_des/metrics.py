@@ -10,7 +10,7 @@ from spherex_des.events import Event
 
 #: The activity an event's ``energy_wh`` is booked under in ``energy_by_activity_wh``.
 ENERGY_ACTIVITY: dict[str, str] = {
-    "hop": "hop", "roll": "roll", "hover": "hover", "scan": "scan",
+    "hop": "hop", "roll": "roll", "hover": "hover", "scan": "scan", "plan": "compute",
     "msg_forwarded": "radio_tx",
     "survival_power": "survival",
 }
@@ -80,8 +80,10 @@ class _Tally:
         if ev.robot is not None and "energy_wh" in ev.fields:
             energy = float(ev.fields["energy_wh"])
             self.energy += energy
-            activity = ENERGY_ACTIVITY.get(kind, kind)
-            self.energy_by_activity[activity] = self.energy_by_activity.get(activity, 0.0) + energy
+            split = ev.fields.get("energy_split_wh")
+            parts = split.items() if isinstance(split, dict) else [(ENERGY_ACTIVITY.get(kind, kind), energy)]
+            for activity, wh in parts:
+                self.energy_by_activity[activity] = self.energy_by_activity.get(activity, 0.0) + float(wh)
         if kind == "hop":
             self.hops += 1
             self.hop_distance += ev["distance_m"]
@@ -147,7 +149,7 @@ class _Tally:
             self.loc_by_chain.setdefault(int(ev["chain"]), []).append(float(ev["error_m"]))
             return False
         else:
-            return kind == "survival_power" and "energy_wh" in ev.fields
+            return kind in ("survival_power", "plan") and "energy_wh" in ev.fields
         return True
 
     def _beam(self, chain_power_w: list[float]) -> None:

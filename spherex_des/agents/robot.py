@@ -74,12 +74,14 @@ class Robot:
     def draw_state(self, state: str, duration_s: float) -> float:
         """Draw one of the scenario's power states for ``duration_s``; return the energy used, Wh.
 
-        ``state`` is ``compute``, ``scan``, ``radio_tx``, ``radio_rx``, ``reaction_wheels``,
+        ``state`` is ``compute``, ``scan`` (lidar), ``camera`` (with strobes), ``radio_tx``, ``radio_rx``,
+        ``reaction_wheels``,
         ``avionics`` or ``roll``.
         """
         cfg = self.team.scenario.robots
         power = {
-            "compute": cfg.compute_power_w, "scan": cfg.scan_power_w, "radio_tx": cfg.radio_tx_power_w,
+            "compute": cfg.compute_power_w, "scan": cfg.scan_power_w, "camera": cfg.camera_power_w,
+            "radio_tx": cfg.radio_tx_power_w,
             "radio_rx": cfg.radio_rx_power_w, "reaction_wheels": cfg.reaction_wheel_power_w,
             "avionics": cfg.avionics_power_w, "roll": cfg.roll_power_w,
         }[state]
@@ -134,6 +136,10 @@ class Robot:
         """Plan one hop and, if one is found, fly it and scan; return whether the robot moved."""
         cfg = self.team.scenario.robots
         yield self.env.timeout(cfg.plan_duration_s)
+        compute_wh = self.draw_state("compute", cfg.plan_duration_s)
+        if not self.alive:
+            return False
+        self.team.log.emit(self.env.now, "plan", self.id, energy_wh=compute_wh)
         if not self.can_hop:
             return False
         returning = self.team.returning
@@ -308,13 +314,16 @@ class Robot:
         """Scan the surroundings, update the team's map and send the data product home."""
         cfg = self.team.scenario.robots
         yield self.env.timeout(cfg.scan_duration_s)
-        energy_wh = self.draw_energy(cfg.scan_power_w, cfg.scan_duration_s)
+        lidar_wh = self.draw_state("scan", cfg.scan_duration_s)
+        camera_wh = self.draw_state("camera", min(cfg.camera_exposure_s, cfg.scan_duration_s))
+        energy_wh = lidar_wh + camera_wh
         if not self.alive:
             return
         known = self.team.known
         new = sense(known, self.xyz[0], self.xyz[1], cfg.vision_radius_m, self.team.scenario.cave.sensing_model)
         self.team.log.emit(self.env.now, "scan", self.id, at=list(self.xyz), new_cells=new,
-                           explored_m2=known.explored_area_m2, coverage=known.coverage, energy_wh=energy_wh)
+                           explored_m2=known.explored_area_m2, coverage=known.coverage, energy_wh=energy_wh,
+                           energy_split_wh={"scan": lidar_wh, "camera": camera_wh})
         self.team.mesh.send(self.id, "base0", self.team.scenario.comms.data_product_bytes)
 
     def position_array(self) -> np.ndarray:

@@ -33,8 +33,12 @@ class Robots(StrictModel):
                                      "energy (0.2 kg x 500 Wh/kg = 100 Wh)", "Wh", gt=0.0)
     avionics_power_w: float = field(4.0, "Electrical power drawn while hopping (GNC, wheels, valves)", "W",
                                     ge=0.0)
-    scan_power_w: float = field(6.0, "Electrical power drawn while scanning (lidar, camera, strobes)", "W",
+    scan_power_w: float = field(6.0, "Electrical power of the lidar and turret for the whole scan", "W",
                                 ge=0.0)
+    camera_power_w: float = field(15.0, "Electrical power of the stereo cameras with their strobe lights", "W",
+                                  ge=0.0)
+    camera_exposure_s: float = field(2.0, "Time the strobes are on during each scan (panorama exposures)", "s",
+                                     ge=0.0)
     radio_tx_power_w: float = field(1.5, "Electrical power drawn while transmitting", "W", ge=0.0)
     radio_rx_power_w: float = field(0.5, "Electrical power drawn while receiving", "W", ge=0.0)
     survival_power_w: float = field(0.5, "Idle/survival draw (heaters, clock, housekeeping), always on", "W",

@@ -22,7 +22,9 @@ STYLE = {
 
 #: Kinds left out of the default timeline (too many to read), with the one filter that shows them
 #: (``None``: never shown; they are in events.jsonl all the same).
-QUIET_KINDS: dict[str, str | None] = {"msg_forwarded": "comms", "localized": "hops", "survival_power": None}
+QUIET_KINDS: dict[str, str | None] = {
+    "msg_forwarded": "comms", "localized": "hops", "plan": None, "survival_power": None,
+}
 
 #: Which categories each ``--timeline`` choice shows.
 FILTERS: dict[str, frozenset[str]] = {

@@ -91,8 +91,10 @@ def test_exact_opening_trace() -> None:
         (20.0, "scan", 2),
         (20.0, "msg_created", 2),
     ]
-    assert [e.kind for e in events[7:12]] == ["hop", "localized", "scan", "msg_created", "hop"]
-    hop1, fix1, scan1, _, hop2 = events[7:12]
+    robot_cycle = [e for e in events[7:] if e.kind in ("plan", "hop", "localized", "scan")]
+    assert [e.kind for e in robot_cycle[:6]] == ["plan", "hop", "localized", "scan", "plan", "hop"]
+    plan1, hop1, fix1, scan1, plan2, hop2 = robot_cycle[:6]
+    assert plan1.t == 21.0 and plan2.t == scan1.t + 1.0  # planning takes robots.plan_duration_s
     assert fix1.t == hop1.t and fix1.robot == 1  # the landing is measured by a stationary neighbour
     g = scenario.body.g_mps2
     turn_s = scenario.robots.attitude_time_s
