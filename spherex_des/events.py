@@ -68,6 +68,7 @@ EVENT_KINDS: Final[dict[str, KindSpec]] = {
     # comms
     "msg_created": KindSpec("comms", ("msg", "src", "dst", "size_bytes")),
     "msg_forwarded": KindSpec("comms", ("msg", "node", "next", "duration_s")),
+    "radio_rx": KindSpec("comms", ("msg", "node", "duration_s", "energy_wh")),
     "msg_held": KindSpec("comms", ("msg", "node", "reason")),
     "msg_rerouted": KindSpec("comms", ("msg", "node", "old_next", "new_next")),
     "msg_delivered": KindSpec("comms", ("msg", "src", "size_bytes", "latency_s", "hops")),

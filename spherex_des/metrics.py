@@ -11,7 +11,7 @@ from spherex_des.events import Event
 #: The activity an event's ``energy_wh`` is booked under in ``energy_by_activity_wh``.
 ENERGY_ACTIVITY: dict[str, str] = {
     "hop": "hop", "roll": "roll", "hover": "hover", "scan": "scan", "plan": "compute",
-    "msg_forwarded": "radio_tx",
+    "msg_forwarded": "radio_tx", "radio_rx": "radio_rx",
     "survival_power": "survival",
 }
 
@@ -149,7 +149,7 @@ class _Tally:
             self.loc_by_chain.setdefault(int(ev["chain"]), []).append(float(ev["error_m"]))
             return False
         else:
-            return kind in ("survival_power", "plan") and "energy_wh" in ev.fields
+            return kind in ("survival_power", "plan", "radio_rx") and "energy_wh" in ev.fields
         return True
 
     def _beam(self, chain_power_w: list[float]) -> None:

@@ -107,10 +107,15 @@ def build_world(scenario: Scenario, seed: int, log: EventLog) -> World:
 
     def draw_radio_energy(node: Hashable, duration_s: float) -> float:
         robot = robots_by_node.get(node)
-        return robot.draw_energy(scenario.robots.radio_tx_power_w, duration_s) if robot else 0.0
+        return robot.draw_state("radio_tx", duration_s) if robot and robot.alive else 0.0
+
+    def draw_receive_energy(node: Hashable, duration_s: float) -> float:
+        robot = robots_by_node.get(node)
+        return robot.draw_state("radio_rx", duration_s) if robot and robot.alive else 0.0
 
     fixed = (("base0", "base1"),) if scenario.comms.skylight_link else ()
-    mesh = Mesh(env, log, scenario.comms, fixed, draw_radio_energy, cave, streams["comms"])
+    mesh = Mesh(env, log, scenario.comms, fixed, draw_radio_energy, cave, streams["comms"],
+                draw_rx_energy=draw_receive_energy)
     mesh.add_node("base0", base0)
     mesh.add_node("base1", base1)
     # the planner checks connectivity with the same link model as the mesh

@@ -70,7 +70,8 @@ class Mesh:
     def __init__(self, env: simpy.Environment, log: EventLog, config: Comms,
                  fixed_links: tuple[tuple[Node, Node], ...],
                  draw_energy: Callable[[Node, float], float], cave: CaveMap | None = None,
-                 rng: np.random.Generator | None = None) -> None:
+                 rng: np.random.Generator | None = None,
+                 draw_rx_energy: Callable[[Node, float], float] | None = None) -> None:
         from spherex_des.comms.burst_engine import BurstEngine
         from spherex_des.comms.packet_engine import PacketEngine
 
@@ -79,6 +80,7 @@ class Mesh:
         self.config = config
         self.fixed_links = fixed_links
         self.draw_energy = draw_energy
+        self.draw_rx_energy = draw_rx_energy
         self.cave = cave
         self.rng = rng if rng is not None else np.random.default_rng(0)
         self.positions: dict[Node, tuple[float, float, float]] = {}
@@ -366,6 +368,12 @@ class Mesh:
         self.log.emit(self.env.now, "msg_forwarded", robot_of(node), msg=msg.msg_id, node=str(node),
                       next=None if nxt is None else str(nxt), duration_s=duration_s, energy_wh=energy_wh,
                       retransmissions=retx, **fields)
+        receiver = robot_of(nxt) if nxt is not None else None
+        if receiver is not None and self.draw_rx_energy is not None and duration_s > 0.0:
+            rx_wh = self.draw_rx_energy(nxt, duration_s)
+            if rx_wh > 0.0:  # the receiver listened for as long as the sender sent
+                self.log.emit(self.env.now, "radio_rx", receiver, msg=msg.msg_id, node=str(nxt),
+                              duration_s=duration_s, energy_wh=rx_wh)
 
     def _flush_partial(self, msg: Message, extra: dict[Node, tuple[float, int, Node]] | None = None) -> None:
         """Log (and charge) the airtime of nodes that sent part of ``msg`` and no longer will."""

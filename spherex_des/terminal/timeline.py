@@ -23,7 +23,7 @@ STYLE = {
 #: Kinds left out of the default timeline (too many to read), with the one filter that shows them
 #: (``None``: never shown; they are in events.jsonl all the same).
 QUIET_KINDS: dict[str, str | None] = {
-    "msg_forwarded": "comms", "localized": "hops", "plan": None, "survival_power": None,
+    "msg_forwarded": "comms", "localized": "hops", "plan": None, "radio_rx": "comms", "survival_power": None,
 }
 
 #: Which categories each ``--timeline`` choice shows.
@@ -72,6 +72,7 @@ FORMATS: dict[str, Callable[[Event], str]] = {
     "battery_exhausted": lambda e: "battery exhausted",
     "msg_created": lambda e: f"msg #{e['msg']} {_mib(e['size_bytes'])} → {e['dst']}",
     "msg_forwarded": lambda e: f"msg #{e['msg']} {e['node']} → {e['next']} in {_dur(e['duration_s'])}",
+    "radio_rx": lambda e: f"received msg #{e['msg']} in {_dur(e['duration_s'])}",
     "msg_rerouted": lambda e: f"msg #{e['msg']} rerouted at {e['node']}: {e['old_next']} → {e['new_next']}",
     "localized": lambda e: (f"fix by {e['observer']}: error {e['error_m']:.3f} m after {e['chain']} "
                             f"transformations"),
