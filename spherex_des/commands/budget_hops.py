@@ -5,15 +5,15 @@ from __future__ import annotations
 import argparse
 import json
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from rich.table import Table
 
 from spherex_des.commands.context import EXIT_OK, Context, bad_input
-from spherex_des.physics.hop import InfeasibleHopError
-from spherex_des.physics.hop_budget import HopBudget, hop_budget
-from spherex_des.physics.propulsion import delta_v_available_mps
 from spherex_des.units import BODY_GRAVITY_MPS2
+
+if TYPE_CHECKING:
+    from spherex_des.physics.hop_budget import HopBudget
 
 #: The keys of one budget, in output order.
 KEYS: tuple[str, ...] = ("hops", "total_distance_m", "delta_v_per_hop_mps", "delta_v_total_mps", "flight_time_s",
@@ -69,6 +69,11 @@ def parse_distances(text: str) -> list[float]:
 
 def handle(args: argparse.Namespace, ctx: Context) -> int:
     """Compute and print the budget(s)."""
+    from spherex_des.physics.hop import InfeasibleHopError  # scipy: imported when the calculator runs
+    from spherex_des.physics.hop_budget import hop_budget
+    from spherex_des.physics.propulsion import delta_v_available_mps
+
+
     distances = parse_distances(args.distance_m)
     for name in ("gravity_mps2", "wet_mass_kg", "propellant_kg", "isp_s", "ceiling_m"):
         _positive("--" + name.replace("_", "-"), getattr(args, name))

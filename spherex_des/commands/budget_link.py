@@ -8,7 +8,6 @@ import math
 from typing import Any
 
 from spherex_des.commands.context import EXIT_OK, Context, bad_input
-from spherex_des.comms.budget import link_budget
 
 
 def add_parser(sub: Any) -> None:
@@ -29,6 +28,8 @@ def add_parser(sub: Any) -> None:
 
 def handle(args: argparse.Namespace, ctx: Context) -> int:
     """Print ``range_m``, ``max_path_loss_db`` and the rate figures."""
+    from spherex_des.comms.budget import link_budget  # scipy.special: imported when the calculator runs
+
     for name in ("tx_power_dbm", "antenna_gain_db", "rx_sensitivity_dbm", "frequency_hz", "losses_db",
                  "noise_temperature_k", "bandwidth_hz", "pointing_loss_db", "min_ebn0_db"):
         if not math.isfinite(getattr(args, name)):

@@ -10,8 +10,6 @@ from typing import Any
 from rich.table import Table
 
 from spherex_des.commands.context import EXIT_OK, Context, bad_input
-from spherex_des.comms.budget import link_budget
-from spherex_des.comms.chain import chain_config, simulate_chain
 from spherex_des.comms.packets import split_packets
 from spherex_des.comms.pipeline import all_send_time_s, packet_time_s, pipeline_time_s
 
@@ -51,6 +49,8 @@ def _parse_hops(text: str) -> list[int]:
 
 
 def _row(hops: int, args: argparse.Namespace, rate: float) -> dict[str, Any]:
+    from spherex_des.comms.chain import chain_config, simulate_chain  # simpy and networkx: on use
+
     packets, _ = split_packets(args.size_bytes, args.packet_bits)
     analytic = pipeline_time_s(hops, args.size_bytes, args.packet_bits, rate)
     analytic_all = all_send_time_s(hops, args.size_bytes, rate)
@@ -67,6 +67,8 @@ def _row(hops: int, args: argparse.Namespace, rate: float) -> dict[str, Any]:
 
 def handle(args: argparse.Namespace, ctx: Context) -> int:
     """Print the transfer time (one hop count) or the Fig. 4 table (a range)."""
+    from spherex_des.comms.budget import link_budget  # scipy.special: imported when the calculator runs
+
     hops = _parse_hops(args.hops)
     if args.size_bytes < 1:
         raise bad_input("--size-bytes", "must be at least 1")

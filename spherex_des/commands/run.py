@@ -4,15 +4,14 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from spherex_des.commands.context import EXIT_INTERRUPTED, EXIT_OK, Context, bad_input
-from spherex_des.rundir import RunWriter, default_run_dir
-from spherex_des.scenario import dump_scenario, load_scenario
-from spherex_des.simulation import Simulation
-from spherex_des.terminal.live import LivePanel
-from spherex_des.terminal.summary import summary_table
-from spherex_des.terminal.timeline import FILTERS, TimelinePrinter
+from spherex_des.terminal.timeline import FILTERS
+
+if TYPE_CHECKING:
+    from spherex_des.terminal.live import LivePanel
+    from spherex_des.terminal.timeline import TimelinePrinter
 
 
 def add_parser(sub: Any) -> None:
@@ -43,6 +42,14 @@ def add_parser(sub: Any) -> None:
 
 def handle(args: argparse.Namespace, ctx: Context) -> int:
     """Run and write the run directory; exit 130 (with a partial directory) on Ctrl-C."""
+    from spherex_des.rundir import RunWriter, default_run_dir  # the simulator is imported when it runs
+    from spherex_des.scenario import dump_scenario, load_scenario
+    from spherex_des.simulation import Simulation
+    from spherex_des.terminal.live import LivePanel
+    from spherex_des.terminal.summary import summary_table
+    from spherex_des.terminal.timeline import TimelinePrinter
+
+
     scenario = load_scenario(args.scenario, args.overrides, args.faults)
     if args.seed is not None and args.seed < 0:
         raise bad_input("--seed", "seed must be a non-negative integer")

@@ -8,20 +8,18 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from rich.table import Table
 
 from spherex_des.commands.context import EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_OK, Context, bad_input
-from spherex_des.sweep.dask_cluster import DaskExecutor
-from spherex_des.sweep.executor import Executor
-from spherex_des.sweep.export import PARQUET_HINT, parquet_available
-from spherex_des.sweep.process_pool import ProcessExecutor
-from spherex_des.sweep.progress import SweepProgress
-from spherex_des.sweep.runner import AGGREGATE_CSV, RUNS_CSV, STORE_NAME, SweepReport, run_sweep
-from spherex_des.sweep.serial import SerialExecutor
-from spherex_des.sweep.spec import RunTask, SweepSpec, load_spec, resolve_spec_path
-from spherex_des.sweep.worker import STATUS_OK, RunOutcome
+
+if TYPE_CHECKING:   # the sweep machinery (scipy, dask) is imported when a sweep runs, not at start-up
+    from spherex_des.sweep.executor import Executor
+    from spherex_des.sweep.progress import SweepProgress
+    from spherex_des.sweep.runner import SweepReport
+    from spherex_des.sweep.spec import RunTask, SweepSpec
+    from spherex_des.sweep.worker import RunOutcome
 
 EXECUTORS = ("serial", "process", "dask")
 #: Metrics shown in the printed table (all of them are in aggregate.csv).
@@ -50,6 +48,10 @@ def add_parser(sub: Any) -> None:
 
 def make_executor(args: argparse.Namespace, spec: SweepSpec) -> Executor:
     """The executor the arguments ask for."""
+    from spherex_des.sweep.dask_cluster import DaskExecutor
+    from spherex_des.sweep.process_pool import ProcessExecutor
+    from spherex_des.sweep.serial import SerialExecutor
+
     if args.executor == "serial":
         return SerialExecutor()
     if args.executor == "process":
@@ -91,6 +93,12 @@ def aggregate_table(spec: SweepSpec, table: list[dict[str, Any]]) -> Table:
 
 def handle(args: argparse.Namespace, ctx: Context) -> int:
     """Run the sweep; 0 when every run succeeded, 1 when some failed, 130 on Ctrl-C."""
+    from spherex_des.sweep.export import PARQUET_HINT, parquet_available
+    from spherex_des.sweep.progress import SweepProgress
+    from spherex_des.sweep.runner import AGGREGATE_CSV, RUNS_CSV, STORE_NAME, run_sweep
+    from spherex_des.sweep.spec import load_spec, resolve_spec_path
+    from spherex_des.sweep.worker import STATUS_OK
+
     if args.workers is not None and args.workers < 1:
         raise bad_input("--workers", "must be a positive integer")
     if args.retries < 0:
@@ -141,6 +149,9 @@ def handle(args: argparse.Namespace, ctx: Context) -> int:
 
 def _already(out: Path) -> tuple[int, int]:
     """Runs and failed runs already stored in ``out`` (0, 0 when there is no store yet)."""
+    from spherex_des.sweep.runner import STORE_NAME
+    from spherex_des.sweep.worker import STATUS_OK
+
     path = out / STORE_NAME
     if not path.is_file():
         return 0, 0

@@ -18,6 +18,7 @@ the two agree in distribution.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Hashable
 from dataclasses import dataclass
@@ -27,7 +28,7 @@ import numpy as np
 import numpy.typing as npt
 
 from spherex_des.comms.scheduler import allocate_shares
-from spherex_des.comms.trains import fifo_departures, first_index_by_id, sum_by_id
+from spherex_des.comms.trains import cut_after_last, fifo_departures, first_index_by_id, sum_by_id
 
 if TYPE_CHECKING:
     from spherex_des.comms.transport import Mesh
@@ -62,13 +63,8 @@ class _Train:
     head_work0: float
     head_attempts0: int
     tail: tuple[IntArray, IntArray, FloatArray, FloatArray, BoolArray] | None = None
-
-    def all_entries(self) -> tuple[IntArray, FloatArray, BoolArray]:
-        """``(msg, ready, own)`` of the planned entries and of the tail beyond the lookahead."""
-        if self.tail is None:
-            return self.msg, self.ready, self.own
-        return (np.concatenate([self.msg, self.tail[0]]), np.concatenate([self.ready, self.tail[3]]),
-                np.concatenate([self.own, self.tail[4]]))
+    #: first arrival of each message that comes in from upstream (planned or beyond the lookahead), s
+    arrive_s: dict[int, float] = dataclasses.field(default_factory=dict)
 
     @property
     def paused(self) -> bool:
@@ -228,6 +224,12 @@ class BurstEngine:
                 continue
             msg, seq, bits, ready = queue.arrays()
             own = np.ones(n_own, dtype=bool)
+            arrive_s: dict[int, float] = {}
+            for part in parts:   # each part leaves its sender in FIFO order: the first entry is the earliest
+                for m, i in first_index_by_id(part[0]).items():
+                    t_in = float(part[3][i])
+                    if t_in < arrive_s.get(m, math.inf):
+                        arrive_s[m] = t_in
             if parts:
                 msg = np.concatenate([msg, *(p[0] for p in parts)])
                 seq = np.concatenate([seq, *(p[1] for p in parts)])
@@ -251,7 +253,7 @@ class BurstEngine:
                 inf = np.full(n, np.inf)
                 self._trains.append(_Train(node, None if link is None else link[0], 0.0, msg, seq, bits, ready, inf,
                                            inf, np.zeros(n, np.int64), np.zeros(n, bool), own, head_ip, work0,
-                                           queue.attempts))
+                                           queue.attempts, None, arrive_s))
                 continue
             nxt, edge = link
             per = float(edge["per"])
@@ -274,7 +276,7 @@ class BurstEngine:
             if head_ip:
                 start[0] = t0
             self._trains.append(_Train(node, nxt, rate, msg, seq, bits, ready, start, depart, attempts, doomed, own,
-                                       head_ip, work0, queue.attempts, tail))
+                                       head_ip, work0, queue.attempts, tail, arrive_s))
             if tail is not None:   # beyond the lookahead this node's future is not planned
                 self._horizon = min(self._horizon, float(depart[-1]))
             if nxt != mesh.sink:
@@ -288,14 +290,12 @@ class BurstEngine:
         records: list[_Record] = []
         arrivals: dict[int, list[tuple[FloatArray, tuple[float, int], Node]]] = {}
         partial: dict[int, dict[Node, tuple[float, int, Node]]] = {}
+        last_seq = self._last_seq()
         for tr in self._trains:
-            all_msg, all_ready, all_own = tr.all_entries()
-            inc = np.flatnonzero(~all_own)
-            if inc.size:
-                for m, i in first_index_by_id(all_msg[inc]).items():
-                    msg = mesh.in_flight.get(m)
-                    if msg is not None and tr.node not in msg.present and tr.node not in msg.passed:
-                        events.append((float(all_ready[inc[i]]), 1, m, tr.node))
+            for m in sorted(tr.arrive_s):
+                msg = mesh.in_flight.get(m)
+                if msg is not None and tr.node not in msg.present and tr.node not in msg.passed:
+                    events.append((tr.arrive_s[m], 1, m, tr.node))
             if tr.paused or tr.nxt is None:
                 continue
             hit = np.flatnonzero(tr.doomed)
@@ -309,23 +309,26 @@ class BurstEngine:
             airtime = sum_by_id(tr.msg, air_each)
             retx = sum_by_id(tr.msg, retx_each)
             key = mesh.order_key(tr.node)
+            cut = cut_after_last(tr.msg, tr.seq, last_seq, ~tr.doomed)
+            index = np.arange(tr.msg.size)
+            upto = (cut >= 0) & (index <= cut)
+            air_upto = sum_by_id(tr.msg[upto], air_each[upto])
+            retx_upto = sum_by_id(tr.msg[upto], retx_each[upto])
+            overtaken = set(np.flatnonzero(np.bincount(tr.msg[index > cut])).tolist())   # entries after the last packet
+            last_at = dict(zip(tr.msg[cut == index].tolist(), index[cut == index].tolist(), strict=True))
             for m in airtime:
-                msg = mesh.in_flight.get(m)
-                if msg is None:
+                if m not in mesh.in_flight:
                     continue
-                mine = tr.msg == m
-                hit = np.flatnonzero(mine & (tr.seq == msg.packets - 1) & ~tr.doomed)
-                if not hit.size:
+                if m not in last_at:
                     partial.setdefault(m, {})[tr.node] = (airtime[m], int(round(retx[m])), tr.nxt)
                     continue
-                i = int(hit[0])
-                upto = mine[:i + 1]
-                air_rec = float(air_each[:i + 1][upto].sum())
-                retx_rec = int(round(float(retx_each[:i + 1][upto].sum())))
+                i = last_at[m]
+                air_rec = air_upto[m]
+                retx_rec = int(round(retx_upto[m]))
                 t_s = float(tr.depart[i])
                 events.append((t_s, -1, m, tr.node))
                 records.append(_Record(t_s, key, 0, m, tr.node, tr.nxt, air_rec, retx_rec))
-                if np.any(mine[i + 1:]):   # overtaken packets of the message leave after its last one
+                if m in overtaken:   # overtaken packets of the message leave after its last one
                     partial.setdefault(m, {})[tr.node] = (airtime[m] - air_rec, int(round(retx[m])) - retx_rec,
                                                           tr.nxt)
             if tr.nxt == mesh.sink:
@@ -377,11 +380,19 @@ class BurstEngine:
         records.sort(key=lambda r: (r.t_s, r.key, r.kind))
         self._records = [r for r in records if r.t_s <= self._horizon]
 
+    def _last_seq(self) -> IntArray:
+        """``out[m]``: sequence number of message ``m``'s last packet (-1 for messages not in flight)."""
+        out = np.full(self.mesh.last_id + 1, -1, dtype=np.int64)
+        for m, msg in self.mesh.in_flight.items():
+            out[m] = msg.packets - 1
+        return out
+
     # -- committing -------------------------------------------------------------------------------
     def _commit(self, t_s: float) -> None:
         """Write the planned state at ``t_s`` back into the mesh's queues and messages."""
         mesh = self.mesh
         cfg = mesh.config
+        last_seq = self._last_seq()
         for tr in self._trains:
             queue = mesh.queues.get(tr.node)
             if queue is None:
@@ -396,6 +407,12 @@ class BurstEngine:
                 count = sum_by_id(g_msg, (~tr.doomed[gone]).astype(np.float64))
                 g_air = (tr.depart - tr.start)[gone]
                 g_retx = (tr.attempts[gone] - 1).astype(np.float64)
+                g_cut = cut_after_last(g_msg, g_seq, last_seq, np.ones(g_msg.size, dtype=bool))
+                g_index = np.arange(g_msg.size)
+                after = (g_cut >= 0) & (g_index > g_cut)
+                air_after = sum_by_id(g_msg[after], g_air[after])
+                retx_after = sum_by_id(g_msg[after], g_retx[after])
+                finished = set(g_msg[g_cut == g_index].tolist())
                 for m in air:
                     msg = mesh.in_flight.get(m)
                     if msg is None:
@@ -405,19 +422,14 @@ class BurstEngine:
                     if tr.nxt == mesh.sink:
                         msg.delivered_packets += int(round(count[m]))
                     add_air, add_retx = air[m], retx[m]
-                    mine = g_msg == m
-                    hit = np.flatnonzero(mine & (g_seq == msg.packets - 1))
-                    if hit.size:   # its record carried the airtime up to the last packet
+                    if m in finished:   # its record carried the airtime up to the last packet
                         msg.present.discard(tr.node)
                         msg.passed.add(tr.node)
-                        after = mine.copy()
-                        after[:int(hit[0]) + 1] = False
-                        add_air, add_retx = float(g_air[after].sum()), float(g_retx[after].sum())
+                        add_air, add_retx = air_after.get(m, 0.0), retx_after.get(m, 0.0)
                     if add_air > 0.0 or add_retx > 0.0:
                         msg.airtime_s[tr.node] = msg.airtime_s.get(tr.node, 0.0) + add_air
                         msg.retransmissions[tr.node] = msg.retransmissions.get(tr.node, 0) + int(round(add_retx))
-            all_msg, all_ready, all_own = tr.all_entries()
-            for m in first_index_by_id(all_msg[(all_ready <= t_s) & ~all_own]):
+            for m in sorted(m for m, t_in in tr.arrive_s.items() if t_in <= t_s):
                 msg = mesh.in_flight.get(m)
                 if msg is not None and tr.node not in msg.passed:
                     msg.present.add(tr.node)

@@ -14,6 +14,7 @@ import numpy.typing as npt
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]
+BoolArray = npt.NDArray[np.bool_]
 
 
 def fifo_departures(ready_s: FloatArray, service_s: FloatArray, free_at_s: float) -> FloatArray:
@@ -85,3 +86,21 @@ def last_index_by_id(ids: IntArray) -> dict[int, int]:
     np.maximum.at(last, ids, np.arange(ids.size, dtype=np.int64))
     present = np.flatnonzero(last >= 0)
     return dict(zip(present.tolist(), last[present].tolist(), strict=True))
+
+
+def cut_after_last(ids: IntArray, seq: IntArray, last_seq: IntArray, ok: BoolArray) -> IntArray:
+    """Index, per entry, of the first entry of its id whose ``seq`` is the id's last (-1 if none).
+
+    ``last_seq[id]`` is the sequence number of each id's last packet (-1 for ids to ignore) and
+    ``ok`` masks the entries that may count as that last packet.  One pass, whatever the number of ids.
+    """
+    n = ids.size
+    cut = np.full(last_seq.size, -1, dtype=np.int64)
+    if n == 0:
+        return np.empty(0, np.int64)
+    hit = np.flatnonzero((seq == last_seq[ids]) & ok)
+    if hit.size:
+        uniq, first = np.unique(ids[hit], return_index=True)   # few hits: one per message at most
+        cut[uniq] = hit[first]
+    out: IntArray = cut[ids]
+    return out

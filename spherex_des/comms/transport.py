@@ -140,8 +140,11 @@ class Mesh:
         moved[node] = xyz
         graph = build_topology(moved, self.config, self.cave, self.fixed_links)
         nxt, cost = self._routes_of(graph)
-        if not self._busy and self._signature(graph, nxt) == self._signature(self.graph, self.next_hop):
-            # same next hops at the same rates and error rates: the transport is unaffected
+        relevant = self._relevant_nodes()
+        if not self._busy and (self._signature(graph, nxt, relevant)
+                               == self._signature(self.graph, self.next_hop, relevant)):
+            # the nodes that hold packets, and those downstream of them, keep their next hops, rates and
+            # error rates: the transport is unaffected (links elsewhere carry nothing)
             self.positions[node] = xyz
             self.graph, self.next_hop, self.route_cost = graph, nxt, cost
             return
@@ -177,10 +180,23 @@ class Mesh:
             return set()
         return set(nx.node_connected_component(self.graph, node))
 
-    def _signature(self, graph: nx.Graph, nxt: dict[Node, Node]) -> list[tuple[Any, ...]]:
-        """What the transport sees of a topology: each node's next hop, its rate and error rate."""
-        out = []
-        for node in sorted(nxt, key=self.rank.__getitem__):
+    def _relevant_nodes(self) -> list[Node]:
+        """Nodes that hold packets and every node on their current routes to the destination, by rank."""
+        out: set[Node] = set()
+        for node, queue in self.queues.items():
+            hop: Node | None = node
+            while queue and hop is not None and hop not in out:
+                out.add(hop)
+                hop = self.next_hop.get(hop)
+        return sorted(out, key=self.rank.__getitem__)
+
+    def _signature(self, graph: nx.Graph, nxt: dict[Node, Node], nodes: list[Node]) -> list[tuple[Any, ...]]:
+        """What the transport sees of a topology at ``nodes``: next hop, its rate and error rate."""
+        out: list[tuple[Any, ...]] = []
+        for node in nodes:
+            if node not in nxt or node not in graph:
+                out.append((node, None))
+                continue
             edge = graph.edges[node, nxt[node]]
             out.append((node, nxt[node], edge["rate_bps"], edge["per"]))
         return out
@@ -274,6 +290,11 @@ class Mesh:
     def order_key(self, node: Node) -> tuple[float, int]:
         """Processing order of simultaneous events: farthest from the destination first, then by rank."""
         return (-self.route_cost.get(node, 0.0), self.rank[node])
+
+    @property
+    def last_id(self) -> int:
+        """The largest message id handed out so far (0 before the first message)."""
+        return self._next_id
 
     # -- traffic ----------------------------------------------------------------------------------
     @property
