@@ -80,7 +80,7 @@ class InvariantMonitor:
             value = event.get(name)
             if value is not None and value < 0.0:
                 self._fail(event, f"{name} = {value} < 0")
-        if self.bytes_in_flight < 0:
+        if self.bytes_delivered + self.bytes_dropped > self.bytes_generated:
             self._fail(event, "more bytes delivered or dropped than generated")
 
     @property
