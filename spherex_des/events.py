@@ -75,6 +75,16 @@ EVENT_KINDS: Final[dict[str, KindSpec]] = {
     "link_change": KindSpec("comms", ("edges", "connected_to_base")),
     # faults
     "robot_lost": KindSpec("faults", ("cause",)),
+    "radio_failure": KindSpec("faults", ("node", "radio", "duration_s")),
+    "radio_restored": KindSpec("faults", ("node",)),
+    "robot_stuck": KindSpec("faults", ("at",)),
+    "hop_mishap": KindSpec("faults", ("mishap", "target", "to", "propellant_kg")),
+    "battery_cell_loss": KindSpec("faults", ("capacity_wh", "energy_lost_wh", "energy_left_wh")),
+    "mirror_misaligned": KindSpec("faults", ("mirror", "pointing_error_rad")),
+    "base1_outage": KindSpec("faults", ("duration_s",)),
+    "team_cut_off": KindSpec("faults", ("robots", "cause", "queued_bytes")),
+    "team_reconnected": KindSpec("faults", ("cut_off_s", "queued_bytes")),
+    "brigade_reform": KindSpec("faults", ("state", "robots")),
     # relays
     "mirror_placed": KindSpec("relays", ("at", "index", "depth_m", "power_w", "chain_power_w")),
     "beam_change": KindSpec("relays", ("lit", "elevation_deg", "source_w", "chain_power_w")),

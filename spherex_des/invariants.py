@@ -4,7 +4,10 @@
   after it was delivered or dropped, and no message is delivered or dropped that was never created;
 - bytes generated = bytes delivered + bytes dropped + bytes in flight, at every moment;
 - propellant and battery energy never go negative;
-- a lost robot does nothing any more (no hop, scan, new message or transmission of its own).
+- a lost robot does nothing any more (no hop, scan, new message or transmission of its own);
+- a stuck robot never hops or rolls again;
+- a node whose transmitter has failed sends nothing, one whose receiver has failed receives nothing,
+  until its radio is restored (a Base 1 outage silences Base 1 both ways).
 
 A violation raises :class:`InvariantError` at the event that breaks it: the run fails loudly.
 """
@@ -37,6 +40,9 @@ class InvariantMonitor:
     state: dict[int, str] = field(default_factory=dict)
     size: dict[int, int] = field(default_factory=dict)
     lost: dict[int, float] = field(default_factory=dict)
+    stuck: dict[int, float] = field(default_factory=dict)
+    #: node name -> (time the radio failed, transmitter dead, receiver dead)
+    radio_down: dict[str, tuple[float, bool, bool]] = field(default_factory=dict)
     bytes_generated: int = 0
     bytes_delivered: int = 0
     bytes_dropped: int = 0
@@ -55,6 +61,17 @@ class InvariantMonitor:
             self._fail(event, "a lost robot acted")
         if kind == "robot_lost" and event.robot is not None:
             self.lost.setdefault(event.robot, event.t)
+        elif kind == "robot_stuck" and event.robot is not None:
+            self.stuck.setdefault(event.robot, event.t)
+        elif kind in ("hop", "roll") and event.robot in self.stuck:
+            self._fail(event, "a stuck robot moved")
+        elif kind == "radio_failure":
+            radio = event["radio"]
+            self.radio_down[str(event["node"])] = (event.t, radio in ("tx", "both"), radio in ("rx", "both"))
+        elif kind == "base1_outage":
+            self.radio_down["base1"] = (event.t, True, True)
+        elif kind == "radio_restored":
+            self.radio_down.pop(str(event["node"]), None)
         elif kind == "msg_created":
             msg = int(event["msg"])
             if msg in self.state:
@@ -76,12 +93,26 @@ class InvariantMonitor:
                 self.bytes_dropped += self.size[msg]
         elif kind in ("msg_forwarded", "msg_held") and self.state.get(int(event["msg"])) != "in_flight":
             self._fail(event, f"message {event['msg']} moved while not in flight")
+        if kind == "msg_forwarded" and self.radio_down and not event.get("partial"):
+            self._check_radio(event)
         for name in ("propellant_left_kg", "energy_left_wh"):
             value = event.get(name)
             if value is not None and value < 0.0:
                 self._fail(event, f"{name} = {value} < 0")
         if self.bytes_in_flight < 0:
             self._fail(event, "more bytes delivered or dropped than generated")
+
+    def _check_radio(self, event: Event) -> None:
+        """A completed transmission needs a working transmitter at its sender and receiver at its next hop.
+
+        What completes at the very instant of the failure was sent while the radio still worked.
+        """
+        sender = self.radio_down.get(str(event["node"]))
+        if sender is not None and sender[1] and event.t > sender[0]:
+            self._fail(event, f"node {event['node']} transmitted with a failed transmitter")
+        receiver = self.radio_down.get(str(event["next"]))
+        if receiver is not None and receiver[2] and event.t > receiver[0]:
+            self._fail(event, f"node {event['next']} received with a failed receiver")
 
     @property
     def bytes_in_flight(self) -> int:

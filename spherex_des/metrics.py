@@ -34,6 +34,14 @@ def percentile(values: Sequence[float], q: float) -> float | None:
     return data[lo] + (data[hi] - data[lo]) * (pos - lo)
 
 
+#: Fault events (besides ``robot_lost``) counted in ``faults_injected``.
+FAULT_KINDS = frozenset({"radio_failure", "hop_mishap", "robot_stuck", "battery_cell_loss", "mirror_misaligned",
+                         "base1_outage"})
+
+#: Causes of a cut-off whose end counts as a recovery (``recovery_time_s``): faults, not the team's own moves.
+RECOVERY_CAUSES = frozenset({"robot_lost", "radio_failure", "base1_outage", "fault"})
+
+
 class _Tally:
     """Running totals updated event by event (shared by metrics and the time series)."""
 
@@ -73,6 +81,11 @@ class _Tally:
         self.held = 0
         self.retransmissions = 0
         self.airtime = 0.0
+        self.faults = 0
+        self.cut_since: float | None = None
+        self.cut_cause = ""
+        self.disconnected_s = 0.0
+        self.recoveries_s: list[float] = []
 
     def add(self, ev: Event) -> bool:
         """Fold one event in; return whether a time-series figure changed."""
@@ -107,6 +120,22 @@ class _Tally:
             self.robots += 1
         elif kind == "robot_lost":
             self.lost += 1
+            self.faults += ev["cause"] != "battery exhausted"
+        elif kind in FAULT_KINDS:
+            self.faults += 1
+            if kind == "hop_mishap":
+                self.propellant += ev["propellant_kg"]
+        elif kind == "team_cut_off":
+            self.cut_since = ev.t
+            self.cut_cause = ev["cause"]
+            return False
+        elif kind == "team_reconnected":
+            if self.cut_since is not None:
+                self.disconnected_s += ev.t - self.cut_since
+                if self.cut_cause in RECOVERY_CAUSES:
+                    self.recoveries_s.append(ev.t - self.cut_since)
+            self.cut_since = None
+            return False
         elif kind == "mirror_placed":
             self.mirrors += int(ev.get("tiles", 1))
             self.mirror_depth_m[int(ev["index"])] = float(ev["depth_m"])
@@ -225,6 +254,17 @@ class MetricsObserver:
         self._flush()
         return self.rows
 
+    def _recovery_time_s(self) -> float | None:
+        """Longest time from a fault cutting working robots off the base to every one linked again, s.
+
+        A cut-off still open at the end counts up to the end; ``None`` when no fault cut the team off.
+        """
+        tally = self.tally
+        times = list(tally.recoveries_s)
+        if tally.cut_since is not None and tally.cut_cause in RECOVERY_CAUSES:
+            times.append(self.sim_time_s - tally.cut_since)
+        return max(times) if times else None
+
     def metrics(self, run_info: dict[str, Any]) -> dict[str, Any]:
         """The headline figures; ``run_info`` supplies the facts that are not events (see
         :func:`compute_metrics`)."""
@@ -278,6 +318,11 @@ class MetricsObserver:
             "optical_bytes": tally.optical_bytes,
             "robots": tally.robots,
             "robots_lost": tally.lost,
+            "faults_injected": tally.faults,
+            "time_disconnected_s": tally.disconnected_s + (
+                self.sim_time_s - tally.cut_since if tally.cut_since is not None else 0.0),
+            "recovery_time_s": self._recovery_time_s(),
+            "bytes_lost": tally.bytes_generated - tally.bytes_delivered,
             "exploration_end": self.exploration_end,
             "stop_reason": self.stop_reason,
             "partial": bool(run_info.get("partial", False)),

@@ -134,12 +134,12 @@ def build_world(scenario: Scenario, seed: int, log: EventLog) -> World:
         localizer.place(rid, xyz[0], xyz[1], chain=1)  # surveyed by Base 1 at deployment
         team.trails[rid] = [xyz]
     mission = Mission(env, scenario, team, seed)
-    faults = FaultInjector(env, team, scenario.faults)
     mirrors = None
     if scenario.relays.enabled:
         mirrors = trail_from_scenario(env, log, cave, scenario.relays, scenario.body.name, r.count,
                                       r.battery_capacity_wh, streams["relays"], scenario.mission.duration_s)
         team.mirrors = mirrors
+    faults = FaultInjector(env, team, scenario.faults, streams["faults"], mirrors)
     return World(env, scenario, streams, log, cave, known, mesh, team, mission, faults, mirrors)
 
 

@@ -56,6 +56,7 @@ class Battery:
         self.env = env
         self.container = simpy.Container(env, capacity=capacity_wh, init=level)
         self.initial_wh = level
+        self.capacity_wh = capacity_wh
         self.survival_power_w = survival_power_w
         self.rechargeable = rechargeable
         self.log_interval_s = log_interval_s
@@ -122,7 +123,7 @@ class Battery:
         if not self.rechargeable:
             raise ValueError("a primary battery cannot be recharged")
         self.settle()
-        room = self.container.capacity - self.level_wh
+        room = self.capacity_wh - self.level_wh
         amount = min(room, energy_wh)
         if amount > 0.0 and self.running:
             self.container.put(amount)
@@ -131,6 +132,25 @@ class Battery:
                 self._notify()
             return amount
         return 0.0
+
+    def lose_cells(self, fraction: float) -> float:
+        """Lose ``fraction`` of the cells: the capacity and the charge they held go; return the energy lost, Wh.
+
+        Cells in parallel share the charge evenly, so the charge drops in proportion to the capacity.
+        The lost charge is booked as the ``cell_loss`` activity (the bookkeeping stays exact).
+        """
+        if not 0.0 < fraction < 1.0:
+            raise ValueError("the fraction of cells lost must lie in (0, 1)")
+        self.settle()
+        if not self.running:
+            return 0.0
+        self.capacity_wh *= 1.0 - fraction
+        lost = self._take("cell_loss", self.level_wh * fraction)
+        if self.level_wh <= EMPTY_WH:
+            self._empty()
+        elif self.proc is not None:
+            self._notify()
+        return lost
 
     def book_survival(self) -> float:
         """Settle and hand the unbooked survival energy to ``on_survival``; return it, Wh."""

@@ -1,37 +1,156 @@
-"""Fault injection: scheduled failures strike robots at their time."""
+"""Fault injection: the scenario's fault catalogue applied to the team, the mesh and the mirror trail.
+
+Scheduled faults (``t_s``) get one process each; random faults with ``rate_per_hour`` get a process that
+draws exponential gaps from the ``faults`` random stream; faults with ``rate_per_hop`` are drawn by the
+robot at each hop through :meth:`FaultInjector.hop_faults`.  Each fault is applied by one ``apply_*``
+method; all of them only change state through the components' own public methods.
+"""
 
 from __future__ import annotations
 
+import math
 from collections.abc import Generator
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
+import numpy as np
 import simpy
 
-from spherex_des.agents.team import Team
 from spherex_des.scenario.faults import Fault
+
+if TYPE_CHECKING:
+    from spherex_des.agents.mirrors import MirrorTrail
+    from spherex_des.agents.robot import Robot
+    from spherex_des.agents.team import Team
+
+#: Seconds per hour.
+S_PER_H = 3600.0
 
 
 class FaultInjector:
-    """Starts one process per scheduled fault.
+    """Starts the fault processes and applies faults when they strike.
 
     Parameters
     ----------
     env : simpy.Environment
         Simulation environment.
     team : Team
-        The robots faults strike.
+        The robots faults strike (and the mesh, through ``team.mesh``).
     faults : list of Fault
         The scenario's ``faults`` section.
+    rng : numpy.random.Generator, optional
+        The ``faults`` random stream (random timing, random robots, landing directions).
+    mirrors : MirrorTrail, optional
+        The mirror trail, for ``mirror_misalignment``.
     """
 
-    def __init__(self, env: simpy.Environment, team: Team, faults: list[Fault]) -> None:
+    def __init__(self, env: simpy.Environment, team: Team, faults: list[Fault],
+                 rng: np.random.Generator | None = None, mirrors: MirrorTrail | None = None) -> None:
         self.env = env
         self.team = team
-        self.procs = [env.process(self.strike(fault)) for fault in faults]
+        self.rng = rng if rng is not None else np.random.default_rng(0)
+        self.mirrors = mirrors
+        self.per_hop = [f for f in faults if f.rate_per_hop is not None]
+        #: scheduled hop mishaps waiting for the robot's next hop, by robot id
+        self.pending_mishaps: dict[int, list[Fault]] = {}
+        self.procs = [env.process(self.strike(f)) for f in faults if f.t_s is not None]
+        self.procs += [env.process(self.strike_randomly(f)) for f in faults if f.rate_per_hour is not None]
+        team.faults = self
 
+    # -- timing -----------------------------------------------------------------------------------
     def strike(self, fault: Fault) -> Generator[simpy.Event, Any, None]:
         """Wait for the fault's time, then apply it."""
-        yield self.env.timeout(fault.t_s)
-        robot = next((rb for rb in self.team.robots if rb.id == fault.robot), None)
-        if robot is not None and robot.alive:
-            robot.fail(fault.kind)
+        yield self.env.timeout(fault.t_s or 0.0)
+        self.apply(fault, self.robot_for(fault))
+
+    def strike_randomly(self, fault: Fault) -> Generator[simpy.Event, Any, None]:
+        """Poisson arrivals at ``rate_per_hour``; each strikes a working robot (or the given one)."""
+        rate_per_s = (fault.rate_per_hour or 0.0) / S_PER_H
+        while not self.team.exploration_over:
+            yield self.env.timeout(float(self.rng.exponential(1.0 / rate_per_s)))
+            if self.team.exploration_over:
+                return
+            robot = self.robot_for(fault)
+            if fault.kind in ("robot_loss", "radio_failure", "hop_mishap", "stuck", "battery_cell_loss") \
+                    and robot is None:
+                return  # nobody left to strike
+            self.apply(fault, robot)
+
+    def robot_for(self, fault: Fault) -> Robot | None:
+        """The robot a fault strikes: the one named, else a working robot drawn from the stream."""
+        if fault.robot is not None:
+            robot = next((rb for rb in self.team.robots if rb.id == fault.robot), None)
+            return robot if robot is not None and robot.alive else None
+        working = self.team.working()
+        if not working:
+            return None
+        return working[int(self.rng.integers(len(working)))]
+
+    def hop_faults(self, robot: Robot) -> Fault | None:
+        """Called as ``robot`` starts a hop: apply the per-hop faults it draws; return a mishap for this hop."""
+        mishap: Fault | None = None
+        pending = self.pending_mishaps.get(robot.id)
+        if pending:
+            mishap = pending.pop(0)
+        for fault in self.per_hop:
+            if fault.robot is not None and fault.robot != robot.id:
+                continue
+            if float(self.rng.random()) >= (fault.rate_per_hop or 0.0):
+                continue
+            if fault.kind == "hop_mishap":
+                mishap = mishap or fault
+            else:
+                self.apply(fault, robot)
+        return mishap
+
+    def landing_offset_m(self, error_m: float) -> tuple[float, float]:
+        """A landing error of ``error_m`` in a direction drawn from the stream, m."""
+        angle = float(self.rng.uniform(0.0, 2.0 * math.pi))
+        return error_m * math.cos(angle), error_m * math.sin(angle)
+
+    # -- effects ----------------------------------------------------------------------------------
+    def apply(self, fault: Fault, robot: Robot | None) -> None:
+        """Apply one fault now."""
+        kind = fault.kind
+        if kind == "mirror_misalignment":
+            if self.mirrors is not None:
+                self.mirrors.misalign(fault.mirror, fault.pointing_error_mrad * 1e-3)
+            return
+        if kind == "base1_outage":
+            self.env.process(self.radio_outage("base1", None, False, False, fault.duration_s))
+            return
+        if robot is None or not robot.alive:
+            return
+        if kind == "robot_loss":
+            robot.fail(kind)
+        elif kind == "radio_failure":
+            tx_ok, rx_ok = fault.radio == "rx", fault.radio == "tx"
+            self.env.process(self.radio_outage(robot.id, robot, tx_ok, rx_ok, fault.duration_s))
+        elif kind == "stuck":
+            robot.get_stuck()
+        elif kind == "battery_cell_loss":
+            robot.lose_cells(fault.capacity_lost_fraction)
+        elif kind == "hop_mishap":
+            self.pending_mishaps.setdefault(robot.id, []).append(fault)
+        self.team.check_link("fault")
+
+    def radio_outage(self, node: int | str, robot: Robot | None, tx_ok: bool, rx_ok: bool,
+                     duration_s: float | None) -> Generator[simpy.Event, Any, None]:
+        """A radio (or Base 1) off the air, for ``duration_s`` or for good."""
+        mesh = self.team.mesh
+        rid = robot.id if robot is not None else None
+        radio = "both" if not (tx_ok or rx_ok) else ("tx" if rx_ok else "rx")
+        kind = "base1_outage" if node == "base1" else "radio_failure"
+        fields: dict[str, Any] = {"duration_s": duration_s}
+        if kind == "radio_failure":
+            fields.update(node=str(node), radio=radio)
+        self.team.log.emit(self.env.now, kind, rid, **fields)
+        mesh.set_radio(node, tx_ok, rx_ok)
+        self.team.check_link(kind)
+        if duration_s is None:
+            return
+        yield self.env.timeout(duration_s)
+        if robot is not None and not robot.alive:
+            return
+        mesh.set_radio(node, True, True)
+        self.team.log.emit(self.env.now, "radio_restored", rid, node=str(node))
+        self.team.check_link("radio restored")

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Generator, Hashable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Protocol
 
 import numpy as np
@@ -365,6 +365,21 @@ class MirrorTrail:
             out.append(OpticalLink(node, "base0", rate, drop + float(legs[:k].sum()) + last,
                                    tuple(range(k, -1, -1))))
         return out
+
+    # -- faults -----------------------------------------------------------------------------------
+    def misalign(self, index: int | None, error_rad: float) -> int | None:
+        """Knock a mirror off its aim by ``error_rad`` more; return its index (``None``: no such mirror).
+
+        ``index`` ``None`` means the last mirror laid.  The trail's power figures use the new error from now on.
+        """
+        k = len(self.mirrors) - 1 if index is None else index
+        if not 0 <= k < len(self.mirrors):
+            return None
+        mirror = self.mirrors[k]
+        self.mirrors[k] = replace(mirror, pointing_error_rad=mirror.pointing_error_rad + error_rad)
+        self.log.emit(self.env.now, "mirror_misaligned", None, mirror=k,
+                      pointing_error_rad=self.mirrors[k].pointing_error_rad)
+        return k
 
 
 def trail_from_scenario(env: simpy.Environment, log: EventLog, cave: CaveMap, cfg: Relays, body: str, robots: int,

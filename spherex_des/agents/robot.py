@@ -19,6 +19,7 @@ from spherex_des.planning.hop_planner import HopPlan
 
 if TYPE_CHECKING:
     from spherex_des.agents.team import Team
+    from spherex_des.scenario.faults import Fault
 
 
 class Robot:
@@ -49,6 +50,8 @@ class Robot:
         self.scatter_rng = scatter_rng
         self.alive = True
         self.can_hop = True
+        self.stuck = False
+        self.mishap_this_hop = False
         self.proc: simpy.Process | None = None
         self.battery = Battery(
             team.env, cfg.battery_capacity_wh, cfg.survival_power_w, rechargeable=cfg.battery_kind == "rechargeable",
@@ -115,6 +118,55 @@ class Robot:
         if self.proc is not None and self.proc.is_alive and self.env.active_process is not self.proc:
             self.proc.interrupt(cause)
 
+    # -- faults -------------------------------------------------------------------------------
+    def get_stuck(self) -> None:
+        """Wedged where it stands: no more hops or rolls; the radio still relays."""
+        if self.stuck or not self.alive:
+            return
+        self.stuck = True
+        self.can_hop = False
+        self.team.log.emit(self.env.now, "robot_stuck", self.id, at=list(self.xyz))
+
+    def lose_cells(self, fraction: float) -> float:
+        """Lose ``fraction`` of the battery cells (capacity and their charge); return the energy lost, Wh."""
+        if not self.alive:
+            return 0.0
+        lost = self.battery.lose_cells(fraction)
+        if self.alive:
+            self.team.log.emit(self.env.now, "battery_cell_loss", self.id, capacity_wh=self.battery.capacity_wh,
+                               energy_lost_wh=lost, energy_left_wh=self.battery.level_wh)
+        return lost
+
+    def clear_spot(self, target: tuple[float, float, float], dx: float, dy: float,
+                   ) -> tuple[float, float, float] | None:
+        """``target`` moved by ``(dx, dy)``, pulled back towards it until the footprint is clear of rock (m)."""
+        r = self.team.scenario.robots.radius_m
+        cave = self.team.cave
+        for k in range(10, 0, -1):
+            x, y = target[0] + dx * k / 10.0, target[1] + dy * k / 10.0
+            if all(not cave.is_rock(x + ox, y + oy) for ox, oy in ((0.0, 0.0), (r, 0.0), (-r, 0.0), (0.0, r),
+                                                                   (0.0, -r))):
+                return (x, y, self.floor_z_at(x, y, target[2]))
+        return None
+
+    def suffer_mishap(self, fault: Fault, target: tuple[float, float, float],
+                      landed: tuple[float, float, float]) -> tuple[float, float, float]:
+        """A hop gone wrong: land ``landing_error_m`` off target, or tumble and burn propellant to recover."""
+        cfg = self.team.scenario.robots
+        burn = 0.0
+        if fault.mishap == "far_landing" and self.team.faults is not None:
+            dx, dy = self.team.faults.landing_offset_m(fault.landing_error_m)
+            landed = self.clear_spot(target, dx, dy) or landed
+        elif fault.mishap == "tumble":
+            burn = min(fault.recovery_propellant_kg, self.propellant_kg)
+            self.propellant_kg -= burn
+            self.mass_kg -= burn
+            if self.propellant_kg < cfg.propellant_reserve_kg:
+                self.can_hop = False
+        self.team.log.emit(self.env.now, "hop_mishap", self.id, mishap=fault.mishap, target=list(target),
+                           to=list(landed), propellant_kg=burn, propellant_left_kg=self.propellant_kg)
+        return landed
+
     # -- activities ---------------------------------------------------------------------------
     def explore(self) -> Generator[simpy.Event, Any, None]:
         """The robot's life: scan where it landed, then take hop turns until exploration ends."""
@@ -146,7 +198,9 @@ class Robot:
                 return False
             plan: HopPlan | str = back
         else:
-            plan = self.team.plan_for(self)
+            self.team.check_link("turn")
+            heal = self.team.brigade.plan(self)
+            plan = heal if heal is not None else self.team.plan_for(self)
         if isinstance(plan, str):
             self.team.log.emit(self.env.now, "no_hop", self.id, reason=plan)
             return False
@@ -202,14 +256,7 @@ class Robot:
         if fraction <= 0.0 or self.scatter_rng is None:
             return target
         dx, dy = scatter_offset_m(distance_m, fraction, self.scatter_rng)
-        r = self.team.scenario.robots.radius_m
-        cave = self.team.cave
-        for k in range(10, 0, -1):
-            x, y = target[0] + dx * k / 10.0, target[1] + dy * k / 10.0
-            if all(not cave.is_rock(x + ox, y + oy) for ox, oy in ((0.0, 0.0), (r, 0.0), (-r, 0.0), (0.0, r),
-                                                                   (0.0, -r))):
-                return (x, y, self.floor_z_at(x, y, target[2]))
-        return target
+        return self.clear_spot(target, dx, dy) or target
 
     def hop(self, plan: HopPlan) -> Generator[simpy.Event, Any, bool]:
         """Fly a planned move; return whether the robot moved.
@@ -240,6 +287,10 @@ class Robot:
             self.team.log.emit(self.env.now, "propellant_exhausted", self.id, propellant_left_kg=self.propellant_kg,
                                needed_kg=burn)
             return False
+        injector = self.team.faults
+        mishap = injector.hop_faults(self) if injector is not None else None
+        if not self.alive or self.stuck:
+            return False
         trail = self.team.mirrors
         if trail is not None:
             yield from trail.before_hop(self, target)  # lay a mirror first if the move would break the trail
@@ -258,6 +309,9 @@ class Robot:
         self.propellant_kg -= burn
         self.mass_kg -= burn
         landed = self.landing_point(target, distance)
+        self.mishap_this_hop = mishap is not None
+        if mishap is not None:
+            landed = self.suffer_mishap(mishap, target, landed)
         self.xyz = landed
         self.team.mesh.move_node(self.id, landed)
         self.team.log.emit(

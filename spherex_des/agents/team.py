@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 import simpy
 
+from spherex_des.agents.brigade import Brigade
 from spherex_des.agents.mirrors import MirrorTrail
 from spherex_des.agents.robot import Robot
 from spherex_des.cave.grid import CaveMap
@@ -15,6 +18,9 @@ from spherex_des.planning.connectivity import Adjacency
 from spherex_des.planning.hop_planner import HopPlan, PlannerLimits, hop_towards, plan_hop, track_clear
 from spherex_des.planning.localization import RelativeLocalizer
 from spherex_des.scenario.schema import Scenario
+
+if TYPE_CHECKING:
+    from spherex_des.agents.faults import FaultInjector
 
 #: End reasons that leave the robots able to fly home first (swarm ``final_return``).
 _DEFERRABLE = frozenset({"iteration limit", "no safe hop left", "no frontier left", "coverage target reached"})
@@ -69,6 +75,8 @@ class Team:
         self.turn = simpy.Resource(env, capacity=1)
         self.robots: list[Robot] = []
         self.mirrors: MirrorTrail | None = None
+        self.faults: FaultInjector | None = None
+        self.brigade = Brigade(self)
         self.iteration = 0
         self.exploration_over = False
         self.exploration_done = env.event()
@@ -154,8 +162,14 @@ class Team:
         linked = self.mesh.connected_to("base1")
         return all(rb.id in linked for rb in self.working())
 
+    def check_link(self, cause: str) -> None:
+        """Recompute which working robots are cut off from the base (after a move, loss or fault)."""
+        self.brigade.check(cause)
+
     def landed(self, robot: Robot, returning: bool) -> None:
         """Book a landing on the robot's trail (a return hop walks the trail back instead)."""
+        self.check_link("fault" if robot.mishap_this_hop else "moved")
+        robot.mishap_this_hop = False
         trail = self.trails.setdefault(robot.id, [])
         if not returning:
             trail.append(robot.xyz)
@@ -286,6 +300,7 @@ class Team:
     def robot_stopped(self, robot: Robot) -> None:
         """A robot died: it no longer counts towards the iteration."""
         self._turns.discard(robot.id)
+        self.check_link("robot_lost")
         if not self.working():
             self.end_exploration("no robots left")
         else:
@@ -313,9 +328,10 @@ class Team:
                 self.end_exploration(self.final_reason, force=True)
                 return
         self._maybe_start_return()
+        reforming = self.brigade.iteration_ended(moved)
         if not any(rb.can_hop for rb in self.working()):
             self.end_exploration("propellant exhausted", force=True)
-        elif not moved and not self.returning:
+        elif not moved and not self.returning and not reforming:
             self.end_exploration("no frontier left" if self.known.frontier_size == 0 else "no safe hop left")
         elif self.iteration >= self.scenario.mission.max_iterations:
             self.end_exploration("iteration limit")

@@ -98,6 +98,8 @@ class Mesh:
         self._busy = False
         self._deferred: list[Callable[[], None]] = []
         self._drained = env.event()
+        self.silent: set[Node] = set()
+        self.radio_state: dict[Node, tuple[bool, bool]] = {}
         self.engine: PacketEngine | BurstEngine = (
             PacketEngine(self) if config.fidelity == "packet" else BurstEngine(self))
 
@@ -139,6 +141,8 @@ class Mesh:
         moved = dict(self.positions)
         moved[node] = xyz
         graph = build_topology(moved, self.config, self.cave, self.fixed_links)
+        if self.silent:
+            graph = self._silence(graph)
         nxt, cost = self._routes_of(graph)
         if not self._busy and self._signature(graph, nxt) == self._signature(self.graph, self.next_hop):
             # same next hops at the same rates and error rates: the transport is unaffected
@@ -160,6 +164,7 @@ class Mesh:
             if node not in self.positions:
                 return
             del self.positions[node]
+            self.silent.discard(node)
             queue = self.queues.get(node)
             if queue is not None:
                 for msg_id in sorted(queue.counts):
@@ -195,7 +200,7 @@ class Mesh:
         old_next = dict(self.next_hop)
         if graph is None or graph.number_of_nodes() != len(self.positions):
             graph = build_topology(self.positions, self.config, self.cave, self.fixed_links)
-        self.graph = graph
+        self.graph = self._silence(graph) if self.silent else graph
         self._update_routes()
         cfg = self.config
         for node in sorted(self.queues, key=self.rank.__getitem__):
@@ -426,3 +431,39 @@ class Mesh:
         return {"generated_bytes": self.generated_bytes, "delivered_bytes": self.delivered_bytes,
                 "dropped_bytes": self.dropped_bytes, "in_flight_bytes": in_flight_bytes,
                 "queued_bits": queued, "delivered_bits_in_flight": delivered_bits}
+
+    # -- radio faults -------------------------------------------------------------------------------
+    def set_radio(self, node: Node, tx_ok: bool, rx_ok: bool) -> None:
+        """Switch a node's transmitter and receiver on or off (a radio fault, a base outage).
+
+        Every link carries data one way and acknowledgements the other, so a node whose transmitter
+        or receiver is off has no usable link: it leaves the routing graph but keeps its position and
+        the packets it stores, which wait (held) until the radio works again.
+        """
+        if node not in self.positions:
+            return
+        silent = not (tx_ok and rx_ok)
+        if silent == (node in self.silent):
+            self.radio_state[node] = (tx_ok, rx_ok)
+            return
+
+        def action() -> None:
+            self.radio_state[node] = (tx_ok, rx_ok)
+            if silent:
+                self.silent.add(node)
+            else:
+                self.silent.discard(node)
+            self._topology_changed(self._silence(build_topology(self.positions, self.config, self.cave,
+                                                                self.fixed_links)))
+        self.run_guarded(action)
+
+    def radio_ok(self, node: Node) -> tuple[bool, bool]:
+        """``(transmitter works, receiver works)`` of a node."""
+        return self.radio_state.get(node, (True, True))
+
+    def _silence(self, graph: nx.Graph) -> nx.Graph:
+        """Remove every link of a node whose radio cannot both send and receive."""
+        for node in self.silent:
+            if node in graph:
+                graph.remove_edges_from(list(graph.edges(node)))
+        return graph

@@ -53,10 +53,35 @@ def semantic_issues(s: Scenario) -> list[tuple[str, str]]:
         out.append(("cave.map_yaml", f"a map file is given but cave.generator is {c.generator!r} (use map_file)"))
     if r.vision_radius_m < c.resolution_m:
         out.append(("robots.vision_radius_m", "vision radius is smaller than one grid cell"))
-    for i, fault in enumerate(s.faults):
-        if fault.robot > r.count:
-            out.append((f"faults.{i}.robot", f"robot {fault.robot} does not exist (robots.count = {r.count})"))
+    out.extend(_fault_issues(s))
     out.extend(_relay_issues(s))
+    return out
+
+
+def _fault_issues(s: Scenario) -> list[tuple[str, str]]:
+    """Cross-field checks of the ``faults`` list: timing, keys of the kind, robot ids."""
+    from spherex_des.scenario.faults import KIND_KEYS, KIND_TIMING, ROBOT_KINDS
+
+    out: list[tuple[str, str]] = []
+    count = s.robots.count
+    for i, fault in enumerate(s.faults):
+        # a key counts as given when it differs from its default (a resolved scenario lists every key)
+        given = {k for k in fault.model_fields_set - {"kind"}
+                 if getattr(fault, k) != type(fault).model_fields[k].default}
+        timing = given & {"t_s", "rate_per_hour", "rate_per_hop"}
+        if len(timing) != 1:
+            out.append((f"faults.{i}", f"{fault.kind}: give exactly one of t_s, rate_per_hour, rate_per_hop "
+                        f"(got {', '.join(sorted(timing)) or 'none'})"))
+        for key in sorted(timing - KIND_TIMING[fault.kind]):
+            out.append((f"faults.{i}.{key}", f"{fault.kind} cannot be triggered per hop; use t_s or rate_per_hour"))
+        for key in sorted(given - timing - KIND_KEYS[fault.kind]):
+            out.append((f"faults.{i}.{key}", f"{key} does not apply to a {fault.kind} fault"))
+        if fault.kind in ROBOT_KINDS and "t_s" in timing and fault.robot is None:
+            out.append((f"faults.{i}.robot", f"a scheduled {fault.kind} needs the robot it strikes"))
+        if fault.robot is not None and fault.robot > count:
+            out.append((f"faults.{i}.robot", f"robot {fault.robot} does not exist (robots.count = {count})"))
+        if fault.kind == "mirror_misalignment" and not s.relays.enabled:
+            out.append((f"faults.{i}.kind", "mirror_misalignment needs the mirror trail (relays.enabled)"))
     return out
 
 

@@ -1,15 +1,82 @@
-"""``faults``: scheduled failures injected into a run."""
+"""``faults``: failures injected into a run, each scheduled (``t_s``) or random (a rate).
+
+One entry describes one fault kind.  Timing is exactly one of:
+
+- ``t_s``: the fault strikes once at that mission time (``robot`` says which robot, for robot faults);
+- ``rate_per_hour``: it strikes at the arrivals of a Poisson process (``faults`` random stream),
+  each time on a robot drawn uniformly from the working ones unless ``robot`` is given;
+- ``rate_per_hop``: each hop of an eligible robot triggers it with that probability.
+
+Keys that do not apply to the entry's kind are refused (see ``checks.py``).
+"""
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Any, Final, Literal
+
+from pydantic import SerializerFunctionWrapHandler, model_serializer
 
 from spherex_des.scenario.base import StrictModel, field
 
+FaultKind = Literal["robot_loss", "radio_failure", "hop_mishap", "stuck", "battery_cell_loss",
+                    "mirror_misalignment", "base1_outage"]
+
+#: Kinds that strike one robot (``robot`` applies).
+ROBOT_KINDS: Final = frozenset({"robot_loss", "radio_failure", "hop_mishap", "stuck", "battery_cell_loss"})
+
+#: Keys each kind accepts besides ``kind`` and the timing keys.
+KIND_KEYS: Final[dict[str, frozenset[str]]] = {
+    "robot_loss": frozenset({"robot"}),
+    "radio_failure": frozenset({"robot", "radio", "duration_s"}),
+    "hop_mishap": frozenset({"robot", "mishap", "landing_error_m", "recovery_propellant_kg"}),
+    "stuck": frozenset({"robot"}),
+    "battery_cell_loss": frozenset({"robot", "capacity_lost_fraction"}),
+    "mirror_misalignment": frozenset({"mirror", "pointing_error_mrad"}),
+    "base1_outage": frozenset({"duration_s"}),
+}
+
+#: Timing keys each kind accepts.
+KIND_TIMING: Final[dict[str, frozenset[str]]] = {
+    kind: frozenset({"t_s", "rate_per_hour"} | ({"rate_per_hop"} if kind in ROBOT_KINDS else set()))
+    for kind in KIND_KEYS
+}
+
 
 class Fault(StrictModel):
-    """One scheduled fault."""
+    """One fault of the catalogue."""
 
-    kind: Literal["robot_loss"] = field(..., "robot_loss: the robot stops working and relays nothing")
-    robot: int = field(..., "Id of the robot affected (1..robots.count)", ge=1)
-    t_s: float = field(..., "Mission time at which the fault strikes", "s", ge=0.0)
+    kind: FaultKind = field(..., "robot_loss: the robot stops and relays nothing; radio_failure: its radio "
+                            "cannot transmit, receive or both; hop_mishap: a hop lands far off target or "
+                            "tumbles; stuck: it cannot hop any more but still relays; battery_cell_loss: "
+                            "capacity drops; mirror_misalignment: a relay mirror's aim is off; "
+                            "base1_outage: Base 1 is off the air for a while")
+    robot: int | None = field(None, "Id of the robot affected (1..robots.count); random faults without it "
+                              "pick a working robot", ge=1)
+    t_s: float | None = field(None, "Mission time at which a scheduled fault strikes (a hop_mishap: the "
+                              "robot's first hop from then on)", "s", ge=0.0)
+    rate_per_hour: float | None = field(None, "Mean rate of a random fault (Poisson arrivals)", "1/h", gt=0.0,
+                                        le=1e6)
+    rate_per_hop: float | None = field(None, "Probability that each hop triggers the fault", "", gt=0.0, le=1.0)
+    duration_s: float | None = field(None, "How long a radio failure or Base 1 outage lasts (none: for the "
+                                     "rest of the mission)", "s", gt=0.0)
+    radio: Literal["tx", "rx", "both"] = field("both", "radio_failure: which side of the radio fails")
+    mishap: Literal["far_landing", "tumble"] = field(
+        "far_landing", "hop_mishap: land far off target, or tumble and burn propellant to recover")
+    landing_error_m: float = field(5.0, "far_landing: distance from the target to where the hop lands (pulled "
+                                   "back until the robot is clear of rock)", "m", gt=0.0, le=1e4)
+    recovery_propellant_kg: float = field(0.01, "tumble: extra propellant burned to recover attitude", "kg",
+                                          gt=0.0, le=100.0)
+    capacity_lost_fraction: float = field(0.25, "battery_cell_loss: fraction of the battery capacity lost", "",
+                                          gt=0.0, lt=1.0)
+    mirror: int | None = field(None, "mirror_misalignment: index of the mirror (0 = entrance mirror; none: the "
+                               "last one laid)", ge=0)
+    pointing_error_mrad: float = field(5.0, "mirror_misalignment: pointing error added to the mirror", "mrad",
+                                       gt=0.0, le=1e3)
+
+    @model_serializer(mode="wrap")
+    def _only_keys_of_kind(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
+        """Write only the keys that apply to the kind, and only the timing key in use."""
+        data: dict[str, Any] = handler(self)
+        keep = {"kind"} | KIND_KEYS[self.kind] | {k for k in KIND_TIMING[self.kind] if data.get(k) is not None}
+        return {k: v for k, v in data.items() if k in keep and not (k in ("robot", "mirror", "duration_s")
+                                                                     and v is None)}

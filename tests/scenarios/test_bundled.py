@@ -91,8 +91,10 @@ def test_exact_opening_trace() -> None:
         (20.0, "scan", 2),
         (20.0, "msg_created", 2),
     ]
-    assert [e.kind for e in events[7:12]] == ["hop", "localized", "scan", "msg_created", "hop"]
-    hop1, fix1, scan1, _, hop2 = events[7:12]
+    # the first scans reach the base while robot 1 scans again (transport events are checked elsewhere)
+    moves = [e for e in events[7:] if e.kind not in ("msg_forwarded", "msg_delivered")][:5]
+    assert [e.kind for e in moves] == ["hop", "localized", "scan", "msg_created", "hop"]
+    hop1, fix1, scan1, _, hop2 = moves
     assert fix1.t == hop1.t and fix1.robot == 1  # the landing is measured by a stationary neighbour
     g = scenario.body.g_mps2
     turn_s = scenario.robots.attitude_time_s

@@ -1,0 +1,98 @@
+"""The bucket brigade's link to the base: who is cut off, for how long, and its re-forming.
+
+:class:`Brigade` watches the mesh after every landing, loss and radio fault.  When working robots lose
+their radio path to Base 0 it logs ``team_cut_off`` (which robots, why, the bytes queued in the mesh);
+when every working robot has a path again, ``team_reconnected`` (how long it took, the bytes queued then).
+
+In connected mode a cut-off brigade re-forms before the team explores further: each cut-off robot walks
+back along its trail towards the base (the return planner of the swarm mode) while the linked robots
+hold their positions.  Re-forming is given up for the robots still cut off after an iteration in which
+none of them could move (stuck, out of propellant, trail blocked); they are left where they are and
+exploration resumes.  A Base 1 outage cuts everyone off but is not healed by moving: robots wait it out.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from spherex_des.agents.robot import Robot
+    from spherex_des.agents.team import Team
+    from spherex_des.planning.hop_planner import HopPlan
+
+#: The reason a linked robot gives for not hopping while the brigade re-forms.
+HOLD_REASON = "holding while the brigade re-forms"
+
+
+class Brigade:
+    """Cut-off bookkeeping and re-forming of the relay chain (see the module docstring)."""
+
+    def __init__(self, team: Team) -> None:
+        self.team = team
+        self.cut_off: frozenset[int] = frozenset()
+        self.since_s: float | None = None
+        self.reforming = False
+        self.abandoned: set[int] = set()
+
+    def _bases_up(self) -> bool:
+        mesh = self.team.mesh
+        return not ({"base0", "base1"} & mesh.silent)
+
+    def _silent(self) -> set[int]:
+        """Robots whose own radio is down: moving them heals nothing."""
+        return {n for n in self.team.mesh.silent if isinstance(n, int)}
+
+    def check(self, cause: str) -> None:
+        """Recompute who is cut off from Base 0 and log the changes."""
+        team = self.team
+        mesh = team.mesh
+        linked = mesh.connected_to("base0")
+        working = [rb.id for rb in team.working()]
+        cut = frozenset(rid for rid in working if rid not in linked)
+        self.abandoned &= cut
+        now = team.env.now
+        queued = sum(m.size_bytes for m in mesh.in_flight.values())
+        if cut and not self.cut_off:
+            self.since_s = now
+            team.log.emit(now, "team_cut_off", None, robots=sorted(cut), cause=cause, queued_bytes=queued)
+        elif not cut and self.cut_off:
+            since = self.since_s if self.since_s is not None else now
+            team.log.emit(now, "team_reconnected", None, cut_off_s=now - since, queued_bytes=queued)
+            self.since_s = None
+            if self.reforming:
+                self.reforming = False
+                team.log.emit(now, "brigade_reform", None, state="done", robots=[])
+        self.cut_off = cut
+        if team.scenario.planner.mode != "connected" or team.exploration_over:
+            return
+        if self.reforming and not (cut - self.abandoned - self._silent()):
+            self.reforming = False  # only silent robots are left cut off: nothing to move
+            team.log.emit(now, "brigade_reform", None, state="done", robots=[])
+        pending = sorted(cut - self.abandoned - self._silent())
+        if pending and self._bases_up() and not self.reforming:
+            self.reforming = True
+            team.log.emit(now, "brigade_reform", None, state="start", robots=pending)
+
+    def plan(self, robot: Robot) -> HopPlan | str | None:
+        """While the brigade re-forms: a hop back for a cut-off robot, a hold for a linked one; else ``None``."""
+        if not self.reforming:
+            return None
+        if not self._bases_up():
+            return None
+        if robot.id in self.cut_off and robot.id not in self.abandoned and robot.id not in self._silent():
+            back = self.team.plan_return(robot)
+            return back if back is not None else HOLD_REASON
+        return HOLD_REASON
+
+    def iteration_ended(self, moved: bool) -> bool:
+        """At the end of an iteration; return whether re-forming goes on (a stalled one is given up)."""
+        if not self.reforming:
+            return False
+        if moved:
+            return True
+        team = self.team
+        left = sorted(self.cut_off - self.abandoned - self._silent())
+        self.abandoned |= set(left)
+        self.reforming = False
+        team.log.emit(team.env.now, "brigade_reform", None, state="abandoned", robots=left)
+        return True
