@@ -201,6 +201,7 @@ class Robot:
             self.team.check_link("turn")
             heal = self.team.brigade.plan(self)
             plan = heal if heal is not None else self.team.plan_for(self)
+            returning = heal is not None  # re-forming walks known ground back: no new scan
         if isinstance(plan, str):
             self.team.log.emit(self.env.now, "no_hop", self.id, reason=plan)
             return False
