@@ -62,7 +62,10 @@ def start_positions(cave: CaveMap, count: int, spacing_m: float, clearance_m: fl
     ex, ey = cave.entrance_xy_m
     found: list[tuple[float, float, float]] = []
     ring = 1
-    while len(found) < count and ring < 10_000:
+    geo = cave.geometry
+    # rings beyond the whole map hold no floor: stop there (a crowded entrance must not spin)
+    max_ring = int(max(geo.shape) * geo.resolution_m / spacing_m) + 2
+    while len(found) < count and ring <= max_ring:
         cand = []
         for i in range(-ring, ring + 1):
             for j in range(-ring, ring + 1):

@@ -129,7 +129,14 @@ def _map_file_issues(s: Scenario) -> list[tuple[str, str]]:
         return [("cave.map_yaml", "generator map_file needs cave.map_yaml (the map_server YAML file)")]
     ex, ey = c.entrance_xy_m
     try:
-        load_ros_map(Path(c.map_yaml), c.ceiling_height_m, (ex, ey), c.skylight_depth_m)
+        cave = load_ros_map(Path(c.map_yaml), c.ceiling_height_m, (ex, ey), c.skylight_depth_m)
     except MapFileError as exc:
         return [("cave.map_yaml", str(exc))]
+    from spherex_des.world import start_positions
+
+    r = s.robots
+    try:
+        start_positions(cave, r.count, r.start_spacing_m, r.radius_m)
+    except ValueError as exc:
+        return [("robots.count", f"{exc} (robots.start_spacing_m = {r.start_spacing_m} m, map {c.map_yaml})")]
     return []

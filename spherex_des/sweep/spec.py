@@ -470,7 +470,7 @@ def spec_from_data(data: Any, source: str, lines: Mapping[Path, int] | None = No
 
     raw_params = data.get("parameters")
     parameters: dict[str, Any] = {}
-    if raw_params is not None and not isinstance(raw_params, dict):
+    if "parameters" in data and not isinstance(raw_params, dict):
         col.add(("parameters",), "expected a mapping of dotted scenario keys to lists of values")
     elif isinstance(raw_params, dict):
         if not raw_params:
@@ -495,7 +495,7 @@ def spec_from_data(data: Any, source: str, lines: Mapping[Path, int] | None = No
 
     scenario = data.get("scenario")
     base = None
-    if scenario is not None and not isinstance(scenario, str):
+    if "scenario" in data and not isinstance(scenario, str):
         col.add(("scenario",), f"expected a bundled scenario name or a path (got {scenario!r})")
     elif isinstance(scenario, str):
         base = _load_base(scenario, spec_dir or FsPath("."), col)
