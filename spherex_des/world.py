@@ -62,7 +62,10 @@ def start_positions(cave: CaveMap, count: int, spacing_m: float, clearance_m: fl
     ex, ey = cave.entrance_xy_m
     found: list[tuple[float, float, float]] = []
     ring = 1
-    while len(found) < count and ring < 10_000:
+    geo = cave.geometry
+    # rings beyond the whole map hold no floor: stop there (a crowded entrance must not spin)
+    max_ring = int(max(geo.shape) * geo.resolution_m / spacing_m) + 2
+    while len(found) < count and ring <= max_ring:
         cand = []
         for i in range(-ring, ring + 1):
             for j in range(-ring, ring + 1):
@@ -139,12 +142,12 @@ def build_world(scenario: Scenario, seed: int, log: EventLog) -> World:
         localizer.place(rid, xyz[0], xyz[1], chain=1)  # surveyed by Base 1 at deployment
         team.trails[rid] = [xyz]
     mission = Mission(env, scenario, team, seed)
-    faults = FaultInjector(env, team, scenario.faults)
     mirrors = None
     if scenario.relays.enabled:
         mirrors = trail_from_scenario(env, log, cave, scenario.relays, scenario.body.name, r.count,
                                       r.battery_capacity_wh, streams["relays"], scenario.mission.duration_s)
         team.mirrors = mirrors
+    faults = FaultInjector(env, team, scenario.faults, streams["faults"], mirrors)
     return World(env, scenario, streams, log, cave, known, mesh, team, mission, faults, mirrors)
 
 
