@@ -9,8 +9,14 @@ import platform
 import sys
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 from benchmarks import MODULES, REGISTRY, TEXT_CASES
+
+RESULTS = Path(__file__).parent / "results" / "latest.json"
+
+#: Rows of the registered cases run so far (written to :data:`RESULTS` and tabulated at the end).
+ROWS: list[dict[str, Any]] = []
 
 
 def discover() -> dict[str, Callable[[list[str]], int]]:
@@ -22,7 +28,8 @@ def discover() -> dict[str, Callable[[list[str]], int]]:
     def registered(name: str) -> Callable[[list[str]], int]:
         def run(_: list[str]) -> int:
             for row in REGISTRY[name]():
-                print(json.dumps({"case": name, **row}), flush=True)
+                ROWS.append({"case": name, **row})
+                print(json.dumps(ROWS[-1]), flush=True)
             return 0
         return run
 
@@ -64,7 +71,28 @@ def main(argv: list[str]) -> int:
     for name in chosen:
         print(f"== {name}", flush=True)
         code = max(code, found[name](extra))
+    if ROWS:
+        print(table(ROWS))
+        RESULTS.parent.mkdir(exist_ok=True)
+        RESULTS.write_text(json.dumps({"python": platform.python_version(), "rows": ROWS}, indent=1) + "\n",
+                           encoding="utf-8")
+        print(f"rows written to {RESULTS.relative_to(Path.cwd()) if RESULTS.is_relative_to(Path.cwd()) else RESULTS}")
     return code
+
+
+def _short(value: Any) -> str:
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    return str(value)
+
+
+def table(rows: list[dict[str, Any]]) -> str:
+    """The rows as text: one line per row, the case name first, then ``key=value`` pairs."""
+    lines = ["", "case".ljust(26) + "figures"]
+    for row in rows:
+        pairs = "  ".join(f"{k}={_short(v)}" for k, v in row.items() if k != "case" and not isinstance(v, list))
+        lines.append(str(row["case"]).ljust(26) + pairs)
+    return "\n".join(lines)
 
 
 if __name__ == "__main__":

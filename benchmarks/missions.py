@@ -1,0 +1,69 @@
+"""Whole missions and command-line start-up, timed (each figure with the median and spread of its rounds).
+
+``missions.paper_case1`` and ``missions.lunar_pit`` run the bundled scenarios once each by default
+(tens of seconds); set ``SPHEREX_BENCH_REPEATS`` for more rounds.  ``missions.cli_start`` times
+``spherex-des list`` in a fresh interpreter against a bare ``python -c pass``.
+"""
+
+from __future__ import annotations
+
+import os
+import resource
+import statistics
+import subprocess
+import sys
+import time
+
+from benchmarks import Row, case
+from spherex_des import load_scenario
+from spherex_des.simulation import Simulation
+
+
+def _repeats(default: int) -> int:
+    return int(os.environ.get("SPHEREX_BENCH_REPEATS", default))
+
+
+def _mission(name: str, overrides: list[str] | None = None) -> Row:
+    walls = []
+    metrics: dict[str, object] = {}
+    for _ in range(_repeats(1)):
+        t0 = time.perf_counter()
+        metrics = Simulation(load_scenario(name, overrides or [])).run().metrics
+        walls.append(time.perf_counter() - t0)
+    peak_mib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    return {"scenario": name, "overrides": overrides or [], "rounds": len(walls),
+            "wall_s_median": statistics.median(walls), "wall_s_spread": max(walls) / min(walls),
+            "sim_time_s": metrics.get("mission_time_s"), "events_processed": metrics.get("events_processed"),
+            "messages_delivered": metrics.get("messages_delivered"), "peak_rss_mib_process": peak_mib}
+
+
+@case("missions.paper_case1")
+def paper_case1() -> list[Row]:
+    """The paper's Case I with its bundled settings (target: under 2 s)."""
+    return [_mission("paper_case1")]
+
+
+@case("missions.lunar_pit")
+def lunar_pit() -> list[Row]:
+    """The bundled lunar pit scenario (reported)."""
+    return [_mission("lunar_pit")]
+
+
+def _start_s(args: list[str]) -> float:
+    t0 = time.perf_counter()
+    subprocess.run(args, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    return time.perf_counter() - t0
+
+
+@case("missions.cli_start")
+def cli_start() -> list[Row]:
+    """Start-up of ``spherex-des list`` and of the parser alone, beside a bare interpreter."""
+    rows = []
+    bare = [_start_s([sys.executable, "-c", "pass"]) for _ in range(5)]
+    for label, code in (("list", "from spherex_des.cli import main; main(['list'])"),
+                        ("import_cli", "import spherex_des.cli")):
+        walls = [_start_s([sys.executable, "-c", code]) for _ in range(5)]
+        rows.append({"command": label, "wall_s_median": statistics.median(walls),
+                     "wall_s_spread": max(walls) / min(walls), "bare_python_s_median": statistics.median(bare),
+                     "ratio_to_bare_python": statistics.median(walls) / statistics.median(bare)})
+    return rows
