@@ -398,15 +398,16 @@ class BurstEngine:
             if queue is None:
                 continue
             arrived = tr.ready <= t_s
-            gone = tr.depart <= t_s
-            keep = arrived & ~gone
-            if gone.any():
-                g_msg, g_seq = tr.msg[gone], tr.seq[gone]
-                air = sum_by_id(g_msg, (tr.depart - tr.start)[gone])
-                retx = sum_by_id(g_msg, (tr.attempts[gone] - 1).astype(np.float64))
-                count = sum_by_id(g_msg, (~tr.doomed[gone]).astype(np.float64))
-                g_air = (tr.depart - tr.start)[gone]
-                g_retx = (tr.attempts[gone] - 1).astype(np.float64)
+            n_gone = int(np.searchsorted(tr.depart, t_s, side="right"))   # FIFO: departures never decrease
+            keep = arrived.copy()
+            keep[:n_gone] = False
+            if n_gone:
+                g_msg, g_seq = tr.msg[:n_gone], tr.seq[:n_gone]
+                g_air = tr.depart[:n_gone] - tr.start[:n_gone]
+                g_retx = (tr.attempts[:n_gone] - 1).astype(np.float64)
+                air = sum_by_id(g_msg, g_air)
+                retx = sum_by_id(g_msg, g_retx)
+                count = sum_by_id(g_msg, (~tr.doomed[:n_gone]).astype(np.float64))
                 g_cut = cut_after_last(g_msg, g_seq, last_seq, np.ones(g_msg.size, dtype=bool))
                 g_index = np.arange(g_msg.size)
                 after = (g_cut >= 0) & (g_index > g_cut)
