@@ -152,3 +152,23 @@ def test_bad_sweep_spec_names_file_key_and_line(tmp_path: Path) -> None:
     code, err = run_cli("sweep", str(spec), "--out", str(tmp_path / "out"), "--quiet")
     assert code == 2
     assert f"{spec}:4: replications:" in err and "between 1 and" in err
+
+
+FAULT_KEYS = ["robot", "t", "t_s", "rate_per_hour", "rate_per_hop", "duration", "radio", "mishap", "landing_error_m",
+              "recovery_propellant_kg", "capacity_lost_fraction", "mirror", "pointing_error_mrad", "x", ""]
+
+
+@FUZZ
+@given(kind=st.sampled_from(["robot_loss", "radio_failure", "hop_mishap", "stuck", "battery_cell_loss",
+                             "mirror_misalignment", "base1_outage", "melt", ""]),
+       items=st.lists(st.tuples(st.sampled_from(FAULT_KEYS),
+                                st.one_of(st.sampled_from(["1", "0", "-1", "0.5", "1e400", ".nan", "tx", "tumble",
+                                                           "[1]", "{a: 1}", "", "'"]), st.text(max_size=6))),
+                      max_size=4))
+def test_fault_option_validates_or_names_the_key(kind: str, items: list[tuple[str, str]]) -> None:
+    spec = kind + (":" + ",".join(f"{k}={v}" for k, v in items) if items else "")
+    code, err = run_cli("validate", "paper_case1", "--fault", spec)
+    assert code in (0, 2), err
+    assert "Traceback" not in err
+    if code == 2:
+        assert "--fault" in err or "faults." in err, err
