@@ -16,7 +16,7 @@ from typing import Any
 Row = dict[str, Any]
 
 #: Modules whose registered cases ``python -m benchmarks`` knows.
-MODULES: list[str] = ["benchmarks.transport", "benchmarks.headline", "benchmarks.missions"]
+MODULES: list[str] = ["benchmarks.transport", "benchmarks.headline", "benchmarks.missions", "benchmarks.scaling"]
 
 #: Modules with ``run() -> str``, by benchmark name.
 TEXT_CASES: dict[str, str] = {"exploration": "benchmarks.exploration"}

@@ -72,16 +72,21 @@ def burst_vs_packet(hops: int = 10, size_bytes: int = 262_144) -> tuple[float, f
 
 def headline(repeats: int = 3) -> dict[str, Any]:
     """Median and spread of each headline ratio over ``repeats`` rounds."""
-    speedups, engine, diffs = [], [], []
+    speedups, engine, diffs, ours_s, bare_s = [], [], [], [], []
     for _ in range(repeats):
         s, d = burst_vs_packet()
         speedups.append(s)
         diffs.append(d)
-        ours, events = mission_per_event_s()
-        engine.append(ours / bare_simpy_per_event_s(events))
+        ours, _ = mission_per_event_s()
+        bare = bare_simpy_per_event_s(200_000)   # long enough (about 0.3 s) to time reliably
+        ours_s.append(ours)
+        bare_s.append(bare)
+        engine.append(ours / bare)
     return {"burst_vs_packet": statistics.median(speedups),
             "burst_vs_packet_spread": max(speedups) / min(speedups),
-            "engine_vs_simpy": statistics.median(engine),
+            # best round against best round: a shared machine only ever adds time
+            "engine_vs_simpy": min(ours_s) / min(bare_s),
+            "engine_vs_simpy_median": statistics.median(engine),
             "engine_vs_simpy_spread": max(engine) / min(engine),
             "max_delivery_diff_s": max(diffs), "repeats": repeats}
 
