@@ -4,7 +4,7 @@ Steps the run's environment itself (as ``env.run`` would), reading the resident 
 ``/proc/self/status`` every ``--sample`` events, and prints the RSS growth per 10^6 events over the
 second half of the run (the first half fills the caches and the allocator's pools)::
 
-    python tools/soak.py --events 1000000 --out /tmp/soak
+    python tools/soak.py --events 1000000 --out runs/soak
 
 Every event is written to ``OUT/events.jsonl`` as it happens (nothing is kept in memory) and the run
 invariants are checked on every event.  The last line is a JSON summary.
