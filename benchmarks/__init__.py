@@ -1,6 +1,7 @@
-"""Benchmarks, run with ``python -m benchmarks [NAME ...]`` (or ``make bench``).
+"""Benchmarks, run with ``python -m benchmarks [NAME ...] [--rounds N]`` (or ``make bench``).
 
-Speed is measured as ratios side by side in one run. A benchmark is one of:
+Speed is measured as ratios side by side in one run. ``--rounds N`` sets the rounds of the registered
+cases that repeat (:func:`benchmarks.rounds.rounds`). A benchmark is one of:
 
 - a case registered with :func:`case` in a module listed in :data:`MODULES`; it returns result rows
   (dicts) printed as JSON lines;
@@ -16,7 +17,8 @@ from typing import Any
 Row = dict[str, Any]
 
 #: Modules whose registered cases ``python -m benchmarks`` knows.
-MODULES: list[str] = ["benchmarks.transport", "benchmarks.headline", "benchmarks.missions", "benchmarks.scaling"]
+MODULES: list[str] = ["benchmarks.transport", "benchmarks.ns_compare", "benchmarks.headline", "benchmarks.engine",
+                      "benchmarks.missions", "benchmarks.scaling"]
 
 #: Modules with ``run() -> str``, by benchmark name.
 TEXT_CASES: dict[str, str] = {"exploration": "benchmarks.exploration"}

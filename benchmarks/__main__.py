@@ -1,4 +1,8 @@
-"""``python -m benchmarks [NAME ...] [-- ARGS]``: run all benchmarks, or those whose name starts with NAME."""
+"""``python -m benchmarks [NAME ...] [--rounds N] [-- ARGS]``: run all benchmarks, or those whose name starts with NAME.
+
+``--rounds N`` sets the rounds of the registered cases that repeat; ``ARGS`` after ``--`` go to the
+``bench_*`` scripts.
+"""
 
 from __future__ import annotations
 
@@ -12,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from benchmarks import MODULES, REGISTRY, TEXT_CASES
+from benchmarks.rounds import take_rounds_option
 
 RESULTS = Path(__file__).parent / "results" / "latest.json"
 
@@ -58,6 +63,11 @@ def discover() -> dict[str, Callable[[list[str]], int]]:
 def main(argv: list[str]) -> int:
     """Run the named benchmarks (all when none are named); arguments after ``--`` go to each."""
     names, extra = (argv[: argv.index("--")], argv[argv.index("--") + 1:]) if "--" in argv else (argv, [])
+    try:
+        names = take_rounds_option(names)
+    except ValueError as exc:
+        sys.stderr.write(f"{exc}\n")
+        return 2
     found = discover()
     if names == ["--list"]:
         print("\n".join(found))

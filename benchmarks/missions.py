@@ -1,13 +1,13 @@
 """Whole missions and command-line start-up, timed (each figure with the median and spread of its rounds).
 
-``missions.paper_case1`` and ``missions.lunar_pit`` run the bundled scenarios once each by default
-(tens of seconds); set ``SPHEREX_BENCH_REPEATS`` for more rounds.  ``missions.cli_start`` times
+``missions.paper_case1`` and ``missions.lunar_pit`` run the bundled scenarios 3 and 2 times by default
+(tens of seconds each); ``python -m benchmarks missions --rounds N`` (or ``SPHEREX_BENCH_REPEATS``) runs
+more rounds, and each row gives the median and the spread (max/min) of the wall times.  ``missions.cli_start`` times
 ``spherex-des list`` in a fresh interpreter against a bare ``python -c pass``.
 """
 
 from __future__ import annotations
 
-import os
 import resource
 import statistics
 import subprocess
@@ -15,24 +15,21 @@ import sys
 import time
 
 from benchmarks import Row, case
+from benchmarks.rounds import rounds, summarize
 from spherex_des import load_scenario
 from spherex_des.simulation import Simulation
 
 
-def _repeats(default: int) -> int:
-    return int(os.environ.get("SPHEREX_BENCH_REPEATS", default))
-
-
-def _mission(name: str, overrides: list[str] | None = None) -> Row:
+def _mission(name: str, overrides: list[str] | None = None, default_rounds: int = 3) -> Row:
     walls = []
     metrics: dict[str, object] = {}
-    for _ in range(_repeats(1)):
+    for _ in range(rounds(default_rounds)):
         t0 = time.perf_counter()
         metrics = Simulation(load_scenario(name, overrides or [])).run().metrics
         walls.append(time.perf_counter() - t0)
     peak_mib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     return {"scenario": name, "overrides": overrides or [], "rounds": len(walls),
-            "wall_s_median": statistics.median(walls), "wall_s_spread": max(walls) / min(walls),
+            **summarize("wall_s", walls),
             "sim_time_s": metrics.get("mission_time_s"), "events_processed": metrics.get("events_processed"),
             "messages_delivered": metrics.get("messages_delivered"), "peak_rss_mib_process": peak_mib}
 
@@ -46,7 +43,7 @@ def paper_case1() -> list[Row]:
 @case("missions.lunar_pit")
 def lunar_pit() -> list[Row]:
     """The bundled lunar pit scenario (reported)."""
-    return [_mission("lunar_pit")]
+    return [_mission("lunar_pit", default_rounds=2)]
 
 
 def _start_s(args: list[str]) -> float:

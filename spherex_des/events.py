@@ -36,6 +36,12 @@ class KindSpec:
     category: Category
     required: tuple[str, ...] = ()
 
+    #: :attr:`required` as a set (for the one subset test per record)
+    required_set: frozenset[str] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "required_set", frozenset(self.required))
+
 
 #: The registry of event kinds.  A kind not listed here cannot be emitted.
 EVENT_KINDS: Final[dict[str, KindSpec]] = {
@@ -95,7 +101,27 @@ EVENT_KINDS: Final[dict[str, KindSpec]] = {
 
 
 def _jsonable(value: Any) -> Any:
-    """Convert numpy scalars/arrays and tuples into plain JSON types."""
+    """Convert numpy scalars/arrays and tuples into plain JSON types.
+
+    The exact built-in types come first (one type test each, no ABC checks): most fields are plain
+    floats, ints, strings and short lists of floats.  Everything else takes :func:`_jsonable_other`.
+    """
+    cls = value.__class__
+    if cls is float:
+        if value - value != 0.0:   # inf or nan
+            raise ValueError(f"non-finite number {value!r} in an event")
+        return value
+    if cls is str or cls is int or cls is bool or value is None:
+        return value
+    if cls is list or cls is tuple:
+        return [v if v.__class__ is float and v - v == 0.0 else _jsonable(v) for v in value]
+    if cls is dict:
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    return _jsonable_other(value)
+
+
+def _jsonable_other(value: Any) -> Any:
+    """:func:`_jsonable` for subclasses of the built-in types, other mappings and sequences, numpy values."""
     if isinstance(value, bool | str) or value is None:
         return value
     if isinstance(value, int):
@@ -156,7 +182,7 @@ class Event:
 
     def to_json(self) -> str:
         """One line of ``events.jsonl`` (deterministic bytes for equal records)."""
-        return json.dumps(self.to_dict(), separators=(",", ":"), ensure_ascii=False, allow_nan=False)
+        return _ENCODE(self.to_dict())
 
     @classmethod
     def from_dict(cls, record: Mapping[str, Any]) -> Event:
@@ -167,6 +193,11 @@ class Event:
         robot = data.pop("robot")
         return cls(t, kind, None if robot is None else int(robot), data)
 
+
+#: ``json.dumps(..., separators=(",", ":"), ensure_ascii=False, allow_nan=False)`` with the encoder built once.
+#: Records are trees of fresh lists and dicts (:func:`_jsonable`), so the circular-reference check is off.
+_ENCODE: Final[Callable[[Any], str]] = json.JSONEncoder(separators=(",", ":"), ensure_ascii=False,
+                                                        allow_nan=False, check_circular=False).encode
 
 Observer = Callable[[Event], None]
 
@@ -208,15 +239,15 @@ class EventLog:
         spec = EVENT_KINDS.get(kind)
         if spec is None:
             raise KeyError(f"unknown event kind {kind!r}")
-        missing = [name for name in spec.required if name not in fields]
-        if missing:
+        if not fields.keys() >= spec.required_set:
+            missing = [name for name in spec.required if name not in fields]
             raise ValueError(f"event {kind!r} lacks fields {missing}")
         t = float(t)
         if t < self._last_t:
             raise ValueError(f"event {kind!r} at t={t} is earlier than the last record t={self._last_t}")
         self._last_t = t
         event = Event(t, kind, None if robot is None else int(robot),
-                      {k: _jsonable(v) for k, v in fields.items()})
+                      {k: v if v.__class__ is float and v - v == 0.0 else _jsonable(v) for k, v in fields.items()})
         if self._keep:
             self._records.append(event)
         self._count += 1

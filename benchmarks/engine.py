@@ -1,0 +1,153 @@
+"""Engine overhead: a robot-cycle workload through our engine path against a bare SimPy timeout loop.
+
+The workload has the shape of a robot's turn in :meth:`spherex_des.agents.robot.Robot.explore`
+without the maths: each robot waits for the team's FIFO turn token (a ``simpy.Resource``), then
+plans (a timeout, a ``plan`` record), turns (attitude timeout), flies (a timeout, a ``hop`` record)
+and scans (a timeout, a ``scan`` record).  No planner, sensing or transport runs: what is timed is
+the engine itself -- our :class:`~spherex_des.world.CountingEnvironment`, the turn token, and every
+record going through :meth:`~spherex_des.events.EventLog.emit` to the observers a
+:class:`~spherex_des.simulation.Simulation` subscribes (the ``events.jsonl`` hasher, the invariant
+monitor and the metrics tally).
+
+The reference is a bare loop of ``env.timeout`` processes on a plain ``simpy.Environment`` with
+the same number of processed events, timed in the same round.  ``engine_vs_simpy`` is our wall
+time per processed SimPy event over the bare loop's (best round over best round: load on a shared
+machine only ever adds time), with the median and spread of the per-round ratios beside it.
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+from collections.abc import Generator
+from dataclasses import dataclass
+from typing import Any
+
+import simpy
+
+from benchmarks import Row, case
+from benchmarks.headline import bare_simpy_per_event_s
+from benchmarks.rounds import rounds
+from spherex_des.events import EventLog
+from spherex_des.invariants import InvariantMonitor
+from spherex_des.metrics import MetricsObserver
+from spherex_des.world import CountingEnvironment
+
+#: Durations of the steps of a turn, s (Table II orders of magnitude; they only order the events).
+PLAN_S, ATTITUDE_S, FLIGHT_S, SCAN_S = 2.0, 1.0, 3.3, 10.0
+
+
+@dataclass(frozen=True)
+class CycleRun:
+    """What one robot-cycle run did.
+
+    Attributes
+    ----------
+    wall_s : float
+        Wall time of ``env.run()``, s.
+    events : int
+        SimPy events processed.
+    records : int
+        Event-log records emitted.
+    """
+
+    wall_s: float
+    events: int
+    records: int
+
+    @property
+    def per_event_s(self) -> float:
+        """Wall time per processed SimPy event, s."""
+        return self.wall_s / self.events
+
+
+def engine_log() -> EventLog:
+    """An event log with the observers a :class:`~spherex_des.simulation.Simulation` subscribes."""
+    from spherex_des.events import JsonlHasher
+
+    log = EventLog()
+    log.subscribe(JsonlHasher())
+    log.subscribe(InvariantMonitor())
+    log.subscribe(MetricsObserver(None))
+    return log
+
+
+def robot_cycles(robots: int = 10, turns: int = 400, records: bool = True) -> CycleRun:
+    """Run ``robots`` robots for ``turns`` turns each through the engine path (see the module notes).
+
+    Parameters
+    ----------
+    robots : int
+        Team size.
+    turns : int
+        Turns per robot.
+    records : bool
+        Emit the ``plan``/``hop``/``scan`` records (``False`` times the SimPy part alone).
+    """
+    env = CountingEnvironment()
+    log = engine_log()
+    turn = simpy.Resource(env, capacity=1)
+    emit = log.emit if records else None
+    propellant = {rid: 0.5 for rid in range(1, robots + 1)}
+
+    def explore(rid: int) -> Generator[simpy.Event, Any, None]:
+        x = float(rid)
+        yield env.timeout(SCAN_S)
+        if emit:
+            emit(env.now, "scan", rid, at=[x, 0.0, 0.0], new_cells=100, explored_m2=1.0, coverage=0.01,
+                 energy_wh=0.01)
+        for _ in range(turns):
+            with turn.request() as token:
+                yield token
+                yield env.timeout(PLAN_S)
+                if emit:
+                    emit(env.now, "plan", rid, energy_wh=0.001)
+                yield env.timeout(ATTITUDE_S)
+                yield env.timeout(FLIGHT_S)
+                propellant[rid] -= 1e-4
+                if emit:
+                    emit(env.now, "hop", rid, **{"from": [x, 0.0, 0.0], "to": [x + 1.0, 0.0, 0.0]},
+                         distance_m=1.0, flight_time_s=FLIGHT_S, delta_v_mps=2.0, propellant_kg=1e-4,
+                         propellant_left_kg=propellant[rid], depth_m=x + 1.0, energy_wh=0.002)
+                x += 1.0
+                yield env.timeout(SCAN_S)
+                if emit:
+                    emit(env.now, "scan", rid, at=[x, 0.0, 0.0], new_cells=100, explored_m2=1.0, coverage=0.01,
+                         energy_wh=0.01)
+
+    for rid in range(1, robots + 1):
+        log.emit(0.0, "robot_deployed", rid, at=[float(rid), 0.0, 0.0])
+        env.process(explore(rid))
+    t0 = time.perf_counter()
+    env.run()
+    wall = time.perf_counter() - t0
+    return CycleRun(wall, env.events_processed, len(log))
+
+
+def engine_overhead(rounds: int = 3, robots: int = 10, turns: int = 400) -> Row:
+    """Per-event cost of :func:`robot_cycles` over a bare SimPy loop of as many events, side by side."""
+    ours, quiet, bare, ratios = [], [], [], []
+    run = robot_cycles(robots, turns)
+    for _ in range(rounds):
+        run = robot_cycles(robots, turns)
+        silent = robot_cycles(robots, turns, records=False)
+        floor = bare_simpy_per_event_s(run.events)
+        ours.append(run.per_event_s)
+        quiet.append(silent.per_event_s)
+        bare.append(floor)
+        ratios.append(run.per_event_s / floor)
+    return {"robots": robots, "turns": turns, "rounds": rounds, "events": run.events, "records": run.records,
+            "records_per_event": run.records / run.events,
+            "ours_per_event_us": min(ours) * 1e6, "no_records_per_event_us": min(quiet) * 1e6,
+            "bare_simpy_per_event_us": min(bare) * 1e6,
+            "engine_vs_simpy": min(ours) / min(bare),
+            "engine_vs_simpy_median": statistics.median(ratios),
+            "engine_vs_simpy_spread": max(ratios) / min(ratios),
+            "no_records_vs_simpy": min(quiet) / min(bare),
+            "target": 2.0}
+
+
+@case("engine.robot_cycle")
+def robot_cycle_case() -> list[Row]:
+    """Robot turns through the engine path (token, timeouts, records and observers) vs bare SimPy."""
+    return [engine_overhead(rounds(3))]

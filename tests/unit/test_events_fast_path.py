@@ -1,0 +1,87 @@
+"""The record fast paths (exact-type conversion, the prebuilt JSON encoder) against the plain reference."""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from spherex_des.events import Event, EventLog, _jsonable
+
+
+def reference_jsonable(value: Any) -> Any:
+    """The conversion as first written: isinstance tests only, in this order."""
+    if isinstance(value, bool | str) or value is None:
+        return value
+    if isinstance(value, int):
+        return int(value)
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            raise ValueError("non-finite")
+        return value
+    if isinstance(value, Mapping):
+        return {str(k): reference_jsonable(v) for k, v in value.items()}
+    if isinstance(value, Sequence):
+        return [reference_jsonable(v) for v in value]
+    item = getattr(value, "tolist", None)
+    if item is not None:
+        return reference_jsonable(item())
+    raise TypeError(type(value).__name__)
+
+
+def reference_line(event: Event) -> str:
+    return json.dumps(event.to_dict(), separators=(",", ":"), ensure_ascii=False, allow_nan=False)
+
+
+scalars = st.one_of(
+    st.none(), st.booleans(), st.integers(-2**70, 2**70), st.text(max_size=6),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.floats(allow_nan=False, allow_infinity=False).map(np.float64),
+    st.integers(-1000, 1000).map(np.int64), st.booleans().map(np.bool_),
+)
+values = st.recursive(
+    scalars,
+    lambda inner: st.one_of(st.lists(inner, max_size=4), st.tuples(inner, inner),
+                            st.dictionaries(st.one_of(st.text(max_size=3), st.integers(0, 9)), inner, max_size=3),
+                            st.lists(st.floats(allow_nan=False, allow_infinity=False), max_size=3).map(np.array)),
+    max_leaves=12,
+)
+
+
+def outcome(fn: Any, value: Any) -> tuple[str, Any]:
+    try:
+        out = fn(value)
+    except (ValueError, TypeError) as exc:
+        return ("error", type(exc).__name__)
+    return ("ok", json.dumps(out, separators=(",", ":"), ensure_ascii=False, allow_nan=False))
+
+
+@given(values)
+def test_the_conversion_gives_the_reference_bytes_and_errors(value: Any) -> None:
+    assert outcome(_jsonable, value) == outcome(reference_jsonable, value)
+
+
+@given(st.dictionaries(st.sampled_from(["a", "b", "from", "é"]), values, max_size=4))
+def test_emitted_lines_are_the_reference_lines(fields: dict[str, Any]) -> None:
+    log = EventLog()
+    try:
+        expected = {k: reference_jsonable(v) for k, v in fields.items()}
+    except ValueError:
+        with pytest.raises(ValueError):
+            log.emit(1.5, "iteration", None, k=1, **fields)
+        return
+    event = log.emit(1.5, "iteration", None, k=1, **fields)
+    assert event.fields == {"k": 1, **expected}
+    assert event.to_json() == reference_line(event)
+
+
+def test_a_missing_field_is_still_named() -> None:
+    with pytest.raises(ValueError, match=r"lacks fields \['distance_m'"):
+        EventLog().emit(0.0, "hop", 1, **{"from": [0, 0, 0], "to": [1, 0, 0]}, flight_time_s=1.0,
+                        delta_v_mps=1.0, propellant_kg=0.0, propellant_left_kg=1.0, depth_m=0.0)
