@@ -13,14 +13,18 @@ The reference is a bare loop of ``env.timeout`` processes on a plain ``simpy.Env
 the same number of processed events, timed in the same round.  ``engine_vs_simpy`` is our wall
 time per processed SimPy event over the bare loop's (best round over best round: load on a shared
 machine only ever adds time), with the median and spread of the per-round ratios beside it.
+Beside it: the same workload without records (the SimPy side alone) and with ``events.jsonl`` streamed
+to a run directory as the command line does.
 """
 
 from __future__ import annotations
 
 import statistics
+import tempfile
 import time
 from collections.abc import Generator
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import simpy
@@ -31,6 +35,7 @@ from benchmarks.rounds import rounds
 from spherex_des.events import EventLog
 from spherex_des.invariants import InvariantMonitor
 from spherex_des.metrics import MetricsObserver
+from spherex_des.rundir import RunWriter
 from spherex_des.world import CountingEnvironment
 
 #: Durations of the steps of a turn, s (Table II orders of magnitude; they only order the events).
@@ -72,7 +77,7 @@ def engine_log() -> EventLog:
     return log
 
 
-def robot_cycles(robots: int = 10, turns: int = 400, records: bool = True) -> CycleRun:
+def robot_cycles(robots: int = 10, turns: int = 400, records: bool = True, stream: bool = False) -> CycleRun:
     """Run ``robots`` robots for ``turns`` turns each through the engine path (see the module notes).
 
     Parameters
@@ -83,9 +88,23 @@ def robot_cycles(robots: int = 10, turns: int = 400, records: bool = True) -> Cy
         Turns per robot.
     records : bool
         Emit the ``plan``/``hop``/``scan`` records (``False`` times the SimPy part alone).
+    stream : bool
+        Also stream ``events.jsonl`` into a run directory, as ``spherex-des run`` does (a
+        :class:`~spherex_des.rundir.RunWriter` in a temporary directory).
     """
+    with tempfile.TemporaryDirectory() as folder:
+        writer = RunWriter(Path(folder) / "run") if stream else None
+        run = _robot_cycles(robots, turns, records, writer)
+        if writer is not None:
+            writer.finish({}, [], False)
+    return run
+
+
+def _robot_cycles(robots: int, turns: int, records: bool, writer: RunWriter | None) -> CycleRun:
     env = CountingEnvironment()
     log = engine_log()
+    if writer is not None:
+        log.subscribe(writer)
     turn = simpy.Resource(env, capacity=1)
     emit = log.emit if records else None
     propellant = {rid: 0.5 for rid in range(1, robots + 1)}
@@ -126,14 +145,16 @@ def robot_cycles(robots: int = 10, turns: int = 400, records: bool = True) -> Cy
 
 def engine_overhead(rounds: int = 3, robots: int = 10, turns: int = 400) -> Row:
     """Per-event cost of :func:`robot_cycles` over a bare SimPy loop of as many events, side by side."""
-    ours, quiet, bare, ratios = [], [], [], []
+    ours, quiet, streamed, bare, ratios = [], [], [], [], []
     run = robot_cycles(robots, turns)
     for _ in range(rounds):
         run = robot_cycles(robots, turns)
         silent = robot_cycles(robots, turns, records=False)
+        written = robot_cycles(robots, turns, stream=True)
         floor = bare_simpy_per_event_s(run.events)
         ours.append(run.per_event_s)
         quiet.append(silent.per_event_s)
+        streamed.append(written.per_event_s)
         bare.append(floor)
         ratios.append(run.per_event_s / floor)
     return {"robots": robots, "turns": turns, "rounds": rounds, "events": run.events, "records": run.records,
@@ -144,6 +165,7 @@ def engine_overhead(rounds: int = 3, robots: int = 10, turns: int = 400) -> Row:
             "engine_vs_simpy_median": statistics.median(ratios),
             "engine_vs_simpy_spread": max(ratios) / min(ratios),
             "no_records_vs_simpy": min(quiet) / min(bare),
+            "streamed_per_event_us": min(streamed) * 1e6, "streamed_vs_simpy": min(streamed) / min(bare),
             "target": 2.0}
 
 

@@ -2,9 +2,12 @@
 
 * ``burst_vs_packet`` -- wall time of the ``packet`` transport over that of ``burst`` for one message
   over a static chain (both give the same delivery time; the ratio is the event saving);
-* ``engine_vs_simpy`` -- our cost per processed SimPy event in a whole mission (robots hopping,
-  scanning, planning and sending through the mesh) over the cost per event of a bare loop of
-  ``env.timeout`` processes, the floor of any SimPy model.
+* ``engine_vs_simpy`` -- our cost per processed SimPy event in the engine-only robot-cycle workload of
+  :mod:`benchmarks.engine` (turn token, timeouts, every record through the run's observers; no
+  planner, sensing or transport) over the cost per event of a bare loop of ``env.timeout``
+  processes, the floor of any SimPy model;
+* ``mission_vs_simpy`` -- the same for a whole small mission (robots hopping, scanning, planning and
+  sending through the mesh), where the maths behind each event dominates.
 
 :func:`headline` returns the medians over ``repeats`` rounds and the spread (max/min) of each ratio;
 ``benchmarks/baseline.json`` holds the figures the regression guard compares with.
@@ -72,23 +75,27 @@ def burst_vs_packet(hops: int = 10, size_bytes: int = 262_144) -> tuple[float, f
 
 def headline(repeats: int = 3) -> dict[str, Any]:
     """Median and spread of each headline ratio over ``repeats`` rounds."""
-    speedups, engine, diffs, ours_s, bare_s = [], [], [], [], []
+    from benchmarks.engine import robot_cycles
+
+    speedups, diffs, bare_s = [], [], []
+    per_event: dict[str, list[float]] = {"engine": [], "mission": []}
     for _ in range(repeats):
         s, d = burst_vs_packet()
         speedups.append(s)
         diffs.append(d)
-        ours, _ = mission_per_event_s()
-        bare = bare_simpy_per_event_s(200_000)   # long enough (about 0.3 s) to time reliably
-        ours_s.append(ours)
-        bare_s.append(bare)
-        engine.append(ours / bare)
-    return {"burst_vs_packet": statistics.median(speedups),
-            "burst_vs_packet_spread": max(speedups) / min(speedups),
-            # best round against best round: a shared machine only ever adds time
-            "engine_vs_simpy": min(ours_s) / min(bare_s),
-            "engine_vs_simpy_median": statistics.median(engine),
-            "engine_vs_simpy_spread": max(engine) / min(engine),
-            "max_delivery_diff_s": max(diffs), "repeats": repeats}
+        per_event["engine"].append(robot_cycles(10, 200).per_event_s)
+        per_event["mission"].append(mission_per_event_s()[0])
+        bare_s.append(bare_simpy_per_event_s(200_000))   # long enough (about 0.3 s) to time reliably
+    row: dict[str, Any] = {"burst_vs_packet": statistics.median(speedups),
+                           "burst_vs_packet_spread": max(speedups) / min(speedups)}
+    for name, ours_s in per_event.items():
+        ratios = [o / b for o, b in zip(ours_s, bare_s, strict=True)]
+        # best round against best round: a shared machine only ever adds time
+        row[f"{name}_vs_simpy"] = min(ours_s) / min(bare_s)
+        row[f"{name}_vs_simpy_median"] = statistics.median(ratios)
+        row[f"{name}_vs_simpy_spread"] = max(ratios) / min(ratios)
+    row.update({"max_delivery_diff_s": max(diffs), "repeats": repeats})
+    return row
 
 
 def load_baseline() -> dict[str, Any]:
@@ -104,4 +111,5 @@ def headline_case() -> list[Row]:
     base = load_baseline()
     row["baseline_burst_vs_packet"] = base["burst_vs_packet"]
     row["baseline_engine_vs_simpy"] = base["engine_vs_simpy"]
+    row["baseline_mission_vs_simpy"] = base["mission_vs_simpy"]
     return [row]

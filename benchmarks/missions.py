@@ -30,7 +30,7 @@ def _mission(name: str, overrides: list[str] | None = None, default_rounds: int 
     peak_mib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     return {"scenario": name, "overrides": overrides or [], "rounds": len(walls),
             **summarize("wall_s", walls),
-            "sim_time_s": metrics.get("mission_time_s"), "events_processed": metrics.get("events_processed"),
+            "sim_time_s": metrics.get("sim_time_s"), "events_processed": metrics.get("events_processed"),
             "messages_delivered": metrics.get("messages_delivered"), "peak_rss_mib_process": peak_mib}
 
 

@@ -181,8 +181,17 @@ class Event:
         return out
 
     def to_json(self) -> str:
-        """One line of ``events.jsonl`` (deterministic bytes for equal records)."""
-        return _ENCODE(self.to_dict())
+        """One line of ``events.jsonl`` (deterministic bytes for equal records).
+
+        The line of the latest record encoded is kept: the run's hasher and its ``events.jsonl``
+        writer both ask for it, one after the other, and the record is encoded once.
+        """
+        last = _LAST_LINE[0]
+        if last[0] is self:
+            return last[1]
+        line = _ENCODE(self.to_dict())
+        _LAST_LINE[0] = (self, line)   # one assignment: the pair stays consistent between threads
+        return line
 
     @classmethod
     def from_dict(cls, record: Mapping[str, Any]) -> Event:
@@ -198,6 +207,9 @@ class Event:
 #: Records are trees of fresh lists and dicts (:func:`_jsonable`), so the circular-reference check is off.
 _ENCODE: Final[Callable[[Any], str]] = json.JSONEncoder(separators=(",", ":"), ensure_ascii=False,
                                                         allow_nan=False, check_circular=False).encode
+
+#: ``[(record, its line)]`` of the latest :meth:`Event.to_json` (records are frozen: the line cannot go stale).
+_LAST_LINE: list[tuple[object, str]] = [(None, "")]
 
 Observer = Callable[[Event], None]
 

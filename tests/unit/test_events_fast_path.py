@@ -85,3 +85,13 @@ def test_a_missing_field_is_still_named() -> None:
     with pytest.raises(ValueError, match=r"lacks fields \['distance_m'"):
         EventLog().emit(0.0, "hop", 1, **{"from": [0, 0, 0], "to": [1, 0, 0]}, flight_time_s=1.0,
                         delta_v_mps=1.0, propellant_kg=0.0, propellant_left_kg=1.0, depth_m=0.0)
+
+
+def test_the_kept_line_belongs_to_its_record() -> None:
+    log = EventLog()
+    a = log.emit(1.0, "iteration", None, k=1)
+    b = log.emit(2.0, "iteration", None, k=2)
+    twin = Event(1.0, "iteration", None, {"k": 1})
+    for event in (a, a, b, a, twin, b, b):
+        assert event.to_json() == reference_line(event)
+    assert a.to_json() == twin.to_json() and a.to_json() != b.to_json()
