@@ -125,9 +125,10 @@ def compare(n_rounds: int, hops: int = HOPS, size_bytes: int = MIB, rate_bps: fl
                 **{f"{k}_events": v for k, v in events.items()}}
     for name, values in walls.items():
         row.update(summarize(f"{name}_wall_s", values))
-    row.update(summarize("burst_vs_ns", burst_vs_ns))
-    row.update(summarize("packet_vs_ns", packet_vs_ns))
-    row.update(summarize("burst_vs_packet", burst_vs_packet))
+    for name, ratios in (("burst_vs_ns", burst_vs_ns), ("packet_vs_ns", packet_vs_ns),
+                         ("burst_vs_packet", burst_vs_packet)):
+        row.update(summarize(name, ratios))
+        row[f"{name}_rounds"] = ratios   # a list: in the JSON, not in the table
     row["target_burst_vs_ns"] = 50.0
     return row
 
