@@ -33,8 +33,6 @@ from benchmarks import Row, case
 from benchmarks.headline import bare_simpy_per_event_s
 from benchmarks.rounds import rounds
 from spherex_des.events import EventLog
-from spherex_des.invariants import InvariantMonitor
-from spherex_des.metrics import MetricsObserver
 from spherex_des.rundir import RunWriter
 from spherex_des.world import CountingEnvironment
 
@@ -67,14 +65,14 @@ class CycleRun:
 
 
 def engine_log() -> EventLog:
-    """An event log with the observers a :class:`~spherex_des.simulation.Simulation` subscribes."""
-    from spherex_des.events import JsonlHasher
+    """The event log of a fresh :class:`~spherex_des.simulation.Simulation`, with the observers it subscribes.
 
-    log = EventLog()
-    log.subscribe(JsonlHasher())
-    log.subscribe(InvariantMonitor())
-    log.subscribe(MetricsObserver(None))
-    return log
+    Only the log is used: the world (cave, team, mesh) is never built.
+    """
+    from spherex_des import load_scenario
+    from spherex_des.simulation import Simulation
+
+    return Simulation(load_scenario("paper_case1")).log
 
 
 def robot_cycles(robots: int = 10, turns: int = 400, records: bool = True, stream: bool = False) -> CycleRun:
