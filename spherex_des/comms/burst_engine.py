@@ -35,8 +35,11 @@ if TYPE_CHECKING:
 
 Node = Hashable
 
-#: Packets planned per node and plan; beyond them the plan ends (keeps re-planning cheap under huge backlogs).
-LOOKAHEAD_PACKETS = 16384
+#: Bounds of the packets planned per node and plan; beyond them the plan ends and is renewed.
+MIN_LOOKAHEAD_PACKETS = 256
+MAX_LOOKAHEAD_PACKETS = 1 << 18
+#: Planned time span of the first plan, s (then adapted to the time plans actually last).
+FIRST_WINDOW_S = 600.0
 
 IntArray = npt.NDArray[np.int64]
 FloatArray = npt.NDArray[np.float64]
@@ -58,11 +61,13 @@ class _Train:
     depart: FloatArray
     attempts: IntArray
     doomed: BoolArray
-    own: BoolArray
+    #: packets at the front of the train that were queued at the node when the plan was made
+    n_own: int
     head_in_progress: bool
     head_work0: float
     head_attempts0: int
-    tail: tuple[IntArray, IntArray, FloatArray, FloatArray, BoolArray] | None = None
+    #: arrivals beyond the planned train, in order of arrival: ``(msg, seq, bits, ready)``
+    tail: tuple[IntArray, IntArray, FloatArray, FloatArray] | None = None
     #: first arrival of each message that comes in from upstream (planned or beyond the lookahead), s
     arrive_s: dict[int, float] = dataclasses.field(default_factory=dict)
 
@@ -105,7 +110,11 @@ class BurstEngine:
         self._next_record = 0
         self._dooms: list[tuple[float, int, Node, str]] = []
         self._horizon = math.inf
+        self._lookahead_end = math.inf
+        self._window_s = FIRST_WINDOW_S
         self._dirty = True
+        self._force = True
+        self._plan_links: list[tuple[Node, Node]] | None = None
         self._wake = self.env.event()
         self.proc = self.env.process(self.transmit())
 
@@ -126,11 +135,13 @@ class BurstEngine:
     # -- engine interface -------------------------------------------------------------------------
     def sync(self, full: bool = True) -> None:
         """Emit the records due by now; commit the state at now if asked or at the horizon."""
+        self._force = self._force or full
         if self._dirty:
             return
         now = self.env.now
         self._emit_due(now)
         if now >= self._horizon or (full and now > self._t0):
+            self._adapt_window(now)
             self._commit(now)
             for t_s, msg_id, node, reason in self._dooms:
                 msg = self.mesh.in_flight.get(msg_id)
@@ -149,6 +160,18 @@ class BurstEngine:
         wake, self._wake = self._wake, self.env.event()
         if not wake.triggered:
             wake.succeed()
+
+    def _adapt_window(self, now: float) -> None:
+        """Plan further ahead when plans ran out, less far when changes cut them short."""
+        if now >= self._lookahead_end:
+            self._window_s = min(self._window_s * 2.0, 1e9)
+        else:
+            self._window_s = max(2.0 * (now - self._t0), 0.5 * self._window_s, 1e-6)
+
+    def _lookahead(self, rate_bps: float, bits: float) -> int:
+        """Packets to plan at a node sending ``bits``-bit packets at ``rate_bps``."""
+        want = self._window_s * rate_bps / max(bits, 1.0)
+        return int(min(MAX_LOOKAHEAD_PACKETS, max(MIN_LOOKAHEAD_PACKETS, math.ceil(want))))
 
     # -- records ----------------------------------------------------------------------------------
     def _emit_due(self, now: float) -> None:
@@ -201,8 +224,13 @@ class BurstEngine:
         self.plans += 1
         self._t0 = self.env.now
         self._trains, self._records, self._next_record, self._dooms = [], [], 0, []
-        self._horizon = math.inf
-        mesh.shares = actual = mesh.allocate()
+        self._horizon = self._lookahead_end = math.inf
+        links = mesh.active_links()
+        if self._force or links != self._plan_links:   # as the packet engine: only on a change
+            mesh.shares = mesh.allocate()
+        self._force = False
+        self._plan_links = links
+        actual = mesh.shares
         if not mesh.in_flight:
             return
         present = self._present_sets()
@@ -216,45 +244,46 @@ class BurstEngine:
         max_attempts = 1 + cfg.arq_max_retries
         nodes = sorted((n for n in mesh.queues if n in mesh.positions and n != mesh.sink), key=mesh.order_key)
         incoming: dict[Node, list[tuple[IntArray, IntArray, FloatArray, FloatArray]]] = {}
+        empty_i, empty_f = np.empty(0, np.int64), np.empty(0, np.float64)
         for node in nodes:
             queue = mesh.queues[node]
-            n_own = len(queue)
+            n_queued = len(queue)
             parts = incoming.pop(node, [])
-            if n_own == 0 and not parts:
+            if n_queued == 0 and not parts:
                 continue
-            msg, seq, bits, ready = queue.arrays()
-            own = np.ones(n_own, dtype=bool)
             arrive_s: dict[int, float] = {}
             for part in parts:   # each part leaves its sender in FIFO order: the first entry is the earliest
                 for m, i in first_index_by_id(part[0]).items():
                     t_in = float(part[3][i])
                     if t_in < arrive_s.get(m, math.inf):
                         arrive_s[m] = t_in
-            if parts:
-                msg = np.concatenate([msg, *(p[0] for p in parts)])
-                seq = np.concatenate([seq, *(p[1] for p in parts)])
-                bits = np.concatenate([bits, *(p[2] for p in parts)])
-                ready = np.concatenate([ready, *(p[3] for p in parts)])
-                own = np.concatenate([own, np.zeros(len(msg) - n_own, dtype=bool)])
-                if ready.size > 1 and bool(np.any(ready[1:] < ready[:-1])):
-                    order = np.argsort(ready, kind="stable")
-                    msg, seq, bits, ready, own = msg[order], seq[order], bits[order], ready[order], own[order]
+            came = _merge_parts(parts)
             link = mesh.link(node)
-            tail = None
-            if link is not None and shares.get(node, 0.0) > 0.0 and len(msg) > LOOKAHEAD_PACKETS:
-                cut = LOOKAHEAD_PACKETS
-                tail = (msg[cut:], seq[cut:], bits[cut:], ready[cut:], own[cut:])
-                msg, seq, bits, ready, own = msg[:cut], seq[:cut], bits[:cut], ready[:cut], own[:cut]
-            n = len(msg)
-            head_ip = queue.work_left is not None and n_own > 0
-            work0 = float(queue.work_left) if head_ip and queue.work_left is not None else 0.0
             rate = shares.get(node, 0.0) * float(link[1]["rate_bps"]) if link is not None else 0.0
-            if link is None or rate <= 0.0:
-                inf = np.full(n, np.inf)
-                self._trains.append(_Train(node, None if link is None else link[0], 0.0, msg, seq, bits, ready, inf,
-                                           inf, np.zeros(n, np.int64), np.zeros(n, bool), own, head_ip, work0,
-                                           queue.attempts, None, arrive_s))
+            head_ip = queue.work_left is not None and n_queued > 0
+            work0 = float(queue.work_left) if head_ip and queue.work_left is not None else 0.0
+            if link is None or rate <= 0.0:   # paused: nothing leaves; arrivals join the back of the queue
+                self._trains.append(_Train(node, None if link is None else link[0], 0.0, empty_i, empty_i,
+                                           empty_f, empty_f, empty_f, empty_f, empty_i, np.zeros(0, bool), 0,
+                                           head_ip, work0, queue.attempts, came, arrive_s))
                 continue
+            limit = self._lookahead(rate, float(mesh.config.packet_bits))
+            n_own = min(n_queued, limit)
+            msg, seq, bits = queue.expand(n_own)
+            ready = np.full(n_own, t0)
+            tail = None
+            truncated = n_own < n_queued
+            if truncated:   # the queue reaches beyond the lookahead: arrivals wait behind it
+                tail = came
+            elif came is not None:
+                msg, seq = np.concatenate([msg, came[0]]), np.concatenate([seq, came[1]])
+                bits, ready = np.concatenate([bits, came[2]]), np.concatenate([ready, came[3]])
+                if msg.size > limit:
+                    truncated = True
+                    cut = limit
+                    tail = (msg[cut:], seq[cut:], bits[cut:], ready[cut:])
+                    msg, seq, bits, ready = msg[:cut], seq[:cut], bits[:cut], ready[:cut]
+            n = len(msg)
             nxt, edge = link
             per = float(edge["per"])
             if per > 0.0:
@@ -275,10 +304,11 @@ class BurstEngine:
             start = depart - service
             if head_ip:
                 start[0] = t0
-            self._trains.append(_Train(node, nxt, rate, msg, seq, bits, ready, start, depart, attempts, doomed, own,
-                                       head_ip, work0, queue.attempts, tail, arrive_s))
-            if tail is not None:   # beyond the lookahead this node's future is not planned
-                self._horizon = min(self._horizon, float(depart[-1]))
+            self._trains.append(_Train(node, nxt, rate, msg, seq, bits, ready, start, depart, attempts, doomed,
+                                       n_own, head_ip, work0, queue.attempts, tail, arrive_s))
+            if truncated:   # beyond the lookahead this node's future is not planned
+                self._lookahead_end = min(self._lookahead_end, float(depart[-1]))
+                self._horizon = min(self._horizon, self._lookahead_end)
             if nxt != mesh.sink:
                 hit = np.flatnonzero(doomed)
                 k = int(hit[0]) if hit.size else n
@@ -393,63 +423,37 @@ class BurstEngine:
         mesh = self.mesh
         cfg = mesh.config
         last_seq = self._last_seq()
+        alive_ids = last_seq >= 0
         for tr in self._trains:
             queue = mesh.queues.get(tr.node)
             if queue is None:
                 continue
-            arrived = tr.ready <= t_s
             n_gone = int(np.searchsorted(tr.depart, t_s, side="right"))   # FIFO: departures never decrease
-            keep = arrived.copy()
-            keep[:n_gone] = False
             if n_gone:
-                g_msg, g_seq = tr.msg[:n_gone], tr.seq[:n_gone]
-                g_air = tr.depart[:n_gone] - tr.start[:n_gone]
-                g_retx = (tr.attempts[:n_gone] - 1).astype(np.float64)
-                air = sum_by_id(g_msg, g_air)
-                retx = sum_by_id(g_msg, g_retx)
-                count = sum_by_id(g_msg, (~tr.doomed[:n_gone]).astype(np.float64))
-                g_cut = cut_after_last(g_msg, g_seq, last_seq, np.ones(g_msg.size, dtype=bool))
-                g_index = np.arange(g_msg.size)
-                after = (g_cut >= 0) & (g_index > g_cut)
-                air_after = sum_by_id(g_msg[after], g_air[after])
-                retx_after = sum_by_id(g_msg[after], g_retx[after])
-                finished = set(g_msg[g_cut == g_index].tolist())
-                for m in air:
-                    msg = mesh.in_flight.get(m)
-                    if msg is None:
-                        continue
-                    if tr.nxt is not None:
-                        msg.next_of[tr.node] = tr.nxt
-                    if tr.nxt == mesh.sink:
-                        msg.delivered_packets += int(round(count[m]))
-                    add_air, add_retx = air[m], retx[m]
-                    if m in finished:   # its record carried the airtime up to the last packet
-                        msg.present.discard(tr.node)
-                        msg.passed.add(tr.node)
-                        add_air, add_retx = air_after.get(m, 0.0), retx_after.get(m, 0.0)
-                    if add_air > 0.0 or add_retx > 0.0:
-                        msg.airtime_s[tr.node] = msg.airtime_s.get(tr.node, 0.0) + add_air
-                        msg.retransmissions[tr.node] = msg.retransmissions.get(tr.node, 0) + int(round(add_retx))
+                self._book_departed(tr, n_gone, last_seq)
             for m in sorted(m for m, t_in in tr.arrive_s.items() if t_in <= t_s):
                 msg = mesh.in_flight.get(m)
                 if msg is not None and tr.node not in msg.passed:
                     msg.present.add(tr.node)
-            idx = np.flatnonzero(keep)
-            k_msg, k_seq, k_bits, k_ready = tr.msg[idx], tr.seq[idx], tr.bits[idx], tr.ready[idx]
+            # the queue: what was queued minus what left, then what came in the train, then from the tail;
+            # messages that ended since the plan (delivered, dropped) are already gone from the queue
+            alive = _alive(tr.msg, alive_ids)
+            queue.drop_front(int(np.count_nonzero(alive[:min(n_gone, tr.n_own)])))
+            hi = int(np.searchsorted(tr.ready, t_s, side="right"))   # arrived (own entries are ready at t0)
+            lo = max(n_gone, tr.n_own)
+            if hi > lo:
+                ok = alive[lo:hi]
+                queue.append_arrays(tr.msg[lo:hi][ok], tr.seq[lo:hi][ok], tr.bits[lo:hi][ok])
             if tr.tail is not None:
-                came = tr.tail[3] <= t_s
-                k_msg = np.concatenate([k_msg, tr.tail[0][came]])
-                k_seq = np.concatenate([k_seq, tr.tail[1][came]])
-                k_bits = np.concatenate([k_bits, tr.tail[2][came]])
-                k_ready = np.concatenate([k_ready, tr.tail[3][came]])
-            kept = sum_by_id(k_msg, np.ones(k_msg.size))
-            queue.replace(k_msg, k_seq, k_bits, k_ready, {m: int(round(c)) for m, c in kept.items()})
+                k = int(np.searchsorted(tr.tail[3], t_s, side="right"))
+                ok = _alive(tr.tail[0][:k], alive_ids)
+                queue.append_arrays(tr.tail[0][:k][ok], tr.tail[1][:k][ok], tr.tail[2][:k][ok])
             if tr.paused:
-                if not (tr.head_in_progress and idx.size and idx[0] == 0):
+                if not (tr.head_in_progress and len(queue)):
                     queue.reset_head()
                 continue
-            if idx.size and tr.start[idx[0]] < t_s:
-                k = int(idx[0])
+            k = n_gone
+            if k < hi and tr.start[k] < t_s and bool(alive[k]):
                 first = k == 0 and tr.head_in_progress
                 bits = float(tr.bits[k])
                 w0 = tr.head_work0 if first else bits
@@ -479,3 +483,58 @@ class BurstEngine:
         self._trains, self._records, self._next_record = [], [], 0
         self._horizon = math.inf
         self._t0 = t_s
+
+    def _book_departed(self, tr: _Train, n_gone: int, last_seq: IntArray) -> None:
+        """Charge the airtime of the first ``n_gone`` packets of a train and move their messages on."""
+        mesh = self.mesh
+        g_msg, g_seq = tr.msg[:n_gone], tr.seq[:n_gone]
+        g_air = tr.depart[:n_gone] - tr.start[:n_gone]
+        g_retx = (tr.attempts[:n_gone] - 1).astype(np.float64)
+        air = sum_by_id(g_msg, g_air)
+        retx = sum_by_id(g_msg, g_retx)
+        count = sum_by_id(g_msg, (~tr.doomed[:n_gone]).astype(np.float64))
+        g_cut = cut_after_last(g_msg, g_seq, last_seq, np.ones(g_msg.size, dtype=bool))
+        g_index = np.arange(g_msg.size)
+        after = (g_cut >= 0) & (g_index > g_cut)
+        air_after = sum_by_id(g_msg[after], g_air[after])
+        retx_after = sum_by_id(g_msg[after], g_retx[after])
+        finished = set(g_msg[g_cut == g_index].tolist())
+        for m in air:
+            msg = mesh.in_flight.get(m)
+            if msg is None:
+                continue
+            if tr.nxt is not None:
+                msg.next_of[tr.node] = tr.nxt
+            if tr.nxt == mesh.sink:
+                msg.delivered_packets += int(round(count[m]))
+            add_air, add_retx = air[m], retx[m]
+            if m in finished:   # its record carried the airtime up to the last packet
+                msg.present.discard(tr.node)
+                msg.passed.add(tr.node)
+                add_air, add_retx = air_after.get(m, 0.0), retx_after.get(m, 0.0)
+            if add_air > 0.0 or add_retx > 0.0:
+                msg.airtime_s[tr.node] = msg.airtime_s.get(tr.node, 0.0) + add_air
+                msg.retransmissions[tr.node] = msg.retransmissions.get(tr.node, 0) + int(round(add_retx))
+
+
+def _alive(msg: IntArray, alive_ids: BoolArray) -> BoolArray:
+    """Which entries belong to messages still in flight (``alive_ids[m]``: message ``m`` is)."""
+    out: BoolArray = alive_ids[msg]
+    return out
+
+
+def _merge_parts(parts: list[tuple[IntArray, IntArray, FloatArray, FloatArray]]
+                 ) -> tuple[IntArray, IntArray, FloatArray, FloatArray] | None:
+    """The packets arriving from upstream senders as one sequence in order of arrival (stable)."""
+    if not parts:
+        return None
+    if len(parts) == 1:
+        return parts[0]
+    msg = np.concatenate([p[0] for p in parts])
+    seq = np.concatenate([p[1] for p in parts])
+    bits = np.concatenate([p[2] for p in parts])
+    ready = np.concatenate([p[3] for p in parts])
+    if ready.size > 1 and bool(np.any(ready[1:] < ready[:-1])):
+        order = np.argsort(ready, kind="stable")
+        msg, seq, bits, ready = msg[order], seq[order], bits[order], ready[order]
+    return msg, seq, bits, ready

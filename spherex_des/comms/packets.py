@@ -89,11 +89,15 @@ def split_packets(size_bytes: int, packet_bits: int) -> tuple[int, int]:
 
 
 class NodeQueue:
-    """One node's FIFO of packets and the state of its head transmission.
+    """One node's FIFO of packets, kept as numpy chunks, and the state of its head transmission.
 
-    The queue is kept as numpy arrays (message id, packet index, size in bit, arrival time in s)
-    with a read offset, plus a small buffer of single appends, so that the burst engine reads and
-    writes whole trains without conversions and the packet engine pops and appends one at a time.
+    The queue is a sequence of chunks of ``(msg, seq, bits)`` arrays with a read offset into the
+    first one, plus a small buffer of single appends.  Every queued packet has arrived (the engines
+    queue a packet when it is received), so only the order is kept, not the arrival times.  The
+    packet engine pops and appends one packet at a time; the burst engine reads the first packets
+    (:meth:`expand`), and after a train drops what left (:meth:`drop_front`) and appends what came
+    (:meth:`append_arrays`).  None of these touches more of the queue than it reads or writes, so
+    a backlog of a million packets costs nothing while it waits.
 
     Attributes
     ----------
@@ -114,12 +118,11 @@ class NodeQueue:
     """
 
     def __init__(self) -> None:
-        self._msg: IntArray = np.empty(0, np.int64)
-        self._seq: IntArray = np.empty(0, np.int64)
-        self._bits: FloatArray = np.empty(0, np.float64)
-        self._ready: FloatArray = np.empty(0, np.float64)
-        self._h = 0
-        self._buf: deque[tuple[int, int, float, float]] = deque()
+        self._chunks: deque[tuple[IntArray, IntArray, FloatArray]] = deque()
+        self._h = 0                      # read offset into the first chunk
+        self._buf: deque[tuple[int, int, float]] = deque()
+        self._n = 0
+        self._bits_total = 0.0           # whole packets; integer-valued, so sums are exact
         self.work_left: float | None = None
         self.attempts = 0
         self.mark_s = 0.0
@@ -129,60 +132,109 @@ class NodeQueue:
         self.counts: dict[int, int] = {}
 
     def __len__(self) -> int:
-        return self._msg.size - self._h + len(self._buf)
+        return self._n
 
     def __bool__(self) -> bool:
-        return len(self) > 0
+        return self._n > 0
 
     def _flush(self) -> None:
-        if self._h or self._buf:
-            if self._buf:
-                m, s, b, r = zip(*self._buf, strict=True)
-                self._msg = np.concatenate([self._msg[self._h:], np.asarray(m, np.int64)])
-                self._seq = np.concatenate([self._seq[self._h:], np.asarray(s, np.int64)])
-                self._bits = np.concatenate([self._bits[self._h:], np.asarray(b, np.float64)])
-                self._ready = np.concatenate([self._ready[self._h:], np.asarray(r, np.float64)])
-            else:
-                self._msg, self._seq = self._msg[self._h:], self._seq[self._h:]
-                self._bits, self._ready = self._bits[self._h:], self._ready[self._h:]
-            self._h = 0
+        """Move the single appends into a chunk at the back."""
+        if self._buf:
+            m, q, b = zip(*self._buf, strict=True)
+            self._chunks.append((np.asarray(m, np.int64), np.asarray(q, np.int64), np.asarray(b, np.float64)))
             self._buf = deque()
 
-    def arrays(self) -> tuple[IntArray, IntArray, FloatArray, FloatArray]:
-        """The whole queue as ``(msg, seq, bits, ready)`` arrays, head first."""
-        self._flush()
-        return self._msg, self._seq, self._bits, self._ready
+    def _count(self, msg: IntArray, sign: int) -> None:
+        if msg.size == 0:
+            return
+        lo = int(msg.min())
+        n = np.bincount(msg - lo)
+        ids = np.flatnonzero(n)
+        for m, c in zip((ids + lo).tolist(), n[ids].tolist(), strict=True):
+            left = self.counts.get(m, 0) + sign * c
+            if left:
+                self.counts[m] = left
+            else:
+                del self.counts[m]
 
     def head(self) -> tuple[int, int, float]:
         """``(msg, seq, bits)`` of the head packet."""
-        if self._h < self._msg.size:
+        if self._chunks:
+            m, q, b = self._chunks[0]
             h = self._h
-            return int(self._msg[h]), int(self._seq[h]), float(self._bits[h])
-        m, s, b, _ = self._buf[0]
-        return m, s, b
+            return int(m[h]), int(q[h]), float(b[h])
+        return self._buf[0]
 
     def append(self, msg: int, seq: int, bits: float, ready: float) -> None:
-        """Queue one packet at the back."""
-        self._buf.append((msg, seq, bits, ready))
+        """Queue one packet at the back (``ready``, its arrival time in s, is not kept: it has arrived)."""
+        self._buf.append((msg, seq, float(bits)))
+        self._n += 1
+        self._bits_total += float(bits)
         self.counts[msg] = self.counts.get(msg, 0) + 1
 
     def extend(self, msg: int, bits: FloatArray, ready: float) -> None:
         """Queue all packets ``0..len(bits)-1`` of a message at the back."""
+        self.append_arrays(np.full(bits.size, msg, np.int64), np.arange(bits.size, dtype=np.int64),
+                           bits.astype(np.float64))
+
+    def append_arrays(self, msg: IntArray, seq: IntArray, bits: FloatArray) -> None:
+        """Queue a sequence of packets at the back, in order."""
+        if msg.size == 0:
+            return
         self._flush()
-        n = bits.size
-        self._msg = np.concatenate([self._msg, np.full(n, msg, np.int64)])
-        self._seq = np.concatenate([self._seq, np.arange(n, dtype=np.int64)])
-        self._bits = np.concatenate([self._bits, bits.astype(np.float64)])
-        self._ready = np.concatenate([self._ready, np.full(n, ready)])
-        self.counts[msg] = self.counts.get(msg, 0) + n
+        self._chunks.append((msg, seq, bits))
+        self._n += int(msg.size)
+        self._bits_total += float(bits.sum())
+        self._count(msg, +1)
+
+    def expand(self, limit: int) -> tuple[IntArray, IntArray, FloatArray]:
+        """The first ``min(limit, len(self))`` packets as ``(msg, seq, bits)`` arrays, head first."""
+        self._flush()
+        parts: list[tuple[IntArray, IntArray, FloatArray]] = []
+        left, h = limit, self._h
+        for m, q, b in self._chunks:
+            if left <= 0:
+                break
+            k = min(m.size - h, left)
+            parts.append((m[h:h + k], q[h:h + k], b[h:h + k]))
+            left -= k
+            h = 0
+        if not parts:
+            return np.empty(0, np.int64), np.empty(0, np.int64), np.empty(0, np.float64)
+        if len(parts) == 1:
+            return parts[0]
+        return (np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts]),
+                np.concatenate([p[2] for p in parts]))
+
+    def drop_front(self, n: int) -> None:
+        """Remove the first ``n`` packets (the head state is left to the caller)."""
+        self._flush()
+        while n > 0:
+            m, _, b = self._chunks[0]
+            h = self._h
+            k = min(n, m.size - h)
+            self._count(m[h:h + k], -1)
+            self._bits_total -= float(b[h:h + k].sum())
+            self._n -= k
+            n -= k
+            if h + k == m.size:
+                self._chunks.popleft()
+                self._h = 0
+            else:
+                self._h = h + k
 
     def popleft(self) -> tuple[int, int, float]:
         """Remove the head packet, reset the head state, and return its ``(msg, seq, bits)``."""
         out = self.head()
-        if self._h < self._msg.size:
+        if self._chunks:
             self._h += 1
+            if self._h == self._chunks[0][0].size:
+                self._chunks.popleft()
+                self._h = 0
         else:
             self._buf.popleft()
+        self._n -= 1
+        self._bits_total -= out[2]
         left = self.counts[out[0]] - 1
         if left:
             self.counts[out[0]] = left
@@ -198,32 +250,37 @@ class NodeQueue:
         self.rate_bps = 0.0
         self.token += 1
 
-    def replace(self, msg: IntArray, seq: IntArray, bits: FloatArray, ready: FloatArray,
-                counts: dict[int, int]) -> None:
-        """Set the whole queue (the head state is left to the caller)."""
-        self._msg, self._seq, self._bits, self._ready = msg, seq, bits, ready
-        self._h = 0
-        self._buf = deque()
-        self.counts = counts
-
     def remove_message(self, msg_id: int) -> int:
         """Drop every packet of a message; return how many were removed."""
-        if msg_id not in self.counts:
+        removed = self.counts.pop(msg_id, 0)
+        if not removed:
             return 0
-        msg, seq, bits, ready = self.arrays()
-        head_gone = bool(msg.size) and int(msg[0]) == msg_id
-        keep = msg != msg_id
-        removed = int(msg.size - np.count_nonzero(keep))
-        self.replace(msg[keep], seq[keep], bits[keep], ready[keep],
-                     {m: c for m, c in self.counts.items() if m != msg_id})
+        head_gone = self.head()[0] == msg_id
+        self._flush()
+        chunks: deque[tuple[IntArray, IntArray, FloatArray]] = deque()
+        for i, (m, q, b) in enumerate(self._chunks):
+            if i == 0:
+                m, q, b = m[self._h:], q[self._h:], b[self._h:]
+            keep = m != msg_id
+            if not bool(keep.all()):
+                self._bits_total -= float(b[~keep].sum())
+                m, q, b = m[keep], q[keep], b[keep]
+            if m.size:
+                chunks.append((m, q, b))
+        self._chunks, self._h = chunks, 0
+        self._n -= removed
         if head_gone:
             self.reset_head()
         return removed
 
+    def total_bits(self) -> float:
+        """Bits of all queued packets (whole packets), bit."""
+        return self._bits_total
+
     def bits_queued(self, now_s: float) -> float:
         """Bits waiting at this node at ``now_s`` (the head counts with its bits left), bit."""
-        total = float(self._bits[self._h:].sum()) + float(sum(b for _, _, b, _ in self._buf))
-        if self.work_left is not None and len(self):
+        total = self._bits_total
+        if self.work_left is not None and self._n:
             left = max(0.0, self.work_left - (now_s - self.mark_s) * self.rate_bps)
             total += left - self.head()[2]
         return total

@@ -453,7 +453,7 @@ class Mesh:
         in_flight_bytes = sum(m.size_bytes for m in self.in_flight.values())
         queued = 0
         for queue in self.queues.values():
-            queued += int(queue.arrays()[2].sum())
+            queued += int(queue.total_bits())
         delivered_bits = 0
         for msg in self.in_flight.values():
             delivered_bits += sum(msg.bits_of(s, self.config.packet_bits) for s in range(msg.delivered_packets))
