@@ -91,6 +91,8 @@ EVENT_KINDS: Final[dict[str, KindSpec]] = {
     "beam_change": KindSpec("relays", ("lit", "elevation_deg", "source_w", "chain_power_w")),
     "recharge": KindSpec("relays", ("at", "duration_s", "power_w", "recharged_wh", "energy_left_wh")),
     "trail_end": KindSpec("relays", ("reason", "mirrors")),
+    "mirror_handover": KindSpec("relays", ("donor", "tiles", "donor_stock_left")),
+    "localization_reset": KindSpec("relays", ("mirror", "estimate", "truth", "error_m", "error_before_m", "chain")),
 }
 
 

@@ -64,6 +64,9 @@ class _Tally:
         self.mirrors = 0
         self.recharged_wh = 0.0
         self.optical_bytes = 0
+        self.optical_hops = 0
+        self.resets: list[float] = []
+        self.reset_gain_m: list[float] = []
         self.beam_peak_w: dict[int, float] = {}
         self.mirror_depth_m: dict[int, float] = {0: 0.0}
         self._sizes: dict[int, int] = {}
@@ -145,6 +148,10 @@ class _Tally:
         elif kind == "beam_change":
             self._beam(ev["chain_power_w"])
             return False
+        elif kind == "localization_reset":
+            self.resets.append(float(ev["error_m"]))
+            self.reset_gain_m.append(float(ev["error_before_m"]) - float(ev["error_m"]))
+            return False
         elif kind == "recharge":
             self.recharged_wh += float(ev["recharged_wh"])
         elif kind == "iteration":
@@ -161,8 +168,9 @@ class _Tally:
             self.refused += 1
             return False
         elif kind == "msg_forwarded":
-            if ev.get("medium") == "optical":
+            if ev.get("medium") == "optical" and not ev.get("partial", False):
                 self.optical_bytes += int(ev.get("size_bytes", self._sizes.get(int(ev["msg"]), 0)))
+                self.optical_hops += 1
             self.retransmissions += int(ev.fields.get("retransmissions", 0))
             self.airtime += float(ev["duration_s"])
             return "energy_wh" in ev.fields
@@ -318,6 +326,12 @@ class MetricsObserver:
             "trail_depth_m": max(tally.mirror_depth_m.values()),
             "energy_recharged_wh": tally.recharged_wh,
             "optical_bytes": tally.optical_bytes,
+            "optical_hops": tally.optical_hops,
+            "localization_resets": len(tally.resets),
+            "localization_reset_error_m": {"p50": percentile(tally.resets, 50),
+                                           "max": max(tally.resets) if tally.resets else None},
+            "localization_reset_gain_m": {"p50": percentile(tally.reset_gain_m, 50),
+                                          "max": max(tally.reset_gain_m) if tally.reset_gain_m else None},
             "robots": tally.robots,
             "robots_lost": tally.lost,
             "faults_injected": tally.faults,

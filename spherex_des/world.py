@@ -20,7 +20,7 @@ from spherex_des.cave.known import KnownMap
 from spherex_des.comms.links import link_adjacency
 from spherex_des.comms.transport import Mesh
 from spherex_des.events import EventLog
-from spherex_des.planning.connectivity import disk_model
+from spherex_des.planning.connectivity import OpticalAdjacency, disk_model
 from spherex_des.planning.localization import RelativeLocalizer
 from spherex_des.rng import RandomStreams
 from spherex_des.scenario.schema import Scenario
@@ -147,8 +147,30 @@ def build_world(scenario: Scenario, seed: int, log: EventLog) -> World:
         mirrors = trail_from_scenario(env, log, cave, scenario.relays, scenario.body.name, r.count,
                                       r.battery_capacity_wh, streams["relays"], scenario.mission.duration_s)
         team.mirrors = mirrors
+        wire_trail(mirrors, mesh, team, localizer)
     faults = FaultInjector(env, team, scenario.faults, streams["faults"], mirrors)
     return World(env, scenario, streams, log, cave, known, mesh, team, mission, faults, mirrors)
+
+
+def wire_trail(trail: MirrorTrail, mesh: Mesh, team: Team, localizer: RelativeLocalizer) -> None:
+    """Let the mirror trail carry optical links (mesh and planner) and serve as landmarks (localizer)."""
+    trail.team_positions = lambda: {rb.id: rb.xyz for rb in team.robots if rb.alive}
+    if trail.cfg.optical_rate_bps > 0.0:
+        mesh.optical = trail.optical_links
+        trail.on_change.append(mesh.refresh_topology)
+        mesh.refresh_topology()
+        radio = team.adjacency
+
+        def reach(points: npt.NDArray[np.float64], mover: npt.NDArray[np.float64] | None) -> npt.NDArray[np.bool_]:
+            if mover is None:
+                return trail.optical_reach(points)
+            at = (float(mover[0]), float(mover[1]), float(mover[2]))
+            robot = next((rb for rb in team.robots if rb.alive and rb.xyz == at), None)
+            can_lay = robot is not None and trail.can_extend(robot.id, at)
+            return trail.optical_reach(points, at, can_lay)
+
+        team.adjacency = OpticalAdjacency(radio, reach)
+    trail.attach_localizer(localizer)
 
 
 def node_positions(world: World) -> dict[str, list[float]]:

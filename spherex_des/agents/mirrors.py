@@ -9,14 +9,18 @@ Hooks for the rest of the simulation (all narrow):
 - ``yield from trail.before_hop(robot, target_xyz)`` in a robot's turn, before it flies;
 - ``trail.power_at(xyz)``: electrical power a robot's cells get there now, W;
 - ``yield from trail.recharge(robot, duration_s)``: sit in the beam and book the energy;
-- ``trail.optical_links(positions)``: links the router may add to the radio graph;
-- ``trail.visible_mirrors(xyz)``: landmarks a robot sees there (localization resets).
+- ``trail.optical_links(positions)``: links the router adds to the radio graph (``Mesh(optical=...)``);
+- ``trail.optical_reach(points, mover_xyz, can_lay)``: which points the planner may count as linked to the
+  base through the trail;
+- ``trail.visible_mirrors(xyz)``: landmarks a robot sees there; ``trail.landmark_fix(robot)`` resets its
+  localization against the best one (``localization_reset``);
+- ``trail.on_change``: callbacks run when the trail's links change (a mirror laid or knocked).
 """
 
 from __future__ import annotations
 
 import itertools
-from collections.abc import Generator, Hashable, Mapping, Sequence
+from collections.abc import Callable, Generator, Hashable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from typing import Any, Protocol
 
@@ -25,6 +29,7 @@ import simpy
 
 from spherex_des.cave.grid import CaveMap
 from spherex_des.events import EventLog
+from spherex_des.planning.localization import Fix, RelativeLocalizer
 from spherex_des.relays.beam import (
     Beam,
     cell_power_w,
@@ -36,7 +41,7 @@ from spherex_des.relays.beam import (
     sun_source,
 )
 from spherex_des.relays.placement import budget_spacing_m, decide, mount
-from spherex_des.relays.sight import visible_from
+from spherex_des.relays.sight import line_of_sight, visible_from
 from spherex_des.relays.sun import elevation_deg, lit_changes, min_elevation_deg
 from spherex_des.scenario.relays import Relays
 from spherex_des.units import BODY_SUN_DISTANCE_AU, SUN_HALF_ANGLE_1AU_RAD, j_to_wh, solar_irradiance_wpm2
@@ -104,6 +109,10 @@ class OpticalLink:
         Optical path length through the mirrors, m.
     via : tuple of int
         Mirror indices the light passes, deepest first.
+    loss_db : float
+        Reflection and dust loss along the mirrors passed, dB (the router's ``signal`` cost).
+    per : float
+        Packet error rate of one transmission.
     """
 
     a: Hashable
@@ -111,6 +120,8 @@ class OpticalLink:
     rate_bps: float
     path_m: float
     via: tuple[int, ...]
+    loss_db: float = 0.0
+    per: float = 0.0
 
 
 def _unit(a: Sequence[float] | np.ndarray, b: Sequence[float] | np.ndarray) -> np.ndarray:
@@ -172,6 +183,10 @@ class MirrorTrail:
         self.lit = cfg.source == "laser"
         self.ended = False
         self.proc: simpy.Process | None = None
+        self.on_change: list[Callable[[], None]] = []
+        self.team_positions: Callable[[], Mapping[int, Sequence[float]]] | None = None
+        self.localizer: RelativeLocalizer | None = None
+        self._reach: dict[tuple[float, float, float], int | None] = {}  # eye -> deepest mirror linked (cache)
 
     # -- state ------------------------------------------------------------------------------------
     def _pointing_error(self) -> float:
@@ -245,10 +260,17 @@ class MirrorTrail:
         t = self.env.now if t_s is None else t_s
         return self._budget(len(self.mirrors) - 1, t)[0]
 
-    def visible_mirrors(self, xyz: Sequence[float]) -> list[int]:
-        """Indices of the mirrors a robot at ``xyz`` sees (from the mounting height)."""
+    def visible_mirrors(self, xyz: Sequence[float], within_m: float | None = None) -> list[int]:
+        """Indices of the mirrors a robot at ``xyz`` sees (from the mounting height), optionally only those
+        within ``within_m`` (m, straight-line distance)."""
         eye = mount(xyz, self.cfg.mount_height_m)
-        return [int(k) for k in np.flatnonzero(visible_from(self.cave, eye, np.asarray(self.positions)))]
+        pts = np.asarray(self.positions, dtype=float)
+        idx = np.arange(len(pts))
+        if within_m is not None:
+            idx = idx[np.linalg.norm(pts - np.asarray(eye)[None, :], axis=1) <= within_m]
+            if idx.size == 0:
+                return []
+        return [int(k) for k in idx[visible_from(self.cave, eye, pts[idx])]]
 
     def power_at(self, xyz: Sequence[float], t_s: float | None = None) -> float:
         """Electrical power of a robot's cells at ``xyz`` (m) when the deepest mirror it sees aims at it, W."""
@@ -290,9 +312,20 @@ class MirrorTrail:
             return False
         last = self.mirrors[-1]
         decision = decide(self.cave, cfg.policy, last.xyz, robot.xyz, target_xyz, cfg.mount_height_m,
-                          self.spacing_m)
-        if not decision.place or self.stock(robot.id) <= 0:
+                          self.spacing_m, self.max_leg_m)
+        if not decision.place:
             return False
+        if self.stock(robot.id) <= 0:
+            donor = self._donor(robot.id, robot.xyz)
+            if donor is None:
+                return False
+            yield self.env.timeout(cfg.handover_duration_s)
+            if not robot.alive or self.stock(donor) <= 0:
+                return False
+            self._stock[donor] = self.stock(donor) - 1
+            self._stock[robot.id] = self.stock(robot.id) + 1
+            self.log.emit(self.env.now, "mirror_handover", robot.id, donor=donor, tiles=self.tiles_per_site,
+                          donor_stock_left=self.stock(donor), duration_s=cfg.handover_duration_s)
         duration_s = cfg.placement_duration_s * self.tiles_per_site
         yield self.env.timeout(duration_s)
         energy_wh = robot.draw_energy(cfg.placement_power_w, duration_s)
@@ -303,6 +336,9 @@ class MirrorTrail:
         self.mirrors.append(mirror)
         self._stock[robot.id] = self.stock(robot.id) - 1
         self.laid += 1
+        self._reach.clear()
+        if self.localizer is not None:
+            self.localizer.add_landmark(("mirror", mirror.index), robot.id)
         chain = self.chain_power_w()
         self.log.emit(self.env.now, "mirror_placed", robot.id, at=list(mirror.xyz), index=mirror.index,
                       depth_m=self.cave.depth_m(mirror.xyz[0], mirror.xyz[1]), power_w=chain[-1],
@@ -312,7 +348,37 @@ class MirrorTrail:
         if self.laid >= self.stock_total:
             self.ended = True
             self.log.emit(self.env.now, "trail_end", None, reason="out of mirrors", mirrors=len(self.mirrors))
+        self._changed()
         return True
+
+    def _donor(self, robot_id: int, xyz: Sequence[float]) -> int | None:
+        """The team-mate within ``handover_range_m`` with the most sites left (ties: nearest, lowest id)."""
+        reach = self.cfg.handover_range_m
+        if reach <= 0.0 or self.team_positions is None:
+            return None
+        here = np.asarray(xyz, dtype=float)
+        best: tuple[int, float, int] | None = None
+        for rid, pos in self.team_positions().items():
+            d = float(np.linalg.norm(np.asarray(pos, dtype=float) - here))
+            if rid == robot_id or d > reach or self.stock(rid) <= 0:
+                continue
+            key = (-self.stock(rid), d, rid)
+            if best is None or key < best:
+                best = key
+        return None if best is None else best[2]
+
+    def _changed(self) -> None:
+        for callback in self.on_change:
+            callback()
+
+    @property
+    def max_leg_m(self) -> float:
+        """Longest distance a landing point may have from the last mirror before the chain policy lays one, m.
+
+        ``optical_range_m`` when the trail carries an optical link (so the front robot keeps its link), else
+        no limit (sight alone).
+        """
+        return self.cfg.optical_range_m if self.cfg.optical_rate_bps > 0.0 else float("inf")
 
     def recharge(self, robot: Carrier, duration_s: float) -> Generator[simpy.Event, Any, float]:
         """Sit still in the beam for ``duration_s`` (s) and charge the battery; return the energy stored, Wh.
@@ -341,14 +407,29 @@ class MirrorTrail:
         return stored_wh
 
     # -- communication ----------------------------------------------------------------------------
+    def _linked_mirror(self, xyz: Sequence[float]) -> int | None:
+        """The deepest mirror a node at ``xyz`` sees within ``optical_range_m`` (its optical link), or ``None``."""
+        eye = mount(xyz, self.cfg.mount_height_m)
+        if eye not in self._reach:
+            seen = self.visible_mirrors(xyz, self.cfg.optical_range_m)
+            self._reach[eye] = seen[-1] if seen else None
+        return self._reach[eye]
+
+    def _loss_db(self, k: int) -> float:
+        """Reflection and dust loss of the light path from mirror ``k`` to the entrance mirror, dB."""
+        bounces = 1 + k * self.tiles_per_site
+        per_bounce = self.cfg.reflectivity * (1.0 - self.cfg.dust_loss_fraction)
+        return float(-10.0 * bounces * np.log10(per_bounce))
+
     def optical_links(self, positions: Mapping[Hashable, Sequence[float]]) -> list[OpticalLink]:
-        """Optical links from each node that sees a mirror, through the trail, to Base 0.
+        """Optical links from each node that sees a mirror within ``optical_range_m``, through the trail, to Base 0.
 
         The optical terminal sits at Base 0 and its beam follows the trail (mirrors are passive); a node is
-        linked when it sees any mirror, through the deepest one it sees.  Empty when ``optical_rate_bps`` is 0.
+        linked when it sees a mirror no farther than ``optical_range_m``, through the deepest such mirror.
+        Empty when ``optical_rate_bps`` is 0 or the trail is disabled.
         """
         rate = self.cfg.optical_rate_bps
-        if rate <= 0.0:
+        if rate <= 0.0 or not self.cfg.enabled:
             return []
         pts = np.asarray(self.positions, dtype=float)
         legs = np.linalg.norm(np.diff(pts, axis=0), axis=1) if len(pts) > 1 else np.zeros(0)
@@ -357,13 +438,54 @@ class MirrorTrail:
         for node, xyz in positions.items():
             if node in ("base0", "base1"):
                 continue
-            seen = self.visible_mirrors(xyz)
-            if not seen:
+            k = self._linked_mirror(xyz)
+            if k is None:
                 continue
-            k = seen[-1]
             last = float(np.linalg.norm(np.asarray(mount(xyz, self.cfg.mount_height_m)) - pts[k]))
             out.append(OpticalLink(node, "base0", rate, drop + float(legs[:k].sum()) + last,
-                                   tuple(range(k, -1, -1))))
+                                   tuple(range(k, -1, -1)), self._loss_db(k), self.cfg.optical_packet_error_rate))
+        return out
+
+    def can_extend(self, robot_id: int | None, xyz: Sequence[float]) -> bool:
+        """Whether a robot standing at ``xyz`` could lay the next relay site there before it hops.
+
+        It must have a site left (or a team-mate in handover range with one), the trail must not have ended,
+        and the point must be deeper than the last mirror and in its sight
+        (the placement policies' conditions for any placement).
+        """
+        if robot_id is None or not self.cfg.enabled or self.ended:
+            return False
+        if self.stock(robot_id) <= 0 and self._donor(robot_id, xyz) is None:
+            return False
+        last = self.mirrors[-1].xyz
+        here = mount(xyz, self.cfg.mount_height_m)
+        if self.cave.depth_m(here[0], here[1]) <= self.cave.depth_m(last[0], last[1]):
+            return False
+        return line_of_sight(self.cave, last, here)
+
+    def optical_reach(self, points_xyz: np.ndarray, mover_xyz: Sequence[float] | None = None,
+                      can_lay: bool = False) -> np.ndarray:
+        """For each ``(m, 3)`` point, whether a node there would have an optical link to Base 0.
+
+        A point is linked when it sees a mirror within ``optical_range_m``; with ``can_lay`` (the mover at
+        ``mover_xyz`` can extend the trail there, :meth:`can_extend`) also when it sees ``mover_xyz``'s
+        mounting point within that range, since the chain policy lays that site before such a hop.
+        """
+        pts = np.asarray(points_xyz, dtype=float).reshape(-1, 3)
+        out = np.zeros(len(pts), dtype=bool)
+        if self.cfg.optical_rate_bps <= 0.0 or not self.cfg.enabled or len(pts) == 0:
+            return out
+        eyes = pts.copy()
+        eyes[:, 2] = self.cfg.mount_height_m
+        sites = [np.asarray(m.xyz, dtype=float) for m in self.mirrors]
+        if can_lay and mover_xyz is not None:
+            sites.append(np.asarray(mount(mover_xyz, self.cfg.mount_height_m), dtype=float))
+        reach = self.cfg.optical_range_m
+        for site in sites:
+            near = ~out & (np.linalg.norm(eyes - site[None, :], axis=1) <= reach)
+            if near.any():
+                idx = np.flatnonzero(near)
+                out[idx[visible_from(self.cave, site, eyes[idx])]] = True
         return out
 
     # -- faults -----------------------------------------------------------------------------------
@@ -379,7 +501,39 @@ class MirrorTrail:
         self.mirrors[k] = replace(mirror, pointing_error_rad=mirror.pointing_error_rad + error_rad)
         self.log.emit(self.env.now, "mirror_misaligned", None, mirror=k,
                       pointing_error_rad=self.mirrors[k].pointing_error_rad)
+        self._changed()
         return k
+
+    # -- navigation -------------------------------------------------------------------------------
+    def attach_localizer(self, localizer: RelativeLocalizer, base1: Hashable = "base1") -> None:
+        """Use the team's localizer: mirrors become landmarks (the entrance mirror is surveyed with Base 1)."""
+        self.localizer = localizer
+        localizer.add_landmark(("mirror", 0), base1)
+
+    def landmark_fix(self, robot: Carrier) -> Fix | None:
+        """Reset ``robot``'s position estimate against a mirror it sees, if that shortens its chain of fixes.
+
+        The mirrors in sight within ``landmark_range_m`` are candidate landmarks; the one whose own position
+        estimate has the shortest chain is measured (range, bearing, relative heading).  Emits
+        ``localization_reset`` when the estimate is replaced; returns the fix (``None``: no reset).
+        """
+        loc = self.localizer
+        if loc is None or not robot.alive or self.cfg.landmark_range_m <= 0.0 or robot.id not in loc.estimate:
+            return None
+        seen = self.visible_mirrors(robot.xyz, self.cfg.landmark_range_m)
+        before = loc.estimate[robot.id]
+        truth = loc.truth[robot.id]
+        error_before = float(np.hypot(before.x_m - truth.x_m, before.y_m - truth.y_m))
+        fix = loc.landmark_fix(robot.id, [("mirror", k) for k in seen])
+        if fix is None:
+            return None
+        assert isinstance(fix.observer, tuple)
+        est = fix.estimate
+        self.log.emit(self.env.now, "localization_reset", robot.id, mirror=int(fix.observer[1]),
+                      estimate=[est.x_m, est.y_m], truth=[truth.x_m, truth.y_m], error_m=fix.error_m,
+                      error_before_m=error_before, chain=est.chain, chain_before=before.chain,
+                      range_m=fix.range_m)
+        return fix
 
 
 def trail_from_scenario(env: simpy.Environment, log: EventLog, cave: CaveMap, cfg: Relays, body: str, robots: int,

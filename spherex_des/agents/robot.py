@@ -216,6 +216,8 @@ class Robot:
         if not flown:
             return False
         self.team.localize(self, start)
+        if self.team.mirrors is not None:
+            self.team.mirrors.landmark_fix(self)  # a mirror in sight resets the position estimate
         self.team.landed(self, returning)
         if not returning:  # the trail back is known ground: no new scan
             yield from self.scan()

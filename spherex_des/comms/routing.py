@@ -8,13 +8,18 @@ alternatives:
 * ``ett``: expected transmission time of one packet, ``L / (R (1 - PER))``, s;
 * ``hops``: one per link;
 * ``distance``: link length, m.
+
+Every edge has a ``medium``: ``"rf"`` for radio links (the link model and the fixed skylight link) or
+``"optical"`` for links along the mirror trail (:func:`add_optical_edges`).  A next hop reached over an
+optical edge is an :class:`OpticalHop` (a ``str`` equal to the receiver's name), so the medium travels
+with the ``(sender, next hop)`` pair to every caller of the channel scheduler.
 """
 
 from __future__ import annotations
 
 import itertools
-from collections.abc import Callable, Hashable, Mapping
-from typing import Any, Literal
+from collections.abc import Callable, Hashable, Iterable, Mapping
+from typing import Any, Literal, Protocol
 
 import networkx as nx
 import numpy as np
@@ -25,6 +30,39 @@ from spherex_des.scenario.comms import Comms
 
 Node = Hashable
 Weight = Literal["signal", "ett", "hops", "distance"]
+
+
+class OpticalHop(str):
+    """The name of a next hop reached over an optical edge (equal to, and hashing as, the plain name)."""
+
+    __slots__ = ()
+
+
+def is_optical(receiver: object) -> bool:
+    """Whether a next hop was reached over an optical edge."""
+    return isinstance(receiver, OpticalHop)
+
+
+class OpticalEdge(Protocol):
+    """What an optical link must tell the router (see ``agents.mirrors.OpticalLink``)."""
+
+    @property
+    def a(self) -> Hashable: ...
+
+    @property
+    def b(self) -> Hashable: ...
+
+    @property
+    def rate_bps(self) -> float: ...
+
+    @property
+    def path_m(self) -> float: ...
+
+    @property
+    def loss_db(self) -> float: ...
+
+    @property
+    def per(self) -> float: ...
 
 
 def build_topology(positions: Mapping[Node, tuple[float, float, float]], config: Comms,
@@ -45,11 +83,11 @@ def build_topology(positions: Mapping[Node, tuple[float, float, float]], config:
     table = link_table(xyz, config, cave)
     index = {n: i for i, n in enumerate(nodes)}
 
-    def attrs(i: int, j: int) -> dict[str, float]:
+    def attrs(i: int, j: int) -> dict[str, float | str]:
         return {"distance_m": float(table.distance_m[i, j]), "path_loss_db": float(table.path_loss_db[i, j]),
                 "rx_power_dbm": float(table.rx_power_dbm[i, j]), "snr_db": float(table.snr_db[i, j]),
                 "rate_bps": float(table.rate_bps[i, j]), "per": float(table.per[i, j]),
-                "packet_bits": float(config.packet_bits)}
+                "packet_bits": float(config.packet_bits), "medium": "rf"}
 
     ii, jj = np.nonzero(np.triu(table.adjacency, 1))
     graph.add_edges_from((nodes[i], nodes[j], attrs(i, j)) for i, j in zip(ii.tolist(), jj.tolist(), strict=True))
@@ -60,7 +98,31 @@ def build_topology(positions: Mapping[Node, tuple[float, float, float]], config:
             graph.add_edge(a, b, distance_m=float(pair.distance_m[0, 1]),
                            path_loss_db=float(pair.path_loss_db[0, 1]), rx_power_dbm=float(pair.rx_power_dbm[0, 1]),
                            snr_db=float(pair.snr_db[0, 1]), rate_bps=float(pair.rate_bps[0, 1]),
-                           per=float(pair.per[0, 1]), packet_bits=float(config.packet_bits))
+                           per=float(pair.per[0, 1]), packet_bits=float(config.packet_bits), medium="rf")
+    return graph
+
+
+def add_optical_edges(graph: nx.Graph, links: Iterable[OpticalEdge], config: Comms) -> nx.Graph:
+    """Add the optical links of the mirror trail to a mesh graph (in place; returned for chaining).
+
+    An optical edge carries the same attributes as a radio edge: ``distance_m`` is the optical path
+    through the mirrors, ``path_loss_db`` the optical loss (the ``signal`` routing cost), ``rate_bps``
+    the optical rate and ``per`` its packet error rate; ``medium`` is ``"optical"`` and the SNR and
+    received-power fields are NaN-free placeholders (0).  Where a radio edge joins the same two nodes,
+    the edge that is cheaper under ``config.routing_weight`` is kept.
+    """
+    cost = edge_cost(config.routing_weight)
+    for link in links:
+        if link.a not in graph or link.b not in graph or link.a == link.b:
+            continue
+        attrs: dict[str, Any] = {
+            "distance_m": float(link.path_m), "path_loss_db": float(link.loss_db), "rx_power_dbm": 0.0,
+            "snr_db": 0.0, "rate_bps": float(link.rate_bps), "per": float(link.per),
+            "packet_bits": float(config.packet_bits), "medium": "optical"}
+        if graph.has_edge(link.a, link.b) and cost(link.a, link.b, graph.edges[link.a, link.b]) <= cost(
+                link.a, link.b, attrs):
+            continue
+        graph.add_edge(link.a, link.b, **attrs)
     return graph
 
 
@@ -99,5 +161,12 @@ def next_hops(graph: nx.Graph, dst: Node, weight: Weight) -> tuple[dict[Node, No
     if dst not in graph:
         return {}, {}
     dist, paths = nx.single_source_dijkstra(graph, dst, weight=edge_cost(weight))
-    nxt = {node: path[-2] for node, path in paths.items() if len(path) >= 2}
+    nxt: dict[Node, Node] = {}
+    for node, path in paths.items():
+        if len(path) < 2:
+            continue
+        hop = path[-2]
+        if isinstance(hop, str) and graph.edges[node, hop].get("medium") == "optical":
+            hop = OpticalHop(hop)
+        nxt[node] = hop
     return nxt, {node: float(c) for node, c in dist.items()}

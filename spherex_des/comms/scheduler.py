@@ -11,12 +11,18 @@ Two channel models:
   Fig. 4 assumption).  A half-duplex node splits its airtime among all its active links (in and
   out); a full-duplex node splits it among its outgoing links and, separately, its incoming ones.
   A link gets the smallest of the shares its two ends can give it.
+
+Optical links along the mirror trail (next hop an :class:`~spherex_des.comms.routing.OpticalHop`) are a
+medium of their own: they take no resource units or airtime from the radio links, and the radio links
+are shared as if they were not there.  The trail is one optical path into one receiver at Base 0, so
+concurrent optical senders time-share it equally (a lone optical sender gets its full rate, share 1).
 """
 
 from __future__ import annotations
 
 from collections.abc import Hashable, Mapping, Sequence
 
+from spherex_des.comms.routing import is_optical
 from spherex_des.scenario.comms import Comms
 
 Node = Hashable
@@ -50,7 +56,8 @@ def allocate_shares(links: Sequence[Link], backlog_bits: Mapping[Node, float], c
     Parameters
     ----------
     links : sequence of (sender, receiver)
-        The active links, one per transmitting node, in a deterministic order.
+        The active links, one per transmitting node, in a deterministic order; a receiver that is an
+        :class:`~spherex_des.comms.routing.OpticalHop` marks an optical link.
     backlog_bits : mapping
         Bits queued at each sender, bit (used by the ``backlog`` scheduler).
     config : Comms
@@ -58,6 +65,11 @@ def allocate_shares(links: Sequence[Link], backlog_bits: Mapping[Node, float], c
     """
     if not links:
         return {}
+    optical = [u for u, v in links if is_optical(v)]
+    if optical:
+        radio = [(u, v) for u, v in links if not is_optical(v)]
+        radio_shares = allocate_shares(radio, backlog_bits, config)
+        return {u: 1.0 / len(optical) if is_optical(v) else radio_shares[u] for u, v in links}
     if config.scheduler == "backlog":
         weights = [max(float(backlog_bits.get(u, 0.0)), 1.0) for u, _ in links]
     else:

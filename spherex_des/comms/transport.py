@@ -21,7 +21,7 @@ flight, at every moment.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Hashable
+from collections.abc import Callable, Hashable, Mapping, Sequence
 from typing import Any
 
 import networkx as nx
@@ -30,7 +30,7 @@ import simpy
 
 from spherex_des.cave.grid import CaveMap
 from spherex_des.comms.packets import Message, NodeQueue, split_packets
-from spherex_des.comms.routing import build_topology, next_hops
+from spherex_des.comms.routing import OpticalEdge, add_optical_edges, build_topology, is_optical, next_hops
 from spherex_des.comms.scheduler import allocate_shares
 from spherex_des.events import EventLog
 from spherex_des.scenario.comms import Comms
@@ -65,13 +65,19 @@ class Mesh:
         Ground truth for the rock models of the link budget.
     rng : numpy.random.Generator, optional
         The ``comms`` random stream (packet errors); required when links can lose packets.
+    optical : callable, optional
+        ``optical(positions) -> optical links``: the links of the mirror trail for the current node
+        positions (edges with ``medium: "optical"``, see :func:`~spherex_des.comms.routing.add_optical_edges`).
+        Call :meth:`refresh_topology` when they change without a node moving (a mirror laid).
     """
 
     def __init__(self, env: simpy.Environment, log: EventLog, config: Comms,
                  fixed_links: tuple[tuple[Node, Node], ...],
                  draw_energy: Callable[[Node, float], float], cave: CaveMap | None = None,
                  rng: np.random.Generator | None = None,
-                 draw_rx_energy: Callable[[Node, float], float] | None = None) -> None:
+                 draw_rx_energy: Callable[[Node, float], float] | None = None,
+                 optical: Callable[[Mapping[Node, tuple[float, float, float]]], Sequence[OpticalEdge]] | None = None,
+                 ) -> None:
         from spherex_des.comms.burst_engine import BurstEngine
         from spherex_des.comms.packet_engine import PacketEngine
 
@@ -81,6 +87,7 @@ class Mesh:
         self.fixed_links = fixed_links
         self.draw_energy = draw_energy
         self.draw_rx_energy = draw_rx_energy
+        self.optical = optical
         self.cave = cave
         self.rng = rng if rng is not None else np.random.default_rng(0)
         self.positions: dict[Node, tuple[float, float, float]] = {}
@@ -127,6 +134,17 @@ class Mesh:
             self._busy = False
 
     # -- topology ---------------------------------------------------------------------------------
+    def _build(self, positions: Mapping[Node, tuple[float, float, float]]) -> nx.Graph:
+        """The radio graph of ``positions`` plus the optical links of the mirror trail."""
+        graph = build_topology(positions, self.config, self.cave, self.fixed_links)
+        if self.optical is not None:
+            add_optical_edges(graph, self.optical(positions), self.config)
+        return graph
+
+    def refresh_topology(self) -> None:
+        """Rebuild the links though no node moved (the mirror trail grew or a mirror was knocked)."""
+        self.run_guarded(lambda: self._topology_changed())
+
     def add_node(self, node: Node, xyz: tuple[float, float, float]) -> None:
         """Bring a radio online at a position (m)."""
         def action() -> None:
@@ -142,7 +160,7 @@ class Mesh:
             return
         moved = dict(self.positions)
         moved[node] = xyz
-        graph = build_topology(moved, self.config, self.cave, self.fixed_links)
+        graph = self._build(moved)
         if self.silent:
             graph = self._silence(graph)
         nxt, cost = self._routes_of(graph)
@@ -205,7 +223,7 @@ class Mesh:
                 out.append((node, None))
                 continue
             edge = graph.edges[node, nxt[node]]
-            out.append((node, nxt[node], edge["rate_bps"], edge["per"]))
+            out.append((node, nxt[node], edge["rate_bps"], edge["per"], edge.get("medium", "rf")))
         return out
 
     def _routes_of(self, graph: nx.Graph) -> tuple[dict[Node, Node], dict[Node, float]]:
@@ -217,7 +235,7 @@ class Mesh:
         """Rebuild the graph and next hops; reroute, hold or drop the packets they affect."""
         old_next = dict(self.next_hop)
         if graph is None or graph.number_of_nodes() != len(self.positions):
-            graph = build_topology(self.positions, self.config, self.cave, self.fixed_links)
+            graph = self._build(self.positions)
         self.graph = self._silence(graph) if self.silent else graph
         self._update_routes()
         cfg = self.config
@@ -393,7 +411,7 @@ class Mesh:
         fields = {"partial": True} if partial else {}
         self.log.emit(self.env.now, "msg_forwarded", robot_of(node), msg=msg.msg_id, node=str(node),
                       next=None if nxt is None else str(nxt), duration_s=duration_s, energy_wh=energy_wh,
-                      retransmissions=retx, **fields)
+                      retransmissions=retx, medium="optical" if is_optical(nxt) else "rf", **fields)
         receiver = robot_of(nxt) if nxt is not None else None
         if receiver is not None and self.draw_rx_energy is not None and duration_s > 0.0:
             rx_wh = self.draw_rx_energy(nxt, duration_s)
@@ -482,8 +500,7 @@ class Mesh:
                 self.silent.add(node)
             else:
                 self.silent.discard(node)
-            self._topology_changed(self._silence(build_topology(self.positions, self.config, self.cave,
-                                                                self.fixed_links)))
+            self._topology_changed(self._silence(self._build(self.positions)))
         self.run_guarded(action)
 
     def radio_ok(self, node: Node) -> tuple[bool, bool]:

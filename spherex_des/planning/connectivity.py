@@ -4,6 +4,11 @@ The link model is a parameter: an *adjacency function* maps ``(n, 3)`` node posi
 ``(n, n)`` boolean matrix of links (symmetric, no self-links).  The disk model of
 :func:`spherex_des.comms.links.disk_adjacency` is one such function; a path-loss model with rock
 occlusion is another.  All candidates are evaluated with a single call of the function.
+
+Optical links along a mirror trail join a node straight to the base, whatever the radio graph.  A link
+model that has them is an :class:`OpticalAdjacency`: called, it gives the radio links; its
+:meth:`~OpticalAdjacency.optical` says which positions have an optical path to the base.
+:class:`LinkCheck` counts those paths in connected mode.
 """
 
 from __future__ import annotations
@@ -18,6 +23,34 @@ from scipy.sparse.csgraph import connected_components
 from spherex_des.comms.links import disk_adjacency
 
 Adjacency = Callable[[npt.NDArray[np.float64]], npt.NDArray[np.bool_]]
+#: ``reach(points (m, 3), mover_xyz or None) -> (m,) bool``: which points have an optical path to the base
+#: (``mover_xyz``: the robot about to hop from there, which may extend the trail first).
+OpticalReach = Callable[[npt.NDArray[np.float64], npt.NDArray[np.float64] | None], npt.NDArray[np.bool_]]
+
+
+class OpticalAdjacency:
+    """A radio link model plus the optical links of a mirror trail to the base.
+
+    Parameters
+    ----------
+    radio : callable
+        The radio link model (positions -> bool matrix).
+    reach : callable
+        ``reach(points, mover_xyz)``: which points have an optical path to the base.
+    """
+
+    def __init__(self, radio: Adjacency, reach: OpticalReach) -> None:
+        self.radio = radio
+        self.reach = reach
+
+    def __call__(self, positions: npt.NDArray[np.float64]) -> npt.NDArray[np.bool_]:
+        """The radio links only (the optical ones go to the base, which is not a row here)."""
+        return self.radio(positions)
+
+    def optical(self, points: npt.NDArray[np.float64],
+                mover_xyz: npt.NDArray[np.float64] | None = None) -> npt.NDArray[np.bool_]:
+        """Which points have an optical path to the base (``mover_xyz``: see :data:`OpticalReach`)."""
+        return np.asarray(self.reach(points, mover_xyz), dtype=bool).reshape(-1)
 
 
 def disk_model(range_m: float) -> Adjacency:
@@ -59,6 +92,9 @@ class LinkCheck:
     have one with the mover at the candidate; a mover already cut off from the base may go
     anywhere that cuts nobody else off.  Swarm mode: the graph of all nodes must not fall into
     more pieces than it has now.
+
+    With an :class:`OpticalAdjacency` in connected mode, a node with an optical path is linked to the
+    anchor directly; a candidate may use the site the mover would lay where it stands.
     """
 
     def __init__(self, fixed_xyz: npt.NDArray[np.float64], current_xyz: npt.NDArray[np.float64],
@@ -66,9 +102,18 @@ class LinkCheck:
         self.fixed = np.asarray(fixed_xyz, dtype=float).reshape(-1, 3)
         self.adjacency = adjacency
         self.anchor = anchor
+        self.current = np.asarray(current_xyz, dtype=float).reshape(3)
+        self.optical = adjacency.optical if isinstance(adjacency, OpticalAdjacency) and anchor is not None else None
         n = len(self.fixed)
-        adj = adjacency(np.vstack([self.fixed, np.asarray(current_xyz, dtype=float)[None, :]]))
+        pts = np.vstack([self.fixed, self.current[None, :]])
+        adj = adjacency(pts)
+        if self.optical is not None and anchor is not None:
+            linked = self.optical(pts, None)
+            linked[anchor] = False
+            adj = adj.copy()
+            adj[anchor, linked] = adj[linked, anchor] = True
         self.n_comp, labels = _components(adj[:n, :n])
+        self.labels = labels
         self.onehot = np.zeros((n, self.n_comp), dtype=np.int64)
         self.onehot[np.arange(n), labels] = 1
         now = (adj[n:, :n].astype(np.int64) @ self.onehot)[0] > 0
@@ -85,6 +130,8 @@ class LinkCheck:
             return np.ones(m, dtype=bool)
         adj = self.adjacency(np.vstack([self.fixed, candidates_xyz]))
         touched = (adj[n:, :n].astype(np.int64) @ self.onehot) > 0  # (m, n_comp)
+        if self.optical is not None and self.anchor is not None:
+            touched[self.optical(candidates_xyz, self.current), self.labels[self.anchor]] = True
         if self.anchor is None:
             result: npt.NDArray[np.bool_] = self.n_comp - touched.sum(axis=1) + 1 <= self.pieces_now
             return result

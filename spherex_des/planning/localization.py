@@ -13,6 +13,11 @@ measures the turn ``theta`` between the two frames.  With ``j``'s estimated pose
 so a robot ``n`` transformations away from Base 1 carries the errors of all ``n`` links.  The
 measurement noise is Gaussian (standard deviations in the scenario), drawn from the
 ``localization`` stream; with zero noise the estimates equal the true poses (to rounding).
+
+Landmarks (the mirrors of the trail) are stationary observers that keep the pose, true and estimated,
+of the node that set them down.  :meth:`RelativeLocalizer.landmark_fix` re-measures a robot from one it
+sees, with the same eq. (3)-(4) and noise, and keeps the result when its chain is shorter than the
+robot's own: the error is reset to the landmark's plus one measurement.
 """
 
 from __future__ import annotations
@@ -98,11 +103,45 @@ class RelativeLocalizer:
         self.heading_sigma_rad = heading_sigma_rad
         self.truth: dict[Hashable, Pose] = {}
         self.estimate: dict[Hashable, Pose] = {}
+        self.landmarks: dict[Hashable, tuple[Pose, Pose]] = {}
 
     def place(self, node: Hashable, x_m: float, y_m: float, phi_rad: float = 0.0, chain: int = 0) -> None:
         """Put a node down with a known pose (Base 1, or robots surveyed at deployment)."""
         self.truth[node] = Pose(x_m, y_m, phi_rad, 0)
         self.estimate[node] = Pose(x_m, y_m, phi_rad, chain)
+
+    def add_landmark(self, name: Hashable, set_by: Hashable) -> None:
+        """A landmark set down where node ``set_by`` stands: it takes over that node's true and estimated pose."""
+        self.landmarks[name] = (self.truth[set_by], self.estimate[set_by])
+
+    def landmark_fix(self, node: Hashable, seen: list[Hashable]) -> Fix | None:
+        """Re-measure ``node`` (where it stands, no new landing) from the best landmark in ``seen``.
+
+        The landmark whose estimate has the shortest chain is used (ties: the nearest, then the first listed).
+        The new estimate is kept, and returned, only when its chain (the landmark's plus one) is shorter than
+        the node's current one; otherwise nothing changes and ``None`` is returned.
+        """
+        usable = [name for name in seen if name in self.landmarks]
+        if not usable or node not in self.truth:
+            return None
+        me = self.truth[node]
+
+        def rank(name: Hashable) -> tuple[int, float]:
+            t, e = self.landmarks[name]
+            return e.chain, math.hypot(me.x_m - t.x_m, me.y_m - t.y_m)
+
+        name = min(usable, key=rank)
+        t_lm, e_lm = self.landmarks[name]
+        if e_lm.chain + 1 >= self.estimate[node].chain:
+            return None
+        true_range = math.hypot(me.x_m - t_lm.x_m, me.y_m - t_lm.y_m)
+        true_bearing = math.atan2(me.y_m - t_lm.y_m, me.x_m - t_lm.x_m) - t_lm.phi_rad
+        r_meas = true_range + self._noise(self.range_sigma_m)
+        a_meas = true_bearing + self._noise(self.bearing_sigma_rad)
+        theta = (me.phi_rad - t_lm.phi_rad) + self._noise(self.heading_sigma_rad)
+        est = chain_step(e_lm, r_meas, a_meas, theta)
+        self.estimate[node] = est
+        return Fix(est, name, r_meas, a_meas, math.hypot(est.x_m - me.x_m, est.y_m - me.y_m))
 
     def remove(self, node: Hashable) -> None:
         """Forget a node (it can no longer observe)."""

@@ -5,7 +5,8 @@ A policy is asked before a robot hops from ``current`` to ``next``: should a mir
 above the floor.  The trail only grows deeper: a robot that is not beyond the last mirror never lays one.
 
 - ``chain`` keeps the trail unbroken with as few mirrors as possible: lay one at ``current`` exactly when
-  ``next`` would not see the last mirror (``current`` still does).
+  ``next`` would not see the last mirror (``current`` still does), or would be farther from it than
+  ``max_leg_m`` (the reach of a robot's optical terminal, when the trail carries an optical link).
 - ``budget`` stretches a fixed stock as deep as a target depth: lay one at ``current`` when ``next`` would
   be more than ``spacing = target depth / stock`` deeper than the last mirror, or would not see it (never a
   gap in sight, so a trail that runs short of stock ends early rather than breaking).
@@ -14,6 +15,7 @@ above the floor.  The trail only grows deeper: a robot that is not beyond the la
 from __future__ import annotations
 
 import itertools
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal
@@ -34,7 +36,8 @@ class Decision:
     place : bool
         Lay a mirror at the current point.
     reason : str
-        ``out_of_sight`` (next would not see the last mirror), ``spacing`` (budget spacing reached),
+        ``out_of_sight`` (next would not see the last mirror), ``out_of_reach`` (next would be farther than
+        ``max_leg_m`` from it), ``spacing`` (budget spacing reached),
         ``behind`` (the robot is not beyond the last mirror), ``in_sight`` (no need), ``broken`` (the current
         point does not see the last mirror: the trail cannot be extended from here).
     """
@@ -56,7 +59,8 @@ def budget_spacing_m(stock: int, target_depth_m: float) -> float:
 
 
 def decide(cave: CaveMap, policy: Policy, last_mirror_xyz: Sequence[float], current_xy: Sequence[float],
-           next_xy: Sequence[float], mount_height_m: float, spacing_m: float = float("inf")) -> Decision:
+           next_xy: Sequence[float], mount_height_m: float, spacing_m: float = float("inf"),
+           max_leg_m: float = float("inf")) -> Decision:
     """Should a mirror be laid at ``current_xy`` before the hop to ``next_xy``?
 
     Parameters
@@ -73,6 +77,8 @@ def decide(cave: CaveMap, policy: Policy, last_mirror_xyz: Sequence[float], curr
         Mirror height above the floor, m.
     spacing_m : float
         ``budget``: depth between mirrors, m.
+    max_leg_m : float
+        Lay a mirror (both policies) before ``next`` gets farther than this from the last mirror, m.
     """
     last = (float(last_mirror_xyz[0]), float(last_mirror_xyz[1]), float(last_mirror_xyz[2]))
     here = mount(current_xy, mount_height_m)
@@ -80,7 +86,10 @@ def decide(cave: CaveMap, policy: Policy, last_mirror_xyz: Sequence[float], curr
     depth_last = cave.depth_m(last[0], last[1])
     if cave.depth_m(here[0], here[1]) <= depth_last and cave.depth_m(there[0], there[1]) <= depth_last:
         return Decision(False, "behind")
+    here_deeper = cave.depth_m(here[0], here[1]) > depth_last
     if line_of_sight(cave, last, there):
+        if math.dist(last, there) > max_leg_m and here_deeper and line_of_sight(cave, last, here):
+            return Decision(True, "out_of_reach")
         if policy == "budget" and cave.depth_m(there[0], there[1]) - depth_last > spacing_m \
                 and cave.depth_m(here[0], here[1]) > depth_last:
             return Decision(True, "spacing")

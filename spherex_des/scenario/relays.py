@@ -60,6 +60,10 @@ class Relays(StrictModel):
     min_elevation_deg: float | None = field(
         None, "Lowest sun elevation that lights the entrance mirror; defaults to the pit geometry", "deg",
         ge=-90.0, le=90.0)
+    handover_range_m: float = field(
+        0.0, "A robot that must lay a site but has no mirrors left takes one site's tiles from the team-mate with the "
+        "most left within this distance (0: no handover)", "m", ge=0.0)
+    handover_duration_s: float = field(30.0, "Time a handover of tiles takes", "s", ge=0.0)
     placement_duration_s: float = field(60.0, "Time a robot takes to set down and align one mirror", "s", ge=0.0)
     placement_power_w: float = field(5.0, "Electrical power drawn while placing a mirror", "W", ge=0.0)
     cell_area_m2: float = field(0.02, "Area of a robot's solar cells facing the beam", "m^2", ge=0.0)
@@ -67,3 +71,11 @@ class Relays(StrictModel):
     recharge_step_s: float = field(60.0, "Integration step of recharging under a changing Sun", "s", gt=0.0)
     optical_rate_bps: float = field(
         1_000_000.0, "Data rate of the optical link along the trail (0: no optical link)", "bit/s", ge=0.0)
+    optical_range_m: float = field(
+        30.0, "Longest leg between a robot's optical terminal and the mirror its link goes through (the chain "
+        "policy also lays a mirror before a hop would take the robot farther than this from the last one)", "m",
+        gt=0.0)
+    optical_packet_error_rate: float = field(
+        0.0, "Packet error rate of one transmission over the optical link", ge=0.0, lt=1.0)
+    landmark_range_m: float = field(
+        20.0, "Farthest mirror a robot can recognise and range as a landmark (localization reset)", "m", ge=0.0)

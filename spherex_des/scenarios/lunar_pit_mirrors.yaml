@@ -1,7 +1,12 @@
 # lunar_pit (the same 40 m skylight, 420 m winding tube and 15 robots) with a trail of mirrors: every robot
 # carries four 15 cm tiles (0.1 kg each) and lays them in pairs (periscope sites) wherever its next hop would
 # lose sight of the last site. A 50 W laser on the rim shines down onto the entrance mirror and along the
-# trail (power for the robots' cells, and the carrier of a 1 Mbit/s optical link). For sunlight instead:
+# trail (power for the robots' cells, and the carrier of a 1 Mbit/s optical link). A robot that sees a site
+# within 30 m has an optical link to Base 0, so the brigade no longer needs an unbroken radio chain: the
+# same 15 robots with the same propellant go past the ~260 m a radio-only chain of 15 robots can stretch to.
+# The mission allows 80 iterations (lunar_pit: 40, where both runs are limited by iterations); compare with
+#   spherex-des run lunar_pit --set mission.max_iterations=80      (RF only: about 261 m, chain stretched)
+# For sunlight instead:
 #   --set relays.source=sun   (the Sun clears the 40 m rim of the 30 m-radius skylight above 52.9 degrees)
 name: lunar_pit_mirrors
 description: "lunar_pit plus a mirror trail: robots lay 15 cm mirrors (chain policy) that beam a laser down the tube"
@@ -39,7 +44,7 @@ planner:
   distance_step_m: 0.1
 mission:
   duration_s: 172800.0
-  max_iterations: 40
+  max_iterations: 80
 relays:
   enabled: true
   mirrors_per_robot: 4
@@ -68,3 +73,7 @@ relays:
   cell_area_m2: 0.02
   cell_efficiency: 0.28
   optical_rate_bps: 1000000.0
+  optical_range_m: 30.0
+  landmark_range_m: 20.0
+  handover_range_m: 5.0     # a robot out of tiles takes a site's worth from a team-mate next to it
+  handover_duration_s: 30.0

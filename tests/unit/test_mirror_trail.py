@@ -240,9 +240,10 @@ def test_budget_policy_lays_at_its_spacing_in_a_straight_corridor() -> None:
     depths = [e["depth_m"] for e in log if e.kind == "mirror_placed"]
     assert depths == [4.0, 8.0, 12.0, 16.0, 20.0, 24.0]  # the last point within 5 m of the previous mirror
     assert [e.kind for e in log][-1] == "trail_end"
-    # with the chain policy a straight corridor needs no mirror at all
+    # with the chain policy and no optical link a straight corridor needs no mirror at all
     env2 = simpy.Environment()
-    chain = MirrorTrail(env2, EventLog(), straight, laser_cfg(), "moon", 1, 100.0, np.random.default_rng(0), 1e4)
+    chain = MirrorTrail(env2, EventLog(), straight, laser_cfg(optical_rate_bps=0.0), "moon", 1, 100.0,
+                        np.random.default_rng(0), 1e4)
     walker = FakeRobot(1, (1.5, 1.5, 0.0))
 
     def run2() -> Any:
@@ -253,3 +254,24 @@ def test_budget_policy_lays_at_its_spacing_in_a_straight_corridor() -> None:
     env2.process(run2())
     env2.run()
     assert len(chain.mirrors) == 1
+
+
+def test_chain_policy_keeps_the_front_within_optical_reach() -> None:
+    straight = ascii_map(["#" * 40, "#" + "." * 38 + "#", "#" * 40])
+    straight.entrance_xy_m = (1.5, 1.5)
+    env = simpy.Environment()
+    log = EventLog()
+    trail = MirrorTrail(env, log, straight, laser_cfg(optical_range_m=30.0), "moon", 1, 100.0,
+                        np.random.default_rng(0), 1e4)
+    walker = FakeRobot(1, (1.5, 1.5, 0.0))
+
+    def run() -> Any:
+        for x in np.arange(3.5, 38.0, 2.0):
+            yield from trail.before_hop(walker, (float(x), 1.5, 0.0))
+            walker.xyz = (float(x), 1.5, 0.0)
+
+    env.process(run())
+    env.run()
+    placed = [e for e in log if e.kind == "mirror_placed"]
+    # the hop to x = 33.5 would be 32 m from the entrance mirror: the site goes down at x = 31.5 first
+    assert [(e["depth_m"], e["reason"]) for e in placed] == [(30.0, "out_of_reach")]

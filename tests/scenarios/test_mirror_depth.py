@@ -1,0 +1,35 @@
+"""The mirror trail lets the same team go deeper than a radio-only brigade (small team, same robots)."""
+
+from __future__ import annotations
+
+import math
+
+from spherex_des import load_scenario
+from spherex_des.simulation import RunResult, Simulation
+
+SMALL = ["robots.count=4", "mission.max_iterations=30"]
+
+
+def farthest_landing_m(result: RunResult, entrance_xy: tuple[float, float]) -> float:
+    """Straight-line distance (plan view) from Base 1 of the farthest landing point, m."""
+    ex, ey = entrance_xy
+    return max(math.hypot(e["to"][0] - ex, e["to"][1] - ey) for e in result.events if e.kind in ("hop", "roll"))
+
+
+def test_mirror_trail_goes_beyond_the_reach_of_a_radio_chain() -> None:
+    rf = load_scenario("lunar_pit", SMALL)
+    optical = load_scenario("lunar_pit_mirrors", SMALL)
+    # the same robots, propellant, tube and radio; only the trail differs
+    assert rf.robots == optical.robots and rf.cave == optical.cave and rf.comms == optical.comms
+    a, b = Simulation(rf).run(), Simulation(optical).run()
+    entrance = tuple(rf.cave.entrance_xy_m)
+    chain_reach_m = rf.robots.count * rf.comms.range_m  # the longest a connected radio brigade can stretch
+    # radio only: the brigade keeps every robot within its chain of 20 m links of Base 1 (Base 0 is 40 m up)
+    assert farthest_landing_m(a, entrance) <= chain_reach_m
+    assert a.metrics["optical_bytes"] == 0
+    # with the trail, robots land where no chain of four radios could reach, and their scans come home by light
+    assert farthest_landing_m(b, entrance) > chain_reach_m
+    assert b.metrics["max_depth_m"] > a.metrics["max_depth_m"] + 15.0
+    assert b.metrics["optical_bytes"] > 0 and b.metrics["mirrors_deployed"] > 0
+    assert b.metrics["messages_delivered"] == b.metrics["messages_sent"]
+    assert b.metrics["localization_resets"] > 0
