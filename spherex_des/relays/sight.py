@@ -4,11 +4,15 @@ A straight segment between two points ``(x, y, z)`` (z: height above the tube fl
 every sample along it lies in a floor cell that is not rock and below that cell's ceiling
 (``CaveMap.ceiling_m``), and above the floor.  Samples are spaced a quarter of a cell apart, so a segment
 cannot step over a wall one cell thick; points off the map count as rock.
+
+Each segment is sampled on its own: ``ceil(length / step) + 1`` points evenly from one end to the other,
+whatever other targets share the call.  The answer for a pair is therefore the same in every batch and
+the same both ways (the point set is symmetric), so the planner and the mesh, which ask in different
+batches and directions, agree about who sees whom.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -47,9 +51,11 @@ def visible_from(cave: CaveMap, origin_xyz: Sequence[float] | FloatArray,
         return np.zeros(0, dtype=bool)
     length = np.linalg.norm(b[:, :2] - a[None, :2], axis=1)
     step = geo.resolution_m / SAMPLES_PER_CELL
-    n = max(2, int(math.ceil(float(length.max()) / step)) + 1)
-    t = np.linspace(0.0, 1.0, n)
-    pts = a[None, None, :] + (b - a)[:, None, :] * t[None, :, None]  # (N, n, 3)
+    each = np.maximum(2, np.ceil(length / step).astype(np.int64) + 1)  # samples of each segment
+    n = int(each.max())
+    k = np.arange(n, dtype=float)
+    t = np.minimum(k[None, :] / (each[:, None] - 1.0), 1.0)  # (N, n): a segment's own even spacing, then its end
+    pts = a[None, None, :] + (b - a)[:, None, :] * t[:, :, None]  # (N, n, 3)
     cols = np.floor((pts[..., 0] - geo.origin_xy_m[0]) / geo.resolution_m).astype(np.int64)
     rows = np.floor((pts[..., 1] - geo.origin_xy_m[1]) / geo.resolution_m).astype(np.int64)
     inside = (rows >= 0) & (rows < geo.shape[0]) & (cols >= 0) & (cols < geo.shape[1])

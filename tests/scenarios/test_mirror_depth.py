@@ -33,3 +33,23 @@ def test_mirror_trail_goes_beyond_the_reach_of_a_radio_chain() -> None:
     assert b.metrics["optical_bytes"] > 0 and b.metrics["mirrors_deployed"] > 0
     assert b.metrics["messages_delivered"] == b.metrics["messages_sent"]
     assert b.metrics["localization_resets"] > 0
+
+
+def test_optical_shares_are_the_same_in_both_transports() -> None:
+    """Radio and optical traffic together: the burst engine's trains keep the optical medium apart exactly as
+    the per-packet reference does (same trace, times to rounding)."""
+    runs = []
+    for fidelity in ("packet", "burst"):
+        # a 6 m optical reach leaves some robots relaying by radio to those next to a site
+        s = load_scenario("lunar_pit_mirrors", ["robots.count=4", "mission.max_iterations=8",
+                                                "relays.optical_range_m=6", f"comms.fidelity={fidelity}"])
+        runs.append(Simulation(s).run().events)
+    a, b = runs
+    assert len(a) == len(b)
+    for x, y in zip(a, b, strict=True):
+        assert (x.kind, x.robot) == (y.kind, y.robot)
+        assert abs(x.t - y.t) <= 1e-9 * max(1.0, x.t)
+        assert {k: v for k, v in x.fields.items() if not isinstance(v, float | list)} == \
+               {k: v for k, v in y.fields.items() if not isinstance(v, float | list)}
+    media = {e["medium"] for e in a if e.kind == "msg_forwarded"}
+    assert media == {"rf", "optical"}

@@ -110,3 +110,17 @@ ROOM_LINES = [
     "....#.....",
     "..........",
 ]
+
+
+def test_answer_per_pair_does_not_depend_on_the_batch_or_the_direction() -> None:
+    rng = np.random.default_rng(5)
+    rubble = ascii_map(["".join("#" if rng.random() < 0.15 else "." for _ in range(30)) for _ in range(12)],
+                       res=0.5)
+    pts = np.column_stack([rng.uniform(0.0, 15.0, 300), rng.uniform(0.0, 6.0, 300), np.full(300, 0.3)])
+    a, far = pts[0], np.array([[14.9, 5.9, 0.3], [0.1, 0.1, 0.3]])
+    alone = np.array([visible_from(rubble, a, p[None, :])[0] for p in pts[1:]])
+    assert alone.any() and not alone.all()
+    batched = visible_from(rubble, a, np.vstack([pts[1:], far]))[:-2]
+    assert (batched == alone).all()  # one long segment in the call does not resample the short ones
+    reverse = np.array([visible_from(rubble, p, a[None, :])[0] for p in pts[1:]])
+    assert (reverse == alone).all()
