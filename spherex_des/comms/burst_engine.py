@@ -28,7 +28,7 @@ import numpy as np
 import numpy.typing as npt
 
 from spherex_des.comms.scheduler import allocate_shares
-from spherex_des.comms.trains import cut_after_last, fifo_departures, first_index_by_id, sum_by_id
+from spherex_des.comms.trains import GroupSums, cut_after_last, fifo_departures, first_index_by_id
 
 if TYPE_CHECKING:
     from spherex_des.comms.transport import Mesh
@@ -336,17 +336,19 @@ class BurstEngine:
                 self._horizon = min(self._horizon, float(tr.depart[k]))
             air_each = tr.depart - tr.start
             retx_each = (tr.attempts - 1).astype(np.float64)
-            airtime = sum_by_id(tr.msg, air_each)
-            retx = sum_by_id(tr.msg, retx_each)
             key = mesh.order_key(tr.node)
             cut = cut_after_last(tr.msg, tr.seq, last_seq, ~tr.doomed)
             index = np.arange(tr.msg.size)
             upto = (cut >= 0) & (index <= cut)
-            air_upto = sum_by_id(tr.msg[upto], air_each[upto])
-            retx_upto = sum_by_id(tr.msg[upto], retx_each[upto])
-            overtaken = set(np.flatnonzero(np.bincount(tr.msg[index > cut])).tolist())   # entries after the last packet
-            last_at = dict(zip(tr.msg[cut == index].tolist(), index[cut == index].tolist(), strict=True))
-            for m in airtime:
+            groups = GroupSums(tr.msg)
+            airtime = groups.as_dict(air_each)
+            retx = groups.as_dict(retx_each)
+            air_upto = groups.as_dict(air_each * upto)
+            retx_upto = groups.as_dict(retx_each * upto)
+            after = groups.as_dict((index > cut).astype(np.float64))   # entries after the last packet
+            lasts = np.flatnonzero(cut == index)
+            last_at = dict(zip(tr.msg[lasts].tolist(), lasts.tolist(), strict=True))
+            for m in groups.present:
                 if m not in mesh.in_flight:
                     continue
                 if m not in last_at:
@@ -358,13 +360,12 @@ class BurstEngine:
                 t_s = float(tr.depart[i])
                 events.append((t_s, -1, m, tr.node))
                 records.append(_Record(t_s, key, 0, m, tr.node, tr.nxt, air_rec, retx_rec))
-                if m in overtaken:   # overtaken packets of the message leave after its last one
+                if after[m] > 0.0:   # overtaken packets of the message leave after its last one
                     partial.setdefault(m, {})[tr.node] = (airtime[m] - air_rec, int(round(retx[m])) - retx_rec,
                                                           tr.nxt)
-            if tr.nxt == mesh.sink:
+            if tr.nxt == mesh.sink and not bool(tr.doomed.all()):
                 ok = ~tr.doomed
-                done = sum_by_id(tr.msg[ok], np.ones(int(ok.sum())))
-                for m in done:
+                for m in groups.present:
                     arrivals.setdefault(m, []).append((tr.depart[ok & (tr.msg == m)], key, tr.node))
         for m, parts in arrivals.items():
             msg = mesh.in_flight.get(m)
@@ -490,14 +491,15 @@ class BurstEngine:
         g_msg, g_seq = tr.msg[:n_gone], tr.seq[:n_gone]
         g_air = tr.depart[:n_gone] - tr.start[:n_gone]
         g_retx = (tr.attempts[:n_gone] - 1).astype(np.float64)
-        air = sum_by_id(g_msg, g_air)
-        retx = sum_by_id(g_msg, g_retx)
-        count = sum_by_id(g_msg, (~tr.doomed[:n_gone]).astype(np.float64))
+        groups = GroupSums(g_msg)
+        air = groups.as_dict(g_air)
+        retx = groups.as_dict(g_retx)
+        count = groups.as_dict((~tr.doomed[:n_gone]).astype(np.float64))
         g_cut = cut_after_last(g_msg, g_seq, last_seq, np.ones(g_msg.size, dtype=bool))
         g_index = np.arange(g_msg.size)
         after = (g_cut >= 0) & (g_index > g_cut)
-        air_after = sum_by_id(g_msg[after], g_air[after])
-        retx_after = sum_by_id(g_msg[after], g_retx[after])
+        air_after = groups.as_dict(g_air * after)
+        retx_after = groups.as_dict(g_retx * after)
         finished = set(g_msg[g_cut == g_index].tolist())
         for m in air:
             msg = mesh.in_flight.get(m)

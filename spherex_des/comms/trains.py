@@ -72,10 +72,44 @@ def first_index_by_id(ids: IntArray) -> dict[int, int]:
     """Index of the first occurrence of each distinct id (small non-negative integers)."""
     if ids.size == 0:
         return {}
-    first = np.full(int(ids.max()) + 1, ids.size, dtype=np.int64)
-    np.minimum.at(first, ids, np.arange(ids.size, dtype=np.int64))
-    present = np.flatnonzero(first < ids.size)
-    return dict(zip(present.tolist(), first[present].tolist(), strict=True))
+    starts = np.concatenate([np.zeros(1, np.int64), np.flatnonzero(ids[1:] != ids[:-1]) + 1])
+    if starts.size <= 64:   # a train is a few blocks of messages: look at the block starts only
+        out: dict[int, int] = {}
+        for m, i in zip(ids[starts].tolist(), starts.tolist(), strict=True):
+            out.setdefault(m, i)
+        return out
+    uniq, first = np.unique(ids, return_index=True)
+    return dict(zip(uniq.tolist(), first.tolist(), strict=True))
+
+
+class GroupSums:
+    """Per-id sums of several weight arrays over one id array, in one pass each (``np.bincount``).
+
+    The sums add the entries in index order, exactly as :func:`sum_by_id` does, and a masked
+    weight (``w * mask``) gives the same sums as summing the masked entries alone.
+
+    Parameters
+    ----------
+    ids : ndarray
+        Non-negative integer ids (message numbers).
+    """
+
+    def __init__(self, ids: IntArray) -> None:
+        self.lo = int(ids.min()) if ids.size else 0
+        self._idx = ids - self.lo
+        self.counts: IntArray = np.bincount(self._idx).astype(np.int64)
+        present = np.flatnonzero(self.counts)
+        self.present: list[int] = (present + self.lo).tolist()
+        self._present = present
+
+    def sums(self, weights: FloatArray) -> FloatArray:
+        """Sum of ``weights`` per id, indexed by ``id - lo``."""
+        out = np.bincount(self._idx, weights=weights, minlength=self.counts.size)
+        return np.asarray(out, dtype=np.float64)
+
+    def as_dict(self, weights: FloatArray) -> dict[int, float]:
+        """Sum of ``weights`` per present id."""
+        return dict(zip(self.present, self.sums(weights)[self._present].tolist(), strict=True))
 
 
 def last_index_by_id(ids: IntArray) -> dict[int, int]:
@@ -99,8 +133,12 @@ def cut_after_last(ids: IntArray, seq: IntArray, last_seq: IntArray, ok: BoolArr
     if n == 0:
         return np.empty(0, np.int64)
     hit = np.flatnonzero((seq == last_seq[ids]) & ok)
-    if hit.size:
-        uniq, first = np.unique(ids[hit], return_index=True)   # few hits: one per message at most
+    if 0 < hit.size <= 64:   # few hits: one per message at most
+        for i, m in zip(hit.tolist(), ids[hit].tolist(), strict=True):
+            if cut[m] < 0:
+                cut[m] = i
+    elif hit.size:
+        uniq, first = np.unique(ids[hit], return_index=True)
         cut[uniq] = hit[first]
     out: IntArray = cut[ids]
     return out
