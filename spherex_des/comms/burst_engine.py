@@ -36,7 +36,7 @@ if TYPE_CHECKING:
 Node = Hashable
 
 #: Bounds of the packets planned per node and plan; beyond them the plan ends and is renewed.
-MIN_LOOKAHEAD_PACKETS = 4096
+MIN_LOOKAHEAD_PACKETS = 1024
 MAX_LOOKAHEAD_PACKETS = 1 << 18
 #: Planned time span of the first plan, s (then adapted to the time plans actually last).
 FIRST_WINDOW_S = 600.0
