@@ -111,6 +111,7 @@ class BurstEngine:
         self._dooms: list[tuple[float, int, Node, str]] = []
         self._horizon = math.inf
         self._lookahead_end = math.inf
+        self._behind: set[Node] = set()   # nodes whose train is their own queue's front only
         self._window_s = FIRST_WINDOW_S
         self._dirty = True
         self._force = True
@@ -150,6 +151,15 @@ class BurstEngine:
             self._dirty = True
         elif full:
             self._dirty = True
+
+    def absorbs(self, node: Node) -> bool:
+        """Whether a message queued now at the back of ``node`` leaves the current plan valid.
+
+        True when a plan is live, it has not reached its horizon, and ``node``'s train holds only
+        packets queued at the node (nothing comes in from upstream, so nothing should queue ahead
+        of the new packets) and ends before its queue does (the new packets are past the plan).
+        """
+        return not self._dirty and self.env.now < self._horizon and node in self._behind
 
     def changed(self) -> None:
         """Re-plan if the state was committed (or changed) since the last plan."""
@@ -225,6 +235,7 @@ class BurstEngine:
         self._t0 = self.env.now
         self._trains, self._records, self._next_record, self._dooms = [], [], 0, []
         self._horizon = self._lookahead_end = math.inf
+        self._behind = set()
         links = mesh.active_links()
         if self._force or links != self._plan_links:   # as the packet engine: only on a change
             mesh.shares = mesh.allocate()
@@ -306,6 +317,8 @@ class BurstEngine:
                 start[0] = t0
             self._trains.append(_Train(node, nxt, rate, msg, seq, bits, ready, start, depart, attempts, doomed,
                                        n_own, head_ip, work0, queue.attempts, tail, arrive_s))
+            if n_own < n_queued and came is None:
+                self._behind.add(node)
             if truncated:   # beyond the lookahead this node's future is not planned
                 self._lookahead_end = min(self._lookahead_end, float(depart[-1]))
                 self._horizon = min(self._horizon, self._lookahead_end)
@@ -384,19 +397,34 @@ class BurstEngine:
         events.sort(key=lambda e: e[0])
         live = {node: set(ms) for node, ms in present.items()}
         current = self._links_of(live)
+        active = {n for n, ms in live.items() if ms}
         i = 0
         while i < len(events) and events[i][0] < self._horizon:
             t_s = events[i][0]
+            touched: set[Node] = set()
             while i < len(events) and events[i][0] == t_s:
                 _, kind, m, node = events[i]
                 if kind > 0:
                     live.setdefault(node, set()).add(m)
+                    touched.add(node)
                 elif kind < 0:
                     live.get(node, set()).discard(m)
+                    touched.add(node)
                 else:
-                    for ms in live.values():
-                        ms.discard(m)
+                    for n, ms in live.items():
+                        if m in ms:
+                            ms.discard(m)
+                            touched.add(n)
                 i += 1
+            now_active = set(active)
+            for n in touched:
+                if live.get(n):
+                    now_active.add(n)
+                else:
+                    now_active.discard(n)
+            if now_active == active:   # no node started or stopped transmitting
+                continue
+            active = now_active
             links = self._links_of(live)
             if links == current:
                 continue
@@ -482,6 +510,7 @@ class BurstEngine:
             else:
                 queue.reset_head()
         self._trains, self._records, self._next_record = [], [], 0
+        self._behind = set()
         self._horizon = math.inf
         self._t0 = t_s
 

@@ -50,6 +50,10 @@ class PacketEngine:
         if self._batch:
             self._settle()
 
+    def absorbs(self, node: Node) -> bool:
+        """Never: every new packet is scheduled through :meth:`changed`."""
+        return False
+
     def changed(self) -> None:
         """Reallocate the channel and (re)schedule every transmission whose rate changed.
 

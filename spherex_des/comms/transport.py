@@ -133,6 +133,30 @@ class Mesh:
         finally:
             self._busy = False
 
+    def _append_unplanned(self, action: Callable[[], None], node: Node) -> bool:
+        """Apply ``action`` -- a message queued at the back of ``node`` -- without a re-plan, if it may be.
+
+        It may when the engine's plan stays valid (:meth:`BurstEngine.absorbs`): the node only sends
+        what it has queued, its plan ends before its queue does, so packets added at the back are past
+        the plan, and the node is transmitting already, so the allocation is unchanged.  Returns
+        whether the action was applied.
+        """
+        if self._busy or not self.engine.absorbs(node):
+            return False
+        self._busy = True
+        try:
+            self.engine.sync(False)   # records due by now first, as a full sync would
+            action()
+            if self._deferred:   # something else happened meanwhile: bring everything up to date
+                self.engine.sync(True)
+                while self._deferred:
+                    self._deferred.pop(0)()
+            self.engine.changed()
+            self._check_drained()
+        finally:
+            self._busy = False
+        return True
+
     # -- topology ---------------------------------------------------------------------------------
     def _build(self, positions: Mapping[Node, tuple[float, float, float]]) -> nx.Graph:
         """The radio graph of ``positions`` plus the optical links of the mirror trail."""
@@ -381,7 +405,9 @@ class Mesh:
                     msg.held = True
                     self.log.emit(now, "msg_held", robot_of(src), msg=msg.msg_id, node=str(src),
                                   reason="no route to destination")
-        self.run_guarded(action)
+        if not (dst == self.sink and src != dst and src in self.positions and self.next_hop.get(src) is not None
+                and self._append_unplanned(action, src)):
+            self.run_guarded(action)
         return msg
 
     # -- what the engines report ------------------------------------------------------------------
