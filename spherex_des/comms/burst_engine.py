@@ -28,7 +28,7 @@ import numpy as np
 import numpy.typing as npt
 
 from spherex_des.comms.scheduler import allocate_shares
-from spherex_des.comms.trains import GroupSums, cut_after_last, fifo_departures, first_index_by_id
+from spherex_des.comms.trains import GroupSums, cut_after_last, fifo_departures, first_index_by_id, merge_sorted
 
 if TYPE_CHECKING:
     from spherex_des.comms.transport import Mesh
@@ -561,11 +561,12 @@ def _merge_parts(parts: list[tuple[IntArray, IntArray, FloatArray, FloatArray]]
         return None
     if len(parts) == 1:
         return parts[0]
-    msg = np.concatenate([p[0] for p in parts])
-    seq = np.concatenate([p[1] for p in parts])
-    bits = np.concatenate([p[2] for p in parts])
-    ready = np.concatenate([p[3] for p in parts])
-    if ready.size > 1 and bool(np.any(ready[1:] < ready[:-1])):
-        order = np.argsort(ready, kind="stable")
-        msg, seq, bits, ready = msg[order], seq[order], bits[order], ready[order]
+    msg, seq, bits, ready = parts[0]
+    for p in parts[1:]:   # each part is in order of arrival: merge them pairwise (a stable sort by time)
+        msg, seq = np.concatenate([msg, p[0]]), np.concatenate([seq, p[1]])
+        bits, both = np.concatenate([bits, p[2]]), np.concatenate([ready, p[3]])
+        if ready.size and p[3].size and p[3][0] < ready[-1]:
+            order = merge_sorted(ready, p[3])
+            msg, seq, bits, both = msg[order], seq[order], bits[order], both[order]
+        ready = both
     return msg, seq, bits, ready

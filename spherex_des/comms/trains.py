@@ -78,8 +78,27 @@ def first_index_by_id(ids: IntArray) -> dict[int, int]:
         for m, i in zip(ids[starts].tolist(), starts.tolist(), strict=True):
             out.setdefault(m, i)
         return out
+    lo = int(ids.min())
+    present = np.flatnonzero(np.bincount(ids - lo))
+    if present.size <= 32:   # interleaved blocks of a few messages: one comparison pass per message
+        return {int(m): int(np.argmax(ids == m)) for m in (present + lo).tolist()}
     uniq, first = np.unique(ids, return_index=True)
     return dict(zip(uniq.tolist(), first.tolist(), strict=True))
+
+
+def merge_sorted(a_s: FloatArray, b_s: FloatArray) -> IntArray:
+    """Order of ``concatenate([a_s, b_s])`` by value, ties keeping ``a_s`` first (both sorted).
+
+    The same permutation as a stable argsort, from one binary search of ``b_s`` in ``a_s``.
+    """
+    n_a, n_b = a_s.size, b_s.size
+    pos_b = np.searchsorted(a_s, b_s, side="right") + np.arange(n_b)   # where each b lands in the merge
+    out = np.empty(n_a + n_b, np.int64)
+    is_b = np.zeros(n_a + n_b, bool)
+    is_b[pos_b] = True
+    out[pos_b] = np.arange(n_a, n_a + n_b)
+    out[~is_b] = np.arange(n_a)
+    return out
 
 
 class GroupSums:

@@ -25,3 +25,21 @@ def test_grouping_helpers() -> None:
     assert first_index_by_id(ids) == {4: 0, 7: 2, 9: 6}
     many = np.tile(np.array([1, 2], dtype=np.int64), 100)
     assert sum_by_id(many, np.ones(200)) == {1: 100.0, 2: 100.0}
+
+
+def test_merge_sorted_is_a_stable_argsort_of_the_concatenation() -> None:
+    from spherex_des.comms.trains import merge_sorted
+    rng = np.random.default_rng(7)
+    for _ in range(500):
+        a = np.sort(rng.integers(0, 12, rng.integers(0, 25))).astype(float)
+        b = np.sort(rng.integers(0, 12, rng.integers(0, 25))).astype(float)
+        want = np.argsort(np.concatenate([a, b]), kind="stable")
+        assert merge_sorted(a, b).tolist() == want.tolist()
+
+
+def test_first_index_by_id_on_interleaved_blocks_matches_unique() -> None:
+    rng = np.random.default_rng(3)
+    for n_ids in (2, 5, 40):   # few ids (one comparison each) and many (sort)
+        ids = rng.integers(10, 10 + n_ids, 400)
+        uniq, first = np.unique(ids, return_index=True)
+        assert first_index_by_id(ids) == dict(zip(uniq.tolist(), first.tolist(), strict=True))
