@@ -72,18 +72,11 @@ def first_index_by_id(ids: IntArray) -> dict[int, int]:
     """Index of the first occurrence of each distinct id (small non-negative integers)."""
     if ids.size == 0:
         return {}
-    starts = np.concatenate([np.zeros(1, np.int64), np.flatnonzero(ids[1:] != ids[:-1]) + 1])
-    if starts.size <= 64:   # a train is a few blocks of messages: look at the block starts only
-        out: dict[int, int] = {}
-        for m, i in zip(ids[starts].tolist(), starts.tolist(), strict=True):
-            out.setdefault(m, i)
-        return out
     lo = int(ids.min())
-    present = np.flatnonzero(np.bincount(ids - lo))
-    if present.size <= 32:   # interleaved blocks of a few messages: one comparison pass per message
-        return {int(m): int(np.argmax(ids == m)) for m in (present + lo).tolist()}
-    uniq, first = np.unique(ids, return_index=True)
-    return dict(zip(uniq.tolist(), first.tolist(), strict=True))
+    first = np.full(int(ids.max()) - lo + 1, ids.size, dtype=np.int64)
+    np.minimum.at(first, ids - lo, np.arange(ids.size, dtype=np.int64))
+    present = np.flatnonzero(first < ids.size)
+    return dict(zip((present + lo).tolist(), first[present].tolist(), strict=True))
 
 
 def merge_sorted(a_s: FloatArray, b_s: FloatArray) -> IntArray:
