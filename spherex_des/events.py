@@ -95,6 +95,7 @@ EVENT_KINDS: Final[dict[str, KindSpec]] = {
     # relays
     "mirror_placed": KindSpec("relays", ("at", "index", "depth_m", "power_w", "chain_power_w")),
     "beam_change": KindSpec("relays", ("lit", "elevation_deg", "source_w", "chain_power_w")),
+    "recharge_start": KindSpec("relays", ("at", "mirror", "power_w", "energy_left_wh")),
     "recharge": KindSpec("relays", ("at", "duration_s", "power_w", "recharged_wh", "energy_left_wh")),
     "trail_end": KindSpec("relays", ("reason", "mirrors")),
     "mirror_handover": KindSpec("relays", ("donor", "tiles", "donor_stock_left")),

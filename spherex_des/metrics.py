@@ -63,6 +63,8 @@ class _Tally:
         self.lost = 0
         self.mirrors = 0
         self.recharged_wh = 0.0
+        self.recharge_s = 0.0
+        self.recharges = 0
         self.optical_bytes = 0
         self.optical_hops = 0
         self.resets: list[float] = []
@@ -154,6 +156,8 @@ class _Tally:
             return False
         elif kind == "recharge":
             self.recharged_wh += float(ev["recharged_wh"])
+            self.recharge_s += float(ev["duration_s"])
+            self.recharges += 1
         elif kind == "iteration":
             self.iterations = ev["k"]
         elif kind == "no_hop":
@@ -325,6 +329,8 @@ class MetricsObserver:
             "beam_power_at_depth_w": tally.beam_power_at_depth,
             "trail_depth_m": max(tally.mirror_depth_m.values()),
             "energy_recharged_wh": tally.recharged_wh,
+            "recharge_time_s": tally.recharge_s,
+            "recharge_sessions": tally.recharges,
             "optical_bytes": tally.optical_bytes,
             "optical_hops": tally.optical_hops,
             "localization_resets": len(tally.resets),

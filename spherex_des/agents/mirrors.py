@@ -9,6 +9,8 @@ Hooks for the rest of the simulation (all narrow):
 - ``yield from trail.before_hop(robot, target_xyz)`` in a robot's turn, before it flies;
 - ``trail.power_at(xyz)``: electrical power a robot's cells get there now, W;
 - ``yield from trail.recharge(robot, duration_s)``: sit in the beam and book the energy;
+- ``yield from trail.charge_while(robot, until)``: a rechargeable robot waiting for its turn takes the beam
+  (one robot at a time) and charges until ``until`` fires, its battery is full or the beam goes dark;
 - ``trail.optical_links(positions)``: links the router adds to the radio graph (``Mesh(optical=...)``);
 - ``trail.optical_reach(points, mover_xyz, can_lay)``: which points the planner may count as linked to the
   base through the trail;
@@ -19,6 +21,7 @@ Hooks for the rest of the simulation (all narrow):
 
 from __future__ import annotations
 
+import bisect
 import itertools
 from collections.abc import Callable, Generator, Hashable, Mapping, Sequence
 from dataclasses import dataclass, replace
@@ -51,6 +54,9 @@ Point = tuple[float, float, float]
 #: Incidence on both mirrors of a periscope site (horizontal -> vertical -> horizontal): cos 45 degrees.
 PERISCOPE_COS_INCIDENCE = float(np.sqrt(0.5))
 
+#: A battery within this of its capacity counts as full (ends a charging session), Wh.
+FULL_TOLERANCE_WH = 1e-9
+
 
 class Carrier(Protocol):
     """What the trail needs of a robot."""
@@ -68,6 +74,18 @@ class Carrier(Protocol):
 
     def charge(self, energy_wh: float) -> float:
         """Put energy into the battery; return what it took, Wh (0 for primary cells)."""
+
+
+class Charger(Carrier, Protocol):
+    """A robot that may charge from the beam while it waits (:meth:`MirrorTrail.charge_while`)."""
+
+    @property
+    def capacity_wh(self) -> float:
+        """Battery capacity, Wh."""
+
+    @property
+    def rechargeable(self) -> bool:
+        """Whether the battery takes charge."""
 
 
 @dataclass(frozen=True)
@@ -93,6 +111,17 @@ class Mirror:
     pointing_error_rad: float
     placed_by: int | None
     t_s: float
+
+
+@dataclass
+class _Session:
+    """An open charging session: when it began, up to when it is booked, and its totals so far."""
+
+    start_s: float
+    booked_s: float
+    mirror: int
+    offered_j: float = 0.0
+    stored_wh: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -181,6 +210,13 @@ class MirrorTrail:
         self._stock: dict[int, int] = {}
         self.laid = 0
         self.lit = cfg.source == "laser"
+        if cfg.source == "laser":
+            self.changes: list[tuple[float, bool]] = [(0.0, True)]
+        else:
+            self.changes = lit_changes(self.schedule, self.min_elevation_deg, horizon_s, cfg.sun_period_s)
+        self._change_times = [t for t, _ in self.changes]
+        self.beam = simpy.Resource(env, capacity=1)  # the beam can be aimed at one robot's cells at a time
+        self._sessions: dict[int, _Session] = {}
         self.ended = False
         self.proc: simpy.Process | None = None
         self.on_change: list[Callable[[], None]] = []
@@ -209,6 +245,19 @@ class MirrorTrail:
     def lit_at(self, t_s: float) -> bool:
         """Whether the beam source shines at ``t_s`` (s)."""
         return self.cfg.source == "laser" or self.elevation_at(t_s) >= self.min_elevation_deg
+
+    def lit_after(self, t_s: float) -> bool:
+        """Whether the beam shines just after ``t_s`` (s): the state set by the last lit/dark change at or before it.
+
+        Unlike :meth:`lit_at` this is ``False`` at the very moment the Sun sinks to the threshold.
+        """
+        k = bisect.bisect_right(self._change_times, t_s) - 1
+        return self.changes[max(k, 0)][1]
+
+    def next_change_s(self, t_s: float) -> float:
+        """Time of the first lit/dark change after ``t_s`` (s); infinity when there is none before the horizon."""
+        k = bisect.bisect_right(self._change_times, t_s)
+        return self._change_times[k] if k < len(self._change_times) else float("inf")
 
     # -- optics -----------------------------------------------------------------------------------
     def _source(self, t_s: float, u_out: np.ndarray) -> tuple[Beam, float]:
@@ -275,11 +324,17 @@ class MirrorTrail:
     def power_at(self, xyz: Sequence[float], t_s: float | None = None) -> float:
         """Electrical power of a robot's cells at ``xyz`` (m) when the deepest mirror it sees aims at it, W."""
         t = self.env.now if t_s is None else t_s
-        cfg = self.cfg
-        seen = self.visible_mirrors(xyz)
-        if not seen or not self.lit_at(t) or cfg.cell_area_m2 <= 0.0:
+        if not self.lit_at(t) or self.cfg.cell_area_m2 <= 0.0:
             return 0.0
-        k = seen[-1]
+        seen = self.visible_mirrors(xyz)
+        return self.power_via(xyz, seen[-1], t) if seen else 0.0
+
+    def power_via(self, xyz: Sequence[float], k: int, t_s: float | None = None) -> float:
+        """Electrical power of a robot's cells at ``xyz`` (m) when mirror ``k`` (in its sight) aims at it, W."""
+        t = self.env.now if t_s is None else t_s
+        cfg = self.cfg
+        if not self.lit_at(t) or cfg.cell_area_m2 <= 0.0:
+            return 0.0
         cells = mount(xyz, cfg.mount_height_m)
         _, beam = self._budget(k, t, cells)
         d = float(np.linalg.norm(np.asarray(cells) - np.asarray(self.mirrors[k].xyz)))
@@ -288,11 +343,7 @@ class MirrorTrail:
     # -- processes --------------------------------------------------------------------------------
     def beam_schedule(self) -> Generator[simpy.Event, Any, None]:
         """Emit ``beam_change`` at the start and whenever the entrance mirror becomes lit or dark."""
-        if self.cfg.source == "laser":
-            changes = [(0.0, True)]
-        else:
-            changes = lit_changes(self.schedule, self.min_elevation_deg, self.horizon_s, self.cfg.sun_period_s)
-        for t, lit in changes:
+        for t, lit in self.changes:
             if t > self.env.now:
                 yield self.env.timeout(t - self.env.now)
             self.lit = lit
@@ -405,6 +456,100 @@ class MirrorTrail:
                       power_w=energy_j / duration_s if duration_s > 0 else 0.0,
                       recharged_wh=stored_wh, offered_wh=offered_wh, energy_left_wh=robot.energy_wh)
         return stored_wh
+
+    def charge_while(self, robot: Charger, until: simpy.Event) -> Generator[simpy.Event, Any, float]:
+        """Charge ``robot`` from the beam while it waits for ``until`` (its turn); return the energy stored, Wh.
+
+        A rechargeable robot whose battery holds less than ``recharge_below_fraction`` of its capacity and that
+        sees a mirror asks for the beam (:attr:`beam`, one robot at a time, first come first served): the deepest
+        mirror it sees aims the beam at its cells.  A session ends when ``until`` fires, the battery is full or
+        the beam goes dark; in the dark the robot waits for the next lit change (or ``until``) and asks again.
+        Each session emits ``recharge_start`` and ``recharge`` (see :meth:`_session`).
+        """
+        cfg = self.cfg
+        total = 0.0
+        if not cfg.enabled or cfg.cell_area_m2 <= 0.0 or cfg.cell_efficiency <= 0.0 or not robot.rechargeable:
+            return total
+        while robot.alive and not until.triggered:
+            if robot.energy_wh >= cfg.recharge_below_fraction * robot.capacity_wh:
+                return total
+            if not self.visible_mirrors(robot.xyz):
+                return total  # not in the beam: it does not move while it waits
+            if not self.lit_after(self.env.now):
+                wake = self.next_change_s(self.env.now)
+                if wake == float("inf"):
+                    return total
+                yield self.env.timeout(wake - self.env.now) | until
+                continue
+            total += yield from self._session(robot, until)
+        return total
+
+    def _session(self, robot: Charger, until: simpy.Event) -> Generator[simpy.Event, Any, float]:
+        """Hold the beam and charge until ``until``, a full battery or dark; return the energy stored, Wh.
+
+        The cells' power is integrated by the midpoint rule on steps of at most ``recharge_step_s``, each
+        ending at a lit/dark change if one falls inside, and put into the battery step by step (it takes
+        no more than its capacity).  ``recharge_start`` is emitted when the beam is aimed at the robot,
+        ``recharge`` when the session ends (:meth:`end_session`; also when the robot is lost or the mission ends
+        during it).
+        """
+        with self.beam.request() as req:
+            yield req | until
+            if until.triggered or not req.triggered or not robot.alive or not self.lit_after(self.env.now):
+                return 0.0
+            seen = self.visible_mirrors(robot.xyz)
+            if not seen:
+                return 0.0
+            now = self.env.now
+            session = _Session(now, now, seen[-1])
+            self._sessions[robot.id] = session
+            self.log.emit(now, "recharge_start", robot.id, at=list(robot.xyz), mirror=session.mirror,
+                          power_w=self.power_via(robot.xyz, session.mirror, now), energy_left_wh=robot.energy_wh)
+            try:
+                while self._sessions.get(robot.id) is session:
+                    step_end = min(session.booked_s + self.cfg.recharge_step_s, self.next_change_s(session.booked_s))
+                    yield self.env.timeout(step_end - self.env.now) | until
+                    if until.triggered:
+                        self.end_session(robot, "turn")
+                    elif not robot.alive:
+                        self.end_session(robot, "lost")
+                    else:
+                        self._book_step(robot, session)
+                        if robot.energy_wh >= robot.capacity_wh - FULL_TOLERANCE_WH:
+                            self.end_session(robot, "full")
+                        elif not self.lit_after(self.env.now):
+                            self.end_session(robot, "dark")
+            except simpy.Interrupt:
+                self.end_session(robot, "lost")
+                raise
+            return session.stored_wh
+
+    def _book_step(self, robot: Charger, session: _Session) -> None:
+        """Integrate the cells' power from the session's last booking to now (midpoint rule) and charge."""
+        t_prev, now = session.booked_s, self.env.now
+        if now <= t_prev:
+            return
+        energy_j = self.power_via(robot.xyz, session.mirror, 0.5 * (t_prev + now)) * (now - t_prev)
+        session.offered_j += energy_j
+        session.stored_wh += robot.charge(j_to_wh(energy_j))
+        session.booked_s = now
+
+    def end_session(self, robot: Charger, reason: str) -> float:
+        """Close ``robot``'s open charging session (if any): book the last step and emit ``recharge``.
+
+        Returns the energy the session stored, Wh (0 when none was open).  Called by the session itself, and
+        by the robot when the mission ends so that no charge goes unbooked.
+        """
+        session = self._sessions.pop(robot.id, None)
+        if session is None:
+            return 0.0
+        self._book_step(robot, session)
+        duration = self.env.now - session.start_s
+        self.log.emit(self.env.now, "recharge", robot.id, at=list(robot.xyz), duration_s=duration,
+                      power_w=session.offered_j / duration if duration > 0.0 else 0.0,
+                      recharged_wh=session.stored_wh, offered_wh=j_to_wh(session.offered_j),
+                      energy_left_wh=robot.energy_wh, mirror=session.mirror, reason=reason)
+        return session.stored_wh
 
     # -- communication ----------------------------------------------------------------------------
     def _linked_mirror(self, xyz: Sequence[float]) -> int | None:
@@ -544,4 +689,4 @@ def trail_from_scenario(env: simpy.Environment, log: EventLog, cave: CaveMap, cf
     return trail
 
 
-__all__ = ["Carrier", "Mirror", "MirrorTrail", "OpticalLink", "trail_from_scenario"]
+__all__ = ["Carrier", "Charger", "Mirror", "MirrorTrail", "OpticalLink", "trail_from_scenario"]

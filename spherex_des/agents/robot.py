@@ -90,6 +90,16 @@ class Robot:
         }[state]
         return self.draw_energy(power, duration_s, state)
 
+    @property
+    def capacity_wh(self) -> float:
+        """Battery capacity, Wh."""
+        return self.battery.capacity_wh
+
+    @property
+    def rechargeable(self) -> bool:
+        """Whether the battery takes beamed energy."""
+        return self.battery.rechargeable
+
     def charge(self, energy_wh: float) -> float:
         """Put beamed energy into the battery; return what it took, Wh (primary cells take nothing)."""
         if not self.alive or not self.battery.rechargeable:
@@ -104,7 +114,12 @@ class Robot:
         self.fail("battery exhausted", emit=True)
 
     def settle_energy(self) -> float:
-        """Book the survival energy drawn since the last booking (call at mission end); return it, Wh."""
+        """Book the survival energy drawn since the last booking (call at mission end); return it, Wh.
+
+        A charging session still open is closed first (its energy is booked in a ``recharge`` event).
+        """
+        if self.team.mirrors is not None:
+            self.team.mirrors.end_session(self, "mission end")
         return self.battery.book_survival() if self.alive else 0.0
 
     def fail(self, cause: str, emit: bool = True) -> None:
@@ -176,6 +191,8 @@ class Robot:
             yield from self.scan()
             while self.alive and not self.team.exploration_over:
                 with self.team.turn.request() as turn:
+                    if self.team.mirrors is not None and self.battery.rechargeable and not turn.triggered:
+                        yield from self.team.mirrors.charge_while(self, turn)  # idle in the beam: recharge
                     yield turn
                     if self.team.exploration_over or not self.alive:
                         break

@@ -68,6 +68,9 @@ class Relays(StrictModel):
     placement_power_w: float = field(5.0, "Electrical power drawn while placing a mirror", "W", ge=0.0)
     cell_area_m2: float = field(0.02, "Area of a robot's solar cells facing the beam", "m^2", ge=0.0)
     cell_efficiency: float = field(0.28, "Conversion efficiency of the robots' solar cells", ge=0.0, le=1.0)
+    recharge_below_fraction: float = field(
+        1.0, "A robot with a rechargeable battery that waits for its turn in sight of a mirror asks for the beam "
+        "while its battery holds less than this fraction of its capacity (0: never recharge)", ge=0.0, le=1.0)
     recharge_step_s: float = field(60.0, "Integration step of recharging under a changing Sun", "s", gt=0.0)
     optical_rate_bps: float = field(
         1_000_000.0, "Data rate of the optical link along the trail (0: no optical link)", "bit/s", ge=0.0)
