@@ -98,6 +98,8 @@ EVENT_KINDS: Final[dict[str, KindSpec]] = {
     "recharge_start": KindSpec("relays", ("at", "mirror", "power_w", "energy_left_wh")),
     "recharge": KindSpec("relays", ("at", "duration_s", "power_w", "recharged_wh", "energy_left_wh")),
     "trail_end": KindSpec("relays", ("reason", "mirrors")),
+    "trail_home": KindSpec("relays", ("at", "mirrors")),
+    "trail_home_end": KindSpec("relays", ("at", "reached", "distance_to_base1_m")),
     "mirror_handover": KindSpec("relays", ("donor", "tiles", "donor_stock_left")),
     "localization_reset": KindSpec("relays", ("mirror", "estimate", "truth", "error_m", "error_before_m", "chain")),
 }

@@ -16,6 +16,7 @@ Hooks for the rest of the simulation (all narrow):
   base through the trail;
 - ``trail.visible_mirrors(xyz)``: landmarks a robot sees there; ``trail.landmark_fix(robot)`` resets its
   localization against the best one (``localization_reset``);
+- ``yield from trail.fly_home(robot, hop_range_m)``: follow the mirrors back to Base 1;
 - ``trail.on_change``: callbacks run when the trail's links change (a mirror laid or knocked).
 """
 
@@ -32,6 +33,7 @@ import simpy
 
 from spherex_des.cave.grid import CaveMap
 from spherex_des.events import EventLog
+from spherex_des.planning.hop_planner import HopPlan
 from spherex_des.planning.localization import Fix, RelativeLocalizer
 from spherex_des.relays.beam import (
     Beam,
@@ -46,6 +48,7 @@ from spherex_des.relays.beam import (
 from spherex_des.relays.placement import budget_spacing_m, decide, mount
 from spherex_des.relays.sight import line_of_sight, visible_from
 from spherex_des.relays.sun import elevation_deg, lit_changes, min_elevation_deg
+from spherex_des.relays.trail import trail_home
 from spherex_des.scenario.relays import Relays
 from spherex_des.units import BODY_SUN_DISTANCE_AU, SUN_HALF_ANGLE_1AU_RAD, j_to_wh, solar_irradiance_wpm2
 
@@ -111,6 +114,17 @@ class Mirror:
     pointing_error_rad: float
     placed_by: int | None
     t_s: float
+
+
+class Walker(Protocol):
+    """A robot that can fly a planned hop (:meth:`MirrorTrail.fly_home`)."""
+
+    id: int
+    xyz: tuple[float, float, float]
+    alive: bool
+
+    def hop(self, plan: HopPlan) -> Generator[simpy.Event, Any, bool]:
+        """Fly to the plan's target; return whether the robot moved."""
 
 
 @dataclass
@@ -551,6 +565,40 @@ class MirrorTrail:
                       energy_left_wh=robot.energy_wh, mirror=session.mirror, reason=reason)
         return session.stored_wh
 
+    def fly_home(self, robot: Walker, hop_range_m: float) -> Generator[simpy.Event, Any, bool]:
+        """Follow the trail home: mirror by mirror (:func:`~spherex_des.relays.trail.trail_home`) to Base 1.
+
+        Each leg, from where the robot stands to the floor below the next mirror, is in sight and so crosses no
+        rock; it is flown in equal hops no longer than ``hop_range_m`` (m) along the straight line (with landing
+        scatter, each hop is aimed from where the robot actually landed).  Emits ``trail_home`` with the mirrors
+        to visit, then ``trail_home_end``; returns whether the robot reached the floor below the entrance
+        mirror (Base 1).
+        """
+        h = self.cfg.mount_height_m
+        visits = trail_home(self.cave, self.positions, robot.xyz, h)
+        self.log.emit(self.env.now, "trail_home", robot.id, at=list(robot.xyz), mirrors=visits or [])
+        reached = visits is not None
+        for k in visits or []:
+            if not reached:
+                break
+            mx, my = self.mirrors[k].xyz[0], self.mirrors[k].xyz[1]
+            sx, sy = robot.xyz[0], robot.xyz[1]
+            hops = max(1, int(np.ceil(float(np.hypot(mx - sx, my - sy)) / hop_range_m - 1e-9)))
+            for i in range(1, hops + 1):
+                tx, ty = sx + (mx - sx) * i / hops, sy + (my - sy) * i / hops
+                d = float(np.hypot(tx - robot.xyz[0], ty - robot.xyz[1]))
+                if d < 1e-9:
+                    continue
+                moved = yield from robot.hop(HopPlan((tx, ty), d, (mx, my), 1))
+                if not moved or not robot.alive:
+                    reached = False
+                    break
+        ex, ey = self.mirrors[0].xyz[0], self.mirrors[0].xyz[1]
+        home_m = float(np.hypot(robot.xyz[0] - ex, robot.xyz[1] - ey))
+        self.log.emit(self.env.now, "trail_home_end", robot.id, at=list(robot.xyz), reached=reached,
+                      distance_to_base1_m=home_m)
+        return reached
+
     # -- communication ----------------------------------------------------------------------------
     def _linked_mirror(self, xyz: Sequence[float]) -> int | None:
         """The deepest mirror a node at ``xyz`` sees within ``optical_range_m`` (its optical link), or ``None``."""
@@ -689,4 +737,4 @@ def trail_from_scenario(env: simpy.Environment, log: EventLog, cave: CaveMap, cf
     return trail
 
 
-__all__ = ["Carrier", "Charger", "Mirror", "MirrorTrail", "OpticalLink", "trail_from_scenario"]
+__all__ = ["Carrier", "Charger", "Mirror", "MirrorTrail", "OpticalLink", "Walker", "trail_from_scenario"]
