@@ -26,7 +26,7 @@ import bisect
 import itertools
 from collections.abc import Callable, Generator, Hashable, Mapping, Sequence
 from dataclasses import dataclass, replace
-from typing import Any, Protocol
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 import simpy
@@ -77,6 +77,13 @@ class Carrier(Protocol):
 
     def charge(self, energy_wh: float) -> float:
         """Put energy into the battery; return what it took, Wh (0 for primary cells)."""
+
+
+@runtime_checkable
+class Laden(Protocol):
+    """A robot whose mass the trail keeps up to date (tiles laid or handed over leave it lighter)."""
+
+    mass_kg: float
 
 
 class Charger(Carrier, Protocol):
@@ -231,6 +238,7 @@ class MirrorTrail:
         self._change_times = [t for t, _ in self.changes]
         self.beam = simpy.Resource(env, capacity=1)  # the beam can be aimed at one robot's cells at a time
         self._sessions: dict[int, _Session] = {}
+        self._carriers: dict[int, Carrier] = {}  # robots seen by before_hop (handover donors lose the tiles' mass)
         self.ended = False
         self.proc: simpy.Process | None = None
         self.on_change: list[Callable[[], None]] = []
@@ -373,6 +381,7 @@ class MirrorTrail:
         relay site was laid.
         """
         cfg = self.cfg
+        self._carriers[robot.id] = robot
         if not cfg.enabled or self.ended or not robot.alive:
             return False
         last = self.mirrors[-1]
@@ -389,6 +398,8 @@ class MirrorTrail:
                 return False
             self._stock[donor] = self.stock(donor) - 1
             self._stock[robot.id] = self.stock(robot.id) + 1
+            self._carry(self._carriers.get(donor), -self.site_mass_kg)
+            self._carry(robot, self.site_mass_kg)
             self.log.emit(self.env.now, "mirror_handover", robot.id, donor=donor, tiles=self.tiles_per_site,
                           donor_stock_left=self.stock(donor), duration_s=cfg.handover_duration_s)
         duration_s = cfg.placement_duration_s * self.tiles_per_site
@@ -400,6 +411,7 @@ class MirrorTrail:
                         self.env.now)
         self.mirrors.append(mirror)
         self._stock[robot.id] = self.stock(robot.id) - 1
+        self._carry(robot, -self.site_mass_kg)
         self.laid += 1
         self._reach.clear()
         if self.localizer is not None:
@@ -409,12 +421,24 @@ class MirrorTrail:
                       depth_m=self.cave.depth_m(mirror.xyz[0], mirror.xyz[1]), power_w=chain[-1],
                       chain_power_w=chain, reason=decision.reason, distance_m=float(np.linalg.norm(
                           np.asarray(mirror.xyz) - np.asarray(last.xyz))),
-                      tiles=self.tiles_per_site, stock_left=self.stock(robot.id), energy_wh=energy_wh)
+                      tiles=self.tiles_per_site, stock_left=self.stock(robot.id), energy_wh=energy_wh,
+                      robot_mass_kg=robot.mass_kg if isinstance(robot, Laden) else None)
         if self.laid >= self.stock_total:
             self.ended = True
             self.log.emit(self.env.now, "trail_end", None, reason="out of mirrors", mirrors=len(self.mirrors))
         self._changed()
         return True
+
+    @property
+    def site_mass_kg(self) -> float:
+        """Mass of the tiles one relay site takes, kg."""
+        return self.tiles_per_site * self.cfg.mirror_mass_kg
+
+    @staticmethod
+    def _carry(robot: object, delta_kg: float) -> None:
+        """Change a robot's mass by ``delta_kg`` (kg) when tiles leave or join its payload bay."""
+        if isinstance(robot, Laden):
+            robot.mass_kg += delta_kg
 
     def _donor(self, robot_id: int, xyz: Sequence[float]) -> int | None:
         """The team-mate within ``handover_range_m`` with the most sites left (ties: nearest, lowest id)."""
@@ -737,4 +761,4 @@ def trail_from_scenario(env: simpy.Environment, log: EventLog, cave: CaveMap, cf
     return trail
 
 
-__all__ = ["Carrier", "Charger", "Mirror", "MirrorTrail", "OpticalLink", "Walker", "trail_from_scenario"]
+__all__ = ["Carrier", "Charger", "Laden", "Mirror", "MirrorTrail", "OpticalLink", "Walker", "trail_from_scenario"]
