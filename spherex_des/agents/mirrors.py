@@ -499,9 +499,10 @@ class MirrorTrail:
         """Charge ``robot`` from the beam while it waits for ``until`` (its turn); return the energy stored, Wh.
 
         A rechargeable robot whose battery holds less than ``recharge_below_fraction`` of its capacity and that
-        sees a mirror asks for the beam (:attr:`beam`, one robot at a time, first come first served): the deepest
-        mirror it sees aims the beam at its cells.  A session ends when ``until`` fires, the battery is full or
-        the beam goes dark; in the dark the robot waits for the next lit change (or ``until``) and asks again.
+        sees a mirror within ``recharge_range_m`` asks for the beam (:attr:`beam`, one robot at a time, first
+        come first served): the deepest such mirror aims the beam at its cells.  A session ends when ``until``
+        fires, the battery is full or the beam goes dark; in the dark the robot waits for the next lit change (or
+        ``until``) and asks again.
         Each session emits ``recharge_start`` and ``recharge`` (see :meth:`_session`).
         """
         cfg = self.cfg
@@ -511,7 +512,7 @@ class MirrorTrail:
         while robot.alive and not until.triggered:
             if robot.energy_wh >= cfg.recharge_below_fraction * robot.capacity_wh:
                 return total
-            if not self.visible_mirrors(robot.xyz):
+            if self._charging_mirror(robot.xyz) is None:
                 return total  # not in the beam: it does not move while it waits
             if not self.lit_after(self.env.now):
                 wake = self.next_change_s(self.env.now)
@@ -521,6 +522,11 @@ class MirrorTrail:
                 continue
             total += yield from self._session(robot, until)
         return total
+
+    def _charging_mirror(self, xyz: Sequence[float]) -> int | None:
+        """The deepest mirror in sight of a robot at ``xyz`` within ``recharge_range_m``, or ``None``."""
+        seen = self.visible_mirrors(xyz, self.cfg.recharge_range_m)
+        return seen[-1] if seen else None
 
     def _session(self, robot: Charger, until: simpy.Event) -> Generator[simpy.Event, Any, float]:
         """Hold the beam and charge until ``until``, a full battery or dark; return the energy stored, Wh.
@@ -535,11 +541,11 @@ class MirrorTrail:
             yield req | until
             if until.triggered or not req.triggered or not robot.alive or not self.lit_after(self.env.now):
                 return 0.0
-            seen = self.visible_mirrors(robot.xyz)
-            if not seen:
+            mirror = self._charging_mirror(robot.xyz)
+            if mirror is None:
                 return 0.0
             now = self.env.now
-            session = _Session(now, now, seen[-1])
+            session = _Session(now, now, mirror)
             self._sessions[robot.id] = session
             self.log.emit(now, "recharge_start", robot.id, at=list(robot.xyz), mirror=session.mirror,
                           power_w=self.power_via(robot.xyz, session.mirror, now), energy_left_wh=robot.energy_wh)

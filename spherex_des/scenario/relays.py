@@ -71,6 +71,8 @@ class Relays(StrictModel):
     recharge_below_fraction: float = field(
         1.0, "A robot with a rechargeable battery that waits for its turn in sight of a mirror asks for the beam "
         "while its battery holds less than this fraction of its capacity (0: never recharge)", ge=0.0, le=1.0)
+    recharge_range_m: float = field(
+        30.0, "Farthest a mirror may be from a robot's cells to aim the beam at them for recharging", "m", gt=0.0)
     recharge_step_s: float = field(60.0, "Integration step of recharging under a changing Sun", "s", gt=0.0)
     optical_rate_bps: float = field(
         1_000_000.0, "Data rate of the optical link along the trail (0: no optical link)", "bit/s", ge=0.0)

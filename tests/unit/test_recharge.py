@@ -239,3 +239,15 @@ def test_a_robot_lost_while_charging_closes_its_session() -> None:
     assert [(e.t, e["reason"]) for e in end] == [(t0 + 130.0, "lost")]
     assert end[0]["recharged_wh"] == pytest.approx(P_LEG_W * 120.0 / 3600.0)  # two full steps before the loss
     assert trail.beam.count == 0  # the beam is free for the others
+
+
+def test_mirrors_beyond_the_recharge_range_do_not_aim_at_the_cells() -> None:
+    env, log, trail = trail_with_two_sites(recharge_range_m=3.5)
+    far = Cells(env, 3, (8.5, 5.5, 0.0), level_wh=40.0)  # 4 m from the corner site, its only mirror in sight
+    near = Cells(env, 4, LEG, level_wh=40.0)  # 3 m from it
+    got: list[float] = []
+    env.run(until=env.process(wait_for_turn(env, trail, far, 600.0, got)))
+    assert got == [0.0]
+    env.run(until=env.process(wait_for_turn(env, trail, near, 600.0, got)))
+    assert got[1] == pytest.approx(P_LEG_W * 600.0 / 3600.0)
+    assert [e.robot for e in log if e.kind == "recharge"] == [4]
