@@ -24,6 +24,7 @@ STYLE = {
 #: (``None``: never shown; they are in events.jsonl all the same).
 QUIET_KINDS: dict[str, str | None] = {
     "msg_forwarded": "comms", "localized": "hops", "plan": None, "radio_rx": "comms", "survival_power": None,
+    "localization_reset": "relays", "recharge_start": "relays",
 }
 
 #: Which categories each ``--timeline`` choice shows.
@@ -32,6 +33,7 @@ FILTERS: dict[str, frozenset[str]] = {
     "hops": frozenset({"mission", "hops", "faults"}),
     "comms": frozenset({"mission", "comms", "faults"}),
     "faults": frozenset({"mission", "faults"}),
+    "relays": frozenset({"mission", "relays", "faults"}),
     "none": frozenset(),
 }
 
@@ -92,6 +94,30 @@ FORMATS: dict[str, Callable[[Event], str]] = {
                               + f": {e['source_w']:.3g} W at the entrance mirror"),
     "recharge": lambda e: f"recharged {e['recharged_wh']:.2f} Wh in {_dur(e['duration_s'])} at {e['power_w']:.3g} W",
     "trail_end": lambda e: f"mirror trail ends: {e['reason']} ({e['mirrors']} mirrors)",
+    "recharge_start": lambda e: (f"recharging from mirror #{e['mirror']} at {e['power_w']:.3g} W "
+                                 f"(battery {e['energy_left_wh']:.1f} Wh)"),
+    "trail_home": lambda e: f"follows the trail home from {_xy(e['at'])} via {len(e['mirrors'])} mirrors",
+    "trail_home_end": lambda e: (f"trail home ends at {_xy(e['at'])}: "
+                                 + ("at Base 1" if e["reached"] else "short of Base 1")
+                                 + f" ({e['distance_to_base1_m']:.1f} m from it)"),
+    "mirror_handover": lambda e: f"took {e['tiles']} tiles from R{e['donor']:02d} ({e['donor_stock_left']} left there)",
+    "plan": lambda e: f"planned the next hop ({e['energy_wh']:.3f} Wh)",
+    "radio_failure": lambda e: f"RADIO FAILURE ({e['radio']}) at {e['node']} for {_dur(e['duration_s'])}",
+    "radio_restored": lambda e: f"radio restored at {e['node']}",
+    "robot_stuck": lambda e: f"STUCK at {_xy(e['at'])}",
+    "hop_mishap": lambda e: (f"hop mishap ({e['mishap']}): aimed at {_xy(e['target'])}, landed at {_xy(e['to'])}, "
+                             f"{e['propellant_kg']:.3f} kg burnt"),
+    "battery_cell_loss": lambda e: (f"battery cells lost: {e['energy_lost_wh']:.1f} Wh gone, capacity "
+                                    f"{e['capacity_wh']:.1f} Wh, {e['energy_left_wh']:.1f} Wh left"),
+    "mirror_misaligned": lambda e: f"mirror #{e['mirror']} knocked off aim by {1e3 * e['pointing_error_rad']:.2f} mrad",
+    "base1_outage": lambda e: f"BASE 1 OUTAGE for {_dur(e['duration_s'])}",
+    "team_cut_off": lambda e: (f"CUT OFF from the base: robots {e['robots']} ({e['cause']}), "
+                               f"{_mib(int(e['queued_bytes']))} queued"),
+    "team_reconnected": lambda e: (f"reconnected after {_dur(e['cut_off_s'])}, "
+                                   f"{_mib(int(e['queued_bytes']))} queued"),
+    "brigade_reform": lambda e: f"brigade re-forms: {e['state']}" + (f" (robots {e['robots']})" if e["robots"] else ""),
+    "localization_reset": lambda e: (f"fix from mirror #{e['mirror']}: error {e['error_before_m']:.3f} -> "
+                                     f"{e['error_m']:.3f} m"),
 }
 
 
@@ -104,7 +130,7 @@ def format_event(event: Event) -> Text:
     line = Text()
     line.append(format_mission_clock(event.t), style="dim")
     line.append(f"  {who:<4}  ")
-    line.append(f"{event.kind:<16}", style=style)
+    line.append(f"{event.kind:<18}", style=style)
     line.append(body)
     return line
 

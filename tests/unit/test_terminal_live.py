@@ -83,3 +83,10 @@ def test_timeline_filters() -> None:
     assert not shows(hop, FILTERS["comms"], frozenset())
     assert shows(fwd, FILTERS["comms"], frozenset()) and not shows(fwd, FILTERS["all"], frozenset())
     assert not shows(team, FILTERS["none"], frozenset())
+
+
+def test_every_event_kind_has_a_timeline_line() -> None:
+    from spherex_des.events import EVENT_KINDS
+    from spherex_des.terminal.timeline import FORMATS
+
+    assert sorted(set(EVENT_KINDS) - set(FORMATS)) == []
