@@ -117,8 +117,39 @@ def link_table(positions_xyz: npt.ArrayLike, config: Comms, cave: CaveMap | None
         Ground truth for rock blocking; without it ``rock_model`` is ignored.
     """
     xyz = np.asarray(positions_xyz, dtype=float).reshape(-1, 3)
-    n = xyz.shape[0]
-    dist = pairwise_distance_m(xyz)
+    return _evaluate(xyz, np.arange(xyz.shape[0]), pairwise_distance_m(xyz), config, cave)
+
+
+def link_rows(positions_xyz: npt.ArrayLike, rows: npt.ArrayLike, config: Comms,
+              cave: CaveMap | None = None) -> LinkTable:
+    """The rows ``rows`` of :func:`link_table` (every matrix ``(len(rows), n)``), value for value.
+
+    This is what a moved radio needs: its links to every other radio, in O(n) instead of O(n^2)
+    (the distances are the full table's own, so each value equals the full table's bit for bit).
+
+    Parameters
+    ----------
+    positions_xyz : array_like, shape (n, 3)
+        Radio positions, m.
+    rows : array_like of int
+        Indices of the radios whose links are wanted.
+    config : Comms
+        The scenario's ``comms`` section.
+    cave : CaveMap, optional
+        Ground truth for rock blocking.
+    """
+    xyz = np.asarray(positions_xyz, dtype=float).reshape(-1, 3)
+    idx = np.asarray(rows, dtype=np.int64).reshape(-1)
+    diff = xyz[idx][:, None, :] - xyz[None, :, :]
+    dist: FloatMatrix = np.sqrt(np.einsum("ijk,ijk->ij", diff, diff))
+    return _evaluate(xyz, idx, dist, config, cave)
+
+
+def _evaluate(xyz: Positions, rows: npt.NDArray[np.int64], dist: FloatMatrix, config: Comms,
+              cave: CaveMap | None) -> LinkTable:
+    """The link table of the pairs ``(rows[r], j)``, from their distances ``dist[r, j]`` (m)."""
+    m, n = dist.shape
+    square = m == n and bool(np.array_equal(rows, np.arange(n)))
     safe = np.maximum(dist, 1e-3)
     if config.link_model == "log_distance":
         loss = np.asarray(budget.log_distance_loss_db(safe, config.frequency_hz, config.path_loss_exponent,
@@ -128,26 +159,37 @@ def link_table(positions_xyz: npt.ArrayLike, config: Comms, cave: CaveMap | None
     mpl = budget.max_path_loss_db(config.tx_power_dbm, config.antenna_gain_db, config.rx_sensitivity_dbm,
                                   config.losses_db)
     adj = dist <= config.range_m if config.link_model == "disk" else loss <= mpl
-    np.fill_diagonal(adj, False)
+    adj[np.arange(m), rows] = False
     if cave is not None and config.rock_model != "none":
-        for i, j in zip(*np.nonzero(np.triu(adj, 1)), strict=True):
-            rock = rock_length_m(cave, xyz[i], xyz[j])
+        # a pair's rock is always sampled from its lower index to its higher one, so a row agrees
+        # with the full table
+        pairs = zip(*np.nonzero(np.triu(adj, 1)), strict=True) if square else zip(*np.nonzero(adj), strict=True)
+        for r, j in pairs:
+            i = int(rows[r])
+            lo, hi = (i, int(j)) if i < j else (int(j), i)
+            rock = rock_length_m(cave, xyz[lo], xyz[hi])
             if rock <= 0.0:
                 continue
             if config.rock_model == "block":
-                adj[i, j] = adj[j, i] = False
+                adj[r, j] = False
+                if square:
+                    adj[j, r] = False
             else:
-                loss[i, j] = loss[j, i] = loss[i, j] + config.rock_loss_db_per_m * rock
-                if config.link_model != "disk" and loss[i, j] > mpl:
-                    adj[i, j] = adj[j, i] = False
+                loss[r, j] = loss[r, j] + config.rock_loss_db_per_m * rock
+                if square:
+                    loss[j, r] = loss[r, j]
+                if config.link_model != "disk" and loss[r, j] > mpl:
+                    adj[r, j] = False
+                    if square:
+                        adj[j, r] = False
     rx = config.tx_power_dbm + config.antenna_gain_db - config.losses_db - loss
     snr = rx - config.pointing_loss_db - budget.noise_power_dbm(config.noise_temperature_k, config.bandwidth_hz)
     if config.rate_model == "shannon":
         rate = np.asarray(budget.link_rate_bps(snr, config.bandwidth_hz, config.min_ebn0_db), dtype=float)
     else:
-        rate = np.full((n, n), config.rate_bps)
+        rate = np.full((m, n), config.rate_bps)
     if config.packet_error_rate is not None:
-        per = np.full((n, n), config.packet_error_rate)
+        per = np.full((m, n), config.packet_error_rate)
     else:
         ebn0 = budget.ebn0_db(snr, config.bandwidth_hz, rate)
         per = np.asarray(budget.packet_error_rate(budget.bpsk_ber(ebn0), config.packet_bits), dtype=float)

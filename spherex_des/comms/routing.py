@@ -17,6 +17,7 @@ with the ``(sender, next hop)`` pair to every caller of the channel scheduler.
 
 from __future__ import annotations
 
+import heapq
 import itertools
 from collections.abc import Callable, Hashable, Iterable, Mapping
 from typing import Any, Literal, Protocol
@@ -102,6 +103,20 @@ def build_topology(positions: Mapping[Node, tuple[float, float, float]], config:
     return graph
 
 
+def replace_edge_data(graph: nx.Graph, u: Node, v: Node, attrs: dict[str, Any]) -> None:
+    """Give the edge ``u - v`` a new attribute dict (added at the end of both neighbour lists if new).
+
+    ``graph.add_edge`` updates an existing edge's dict in place; graphs from
+    :class:`~spherex_des.comms.radio_graph.RadioGraph`
+    share those dicts, so an edge whose data changes gets a dict of its own instead (both
+    directions share it, as networkx's do).
+    """
+    if graph.has_edge(u, v):
+        graph._adj[u][v] = graph._adj[v][u] = dict(attrs)
+    else:
+        graph.add_edge(u, v, **attrs)
+
+
 def add_optical_edges(graph: nx.Graph, links: Iterable[OpticalEdge], config: Comms) -> nx.Graph:
     """Add the optical links of the mirror trail to a mesh graph (in place; returned for chaining).
 
@@ -122,7 +137,7 @@ def add_optical_edges(graph: nx.Graph, links: Iterable[OpticalEdge], config: Com
         if graph.has_edge(link.a, link.b) and cost(link.a, link.b, graph.edges[link.a, link.b]) <= cost(
                 link.a, link.b, attrs):
             continue
-        graph.add_edge(link.a, link.b, **attrs)
+        replace_edge_data(graph, link.a, link.b, attrs)
     return graph
 
 
@@ -157,7 +172,56 @@ def next_hops(graph: nx.Graph, dst: Node, weight: Weight) -> tuple[dict[Node, No
     Routes are the reversed shortest paths from ``dst`` (the graph is undirected and costs are
     symmetric), so they are consistent: the next hop's own route is the rest of the route.
     Nodes with no path to ``dst`` are absent.
+
+    This is networkx's ``single_source_dijkstra`` step for step -- the same heap entries, so ties
+    between equal-cost routes are broken the same way (by neighbour order) -- without building the
+    path lists (only each node's predecessor is kept) and with the edge cost inlined.  Both dicts
+    come out in networkx's order (the order the nodes were settled).
     """
+    if dst not in graph:
+        return {}, {}
+    adj = graph._adj
+    cost = edge_cost(weight)
+    signal, hops = weight == "signal", weight == "hops"
+    dist: dict[Node, float] = {}
+    seen: dict[Node, float] = {dst: 0}
+    pred: dict[Node, Node] = {}
+    counter = itertools.count()
+    push, pop = heapq.heappush, heapq.heappop
+    fringe: list[tuple[float, int, Node]] = [(0, next(counter), dst)]
+    while fringe:
+        d, _, v = pop(fringe)
+        if v in dist:
+            continue
+        dist[v] = d
+        for u, e in adj[v].items():
+            if u in dist:
+                continue
+            if signal:  # max(1e-6, loss) of edge_cost, inlined
+                w = e["path_loss_db"]
+                vu = d + (w if w > 1e-6 else 1e-6)
+            elif hops:
+                vu = d + 1.0
+            else:
+                vu = d + cost(v, u, e)
+            old = seen.get(u)
+            if old is None or vu < old:
+                seen[u] = vu
+                push(fringe, (vu, next(counter), u))
+                pred[u] = v
+    nxt: dict[Node, Node] = {}
+    for node in dist:
+        hop = pred.get(node)
+        if hop is None:
+            continue  # the destination
+        if isinstance(hop, str) and adj[node][hop].get("medium") == "optical":
+            hop = OpticalHop(hop)
+        nxt[node] = hop
+    return nxt, {node: float(c) for node, c in dist.items()}
+
+
+def next_hops_reference(graph: nx.Graph, dst: Node, weight: Weight) -> tuple[dict[Node, Node], dict[Node, float]]:
+    """:func:`next_hops` through networkx's own ``single_source_dijkstra`` (the reference it is tested against)."""
     if dst not in graph:
         return {}, {}
     dist, paths = nx.single_source_dijkstra(graph, dst, weight=edge_cost(weight))

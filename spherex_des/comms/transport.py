@@ -30,7 +30,8 @@ import simpy
 
 from spherex_des.cave.grid import CaveMap
 from spherex_des.comms.packets import Message, NodeQueue, split_packets
-from spherex_des.comms.routing import OpticalEdge, add_optical_edges, build_topology, is_optical, next_hops
+from spherex_des.comms.radio_graph import RadioGraph
+from spherex_des.comms.routing import OpticalEdge, add_optical_edges, is_optical, next_hops
 from spherex_des.comms.scheduler import allocate_shares
 from spherex_des.events import EventLog
 from spherex_des.scenario.comms import Comms
@@ -91,6 +92,7 @@ class Mesh:
         self.cave = cave
         self.rng = rng if rng is not None else np.random.default_rng(0)
         self.positions: dict[Node, tuple[float, float, float]] = {}
+        self.radio = RadioGraph(config, cave, fixed_links)
         self.graph: nx.Graph = nx.Graph()
         self.in_flight: dict[int, Message] = {}
         self.messages: dict[int, Message] = {}
@@ -135,8 +137,13 @@ class Mesh:
 
     # -- topology ---------------------------------------------------------------------------------
     def _build(self, positions: Mapping[Node, tuple[float, float, float]]) -> nx.Graph:
-        """The radio graph of ``positions`` plus the optical links of the mirror trail."""
-        graph = build_topology(positions, self.config, self.cave, self.fixed_links)
+        """The radio graph of ``positions`` plus the optical links of the mirror trail.
+
+        The radio links come from :attr:`radio`, which re-evaluates only the rows of the radios that
+        moved since the last call (the same graph as ``build_topology(positions, ...)``).
+        """
+        self.radio.update(positions)
+        graph = self.radio.graph()
         if self.optical is not None:
             add_optical_edges(graph, self.optical(positions), self.config)
         return graph
