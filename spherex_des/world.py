@@ -17,10 +17,9 @@ from spherex_des.agents.team import Team
 from spherex_des.cave.generators import build_cave
 from spherex_des.cave.grid import CaveMap
 from spherex_des.cave.known import KnownMap
-from spherex_des.comms.links import link_adjacency
 from spherex_des.comms.transport import Mesh
 from spherex_des.events import EventLog
-from spherex_des.planning.connectivity import OpticalAdjacency, disk_model
+from spherex_des.planning.connectivity import Adjacency, BudgetModel, OpticalAdjacency, disk_model
 from spherex_des.planning.localization import RelativeLocalizer
 from spherex_des.rng import RandomStreams
 from spherex_des.scenario.schema import Scenario
@@ -123,11 +122,11 @@ def build_world(scenario: Scenario, seed: int, log: EventLog) -> World:
     mesh.add_node("base1", base1)
     # the planner checks connectivity with the same link model as the mesh
     comms = scenario.comms
+    adjacency: Adjacency
     if comms.link_model == "disk" and comms.rock_model == "none":
         adjacency = disk_model(comms.range_m)  # the same links, without the budget tables
     else:
-        def adjacency(positions: npt.NDArray[np.float64]) -> npt.NDArray[np.bool_]:
-            return link_adjacency(positions, comms, cave)
+        adjacency = BudgetModel(comms, cave)
     p = scenario.planner
     localizer = RelativeLocalizer(streams["localization"], p.localization_range_sigma_m,
                                   p.localization_bearing_sigma_rad, p.localization_heading_sigma_rad)

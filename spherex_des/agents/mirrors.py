@@ -187,6 +187,10 @@ class MirrorTrail:
         self.team_positions: Callable[[], Mapping[int, Sequence[float]]] | None = None
         self.localizer: RelativeLocalizer | None = None
         self._reach: dict[tuple[float, float, float], int | None] = {}  # eye -> deepest mirror linked (cache)
+        # (node, position) -> its optical link for the current trail (cleared with _reach)
+        self._links: dict[tuple[Hashable, tuple[float, ...]], OpticalLink | None] = {}
+        # (mirror index, eye) -> whether the eye sees that mirror (mirrors never move: kept for the run)
+        self._sight: dict[tuple[int, tuple[float, ...]], bool] = {}
 
     # -- state ------------------------------------------------------------------------------------
     def _pointing_error(self) -> float:
@@ -337,6 +341,7 @@ class MirrorTrail:
         self._stock[robot.id] = self.stock(robot.id) - 1
         self.laid += 1
         self._reach.clear()
+        self._links.clear()
         if self.localizer is not None:
             self.localizer.add_landmark(("mirror", mirror.index), robot.id)
         chain = self.chain_power_w()
@@ -431,19 +436,29 @@ class MirrorTrail:
         rate = self.cfg.optical_rate_bps
         if rate <= 0.0 or not self.cfg.enabled:
             return []
-        pts = np.asarray(self.positions, dtype=float)
-        legs = np.linalg.norm(np.diff(pts, axis=0), axis=1) if len(pts) > 1 else np.zeros(0)
+        pts: np.ndarray | None = None
+        legs = np.zeros(0)
         drop = max(0.0, self.cave.skylight_depth_m - self.cfg.mount_height_m)
         out = []
         for node, xyz in positions.items():
             if node in ("base0", "base1"):
                 continue
-            k = self._linked_mirror(xyz)
-            if k is None:
-                continue
-            last = float(np.linalg.norm(np.asarray(mount(xyz, self.cfg.mount_height_m)) - pts[k]))
-            out.append(OpticalLink(node, "base0", rate, drop + float(legs[:k].sum()) + last,
-                                   tuple(range(k, -1, -1)), self._loss_db(k), self.cfg.optical_packet_error_rate))
+            key = (node, tuple(xyz))
+            if key in self._links:
+                link = self._links[key]
+            else:  # the first time this node stands here on this trail
+                link = None
+                k = self._linked_mirror(xyz)
+                if k is not None:
+                    if pts is None:
+                        pts = np.asarray(self.positions, dtype=float)
+                        legs = np.linalg.norm(np.diff(pts, axis=0), axis=1) if len(pts) > 1 else np.zeros(0)
+                    last = float(np.linalg.norm(np.asarray(mount(xyz, self.cfg.mount_height_m)) - pts[k]))
+                    link = OpticalLink(node, "base0", rate, drop + float(legs[:k].sum()) + last,
+                                       tuple(range(k, -1, -1)), self._loss_db(k), self.cfg.optical_packet_error_rate)
+                self._links[key] = link
+            if link is not None:
+                out.append(link)
         return out
 
     def can_extend(self, robot_id: int | None, xyz: Sequence[float]) -> bool:
@@ -481,11 +496,21 @@ class MirrorTrail:
         if can_lay and mover_xyz is not None:
             sites.append(np.asarray(mount(mover_xyz, self.cfg.mount_height_m), dtype=float))
         reach = self.cfg.optical_range_m
-        for site in sites:
+        keys = [tuple(e) for e in eyes.tolist()]
+        for j, site in enumerate(sites):
             near = ~out & (np.linalg.norm(eyes - site[None, :], axis=1) <= reach)
-            if near.any():
-                idx = np.flatnonzero(near)
+            if not near.any():
+                continue
+            idx = np.flatnonzero(near)
+            if j >= len(self.mirrors):  # the site the mover would lay: not a mirror yet, not cached
                 out[idx[visible_from(self.cave, site, eyes[idx])]] = True
+                continue
+            # a mirror's sight of an eye never changes: ask the ray cast only about eyes not seen before
+            todo = [int(i) for i in idx if (j, keys[i]) not in self._sight]
+            if todo:
+                for i, ok in zip(todo, visible_from(self.cave, site, eyes[todo]).tolist(), strict=True):
+                    self._sight[(j, keys[i])] = ok
+            out[idx] = [self._sight[(j, keys[int(i)])] for i in idx]
         return out
 
     # -- faults -----------------------------------------------------------------------------------
@@ -499,6 +524,7 @@ class MirrorTrail:
             return None
         mirror = self.mirrors[k]
         self.mirrors[k] = replace(mirror, pointing_error_rad=mirror.pointing_error_rad + error_rad)
+        self._links.clear()
         self.log.emit(self.env.now, "mirror_misaligned", None, mirror=k,
                       pointing_error_rad=self.mirrors[k].pointing_error_rad)
         self._changed()

@@ -14,7 +14,7 @@ from spherex_des.cave.grid import CaveMap
 from spherex_des.cave.known import KnownMap
 from spherex_des.comms.transport import Mesh
 from spherex_des.events import EventLog
-from spherex_des.planning.connectivity import Adjacency
+from spherex_des.planning.connectivity import Adjacency, adjacency_rows
 from spherex_des.planning.hop_planner import HopPlan, PlannerLimits, hop_towards, plan_hop, track_clear
 from spherex_des.planning.localization import RelativeLocalizer
 from spherex_des.scenario.schema import Scenario
@@ -143,7 +143,7 @@ class Team:
         others = [rb for rb in self.robots if rb.alive and rb is not robot]
         nodes: list[object] = ["base1", *(rb.id for rb in others)]
         pts = np.asarray([robot.xyz, self.base1_xyz, *(rb.xyz for rb in others)], dtype=float)
-        linked = self.adjacency(pts)[0, 1:]
+        linked = adjacency_rows(self.adjacency, pts, [0])[0, 1:]
         observers = [node for node, ok in zip(nodes, linked.tolist(), strict=True) if ok]
         planned = (robot.xyz[0] - start_xyz[0], robot.xyz[1] - start_xyz[1])
         fix = self.localizer.fix(robot.id, robot.xyz[0], robot.xyz[1], observers, planned)

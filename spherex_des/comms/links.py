@@ -44,6 +44,15 @@ def disk_adjacency(positions: Positions, range_m: float) -> BoolMatrix:
     return adj
 
 
+def disk_rows(positions: Positions, rows: npt.ArrayLike, range_m: float) -> BoolMatrix:
+    """The rows ``rows`` of :func:`disk_adjacency` (shape ``(len(rows), n)``), value for value, in O(n) per row."""
+    idx = np.asarray(rows, dtype=np.int64).reshape(-1)
+    diff = positions[idx][:, None, :] - positions[None, :, :]
+    adj: BoolMatrix = np.sqrt(np.einsum("ijk,ijk->ij", diff, diff)) <= range_m
+    adj[np.arange(len(idx)), idx] = False
+    return adj
+
+
 def in_range_of(points: Positions, others: Positions, range_m: float) -> BoolMatrix:
     """``(m, n)`` mask: candidate point ``i`` is within ``range_m`` of node ``j``."""
     diff = points[:, None, :] - others[None, :, :]

@@ -102,6 +102,7 @@ class Mesh:
         self.next_hop: dict[Node, Node] = {}
         self.route_cost: dict[Node, float] = {}
         self.shares: dict[Node, float] = {}
+        self._routes_memo: tuple[nx.Graph, tuple[Node, int], dict[Node, Node], dict[Node, float]] | None = None
         self.generated_bytes = 0
         self.delivered_bytes = 0
         self.dropped_bytes = 0
@@ -234,9 +235,21 @@ class Mesh:
         return out
 
     def _routes_of(self, graph: nx.Graph) -> tuple[dict[Node, Node], dict[Node, float]]:
+        """Next hops and route costs on ``graph`` (Dijkstra; the last answer is reused for the same graph).
+
+        A move that changes the transport computes the routes of its new graph, then applies it through
+        :meth:`run_guarded`, which asks again: the same graph object, sink and edge count (only
+        :meth:`_silence` changes a graph after it is built, by removing edges) give the same routes.
+        """
         if self.sink is None or self.sink not in graph:
             return {}, {}
-        return next_hops(graph, self.sink, self.config.routing_weight)
+        key = (self.sink, graph.number_of_edges())
+        memo = self._routes_memo
+        if memo is not None and memo[0] is graph and memo[1] == key:
+            return memo[2], memo[3]
+        nxt, cost = next_hops(graph, self.sink, self.config.routing_weight)
+        self._routes_memo = (graph, key, nxt, cost)
+        return nxt, cost
 
     def _topology_changed(self, graph: nx.Graph | None = None) -> None:
         """Rebuild the graph and next hops; reroute, hold or drop the packets they affect."""

@@ -20,12 +20,31 @@ import numpy.typing as npt
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import connected_components
 
-from spherex_des.comms.links import disk_adjacency
+from spherex_des.cave.grid import CaveMap
+from spherex_des.comms.links import disk_adjacency, disk_rows, link_adjacency, link_rows
+from spherex_des.scenario.comms import Comms
 
 Adjacency = Callable[[npt.NDArray[np.float64]], npt.NDArray[np.bool_]]
 #: ``reach(points (m, 3), mover_xyz or None) -> (m,) bool``: which points have an optical path to the base
 #: (``mover_xyz``: the robot about to hop from there, which may extend the trail first).
 OpticalReach = Callable[[npt.NDArray[np.float64], npt.NDArray[np.float64] | None], npt.NDArray[np.bool_]]
+
+
+def adjacency_rows(adjacency: Adjacency, positions: npt.NDArray[np.float64],
+                   rows: npt.ArrayLike) -> npt.NDArray[np.bool_]:
+    """Rows ``rows`` of ``adjacency(positions)``, shape ``(len(rows), n)``.
+
+    A link model with a ``rows(positions, rows)`` method (:class:`DiskModel`, :class:`OpticalAdjacency`,
+    the world's budget model) evaluates only those rows -- O(n) per row instead of O(n^2) -- and gives the
+    same values; any other callable is evaluated in full and sliced.
+    """
+    idx = np.asarray(rows, dtype=np.int64).reshape(-1)
+    method = getattr(adjacency, "rows", None)
+    if method is None:
+        full: npt.NDArray[np.bool_] = np.asarray(adjacency(positions), dtype=bool)[idx]
+        return full
+    part: npt.NDArray[np.bool_] = np.asarray(method(positions, idx), dtype=bool)
+    return part
 
 
 class OpticalAdjacency:
@@ -47,19 +66,56 @@ class OpticalAdjacency:
         """The radio links only (the optical ones go to the base, which is not a row here)."""
         return self.radio(positions)
 
+    def rows(self, positions: npt.NDArray[np.float64], rows: npt.ArrayLike) -> npt.NDArray[np.bool_]:
+        """Rows of the radio links (see :func:`adjacency_rows`)."""
+        return adjacency_rows(self.radio, positions, rows)
+
     def optical(self, points: npt.NDArray[np.float64],
                 mover_xyz: npt.NDArray[np.float64] | None = None) -> npt.NDArray[np.bool_]:
         """Which points have an optical path to the base (``mover_xyz``: see :data:`OpticalReach`)."""
         return np.asarray(self.reach(points, mover_xyz), dtype=bool).reshape(-1)
 
 
-def disk_model(range_m: float) -> Adjacency:
+class DiskModel:
+    """The disk link model as an adjacency function (links up to ``range_m``, m), with row evaluation."""
+
+    def __init__(self, range_m: float) -> None:
+        self.range_m = range_m
+
+    def __call__(self, positions: npt.NDArray[np.float64]) -> npt.NDArray[np.bool_]:
+        return disk_adjacency(positions, self.range_m)
+
+    def rows(self, positions: npt.NDArray[np.float64], rows: npt.ArrayLike) -> npt.NDArray[np.bool_]:
+        """Rows ``rows`` of the matrix, value for value (:func:`~spherex_des.comms.links.disk_rows`)."""
+        return disk_rows(np.asarray(positions, dtype=float).reshape(-1, 3), rows, self.range_m)
+
+
+def disk_model(range_m: float) -> DiskModel:
     """The disk link model as an adjacency function (links up to ``range_m``, m)."""
+    return DiskModel(range_m)
 
-    def adjacency(positions: npt.NDArray[np.float64]) -> npt.NDArray[np.bool_]:
-        return disk_adjacency(positions, range_m)
 
-    return adjacency
+class BudgetModel:
+    """The mesh's link model (budget, rock) as an adjacency function, with row evaluation.
+
+    Parameters
+    ----------
+    comms : Comms
+        The scenario's ``comms`` section.
+    cave : CaveMap, optional
+        Ground truth for the rock models.
+    """
+
+    def __init__(self, comms: Comms, cave: CaveMap | None) -> None:
+        self.comms = comms
+        self.cave = cave
+
+    def __call__(self, positions: npt.NDArray[np.float64]) -> npt.NDArray[np.bool_]:
+        return link_adjacency(positions, self.comms, self.cave)
+
+    def rows(self, positions: npt.NDArray[np.float64], rows: npt.ArrayLike) -> npt.NDArray[np.bool_]:
+        """Rows ``rows`` of the matrix, value for value (:func:`~spherex_des.comms.links.link_rows`)."""
+        return link_rows(positions, rows, self.comms, self.cave).adjacency
 
 
 def _components(adj: npt.NDArray[np.bool_]) -> tuple[int, npt.NDArray[np.int64]]:
@@ -128,8 +184,8 @@ class LinkCheck:
             return np.zeros(0, dtype=bool)
         if n == 0 or self.free_to_roam:
             return np.ones(m, dtype=bool)
-        adj = self.adjacency(np.vstack([self.fixed, candidates_xyz]))
-        touched = (adj[n:, :n].astype(np.int64) @ self.onehot) > 0  # (m, n_comp)
+        rows = adjacency_rows(self.adjacency, np.vstack([self.fixed, candidates_xyz]), np.arange(n, n + m))
+        touched = (rows[:, :n].astype(np.int64) @ self.onehot) > 0  # (m, n_comp)
         if self.optical is not None and self.anchor is not None:
             touched[self.optical(candidates_xyz, self.current), self.labels[self.anchor]] = True
         if self.anchor is None:
