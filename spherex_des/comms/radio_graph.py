@@ -141,10 +141,10 @@ class RadioGraph:
     def graph(self) -> nx.Graph:
         """A new graph of the current links (radio edges, then the fixed links); safe to change."""
         graph = nx.Graph()
-        graph.add_nodes_from(self._nodes)
-        adj = graph._adj
-        for node in self._nodes:
-            adj[node] = dict(self._adj[node])
+        # what add_nodes_from and add_edges_from would store, filled in directly (the per-edge calls cost
+        # more than the whole Dijkstra run on a dense brigade)
+        graph._node.update({node: {} for node in self._nodes})
+        graph._adj.update({node: dict(self._adj[node]) for node in self._nodes})
         for a, b in self.fixed_links:
             if a in self._xyz and b in self._xyz and not graph.has_edge(a, b):
                 graph.add_edge(a, b, **self._fixed_attrs(a, b))
