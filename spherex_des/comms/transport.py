@@ -30,7 +30,8 @@ import simpy
 
 from spherex_des.cave.grid import CaveMap
 from spherex_des.comms.packets import Message, NodeQueue, split_packets
-from spherex_des.comms.routing import OpticalEdge, add_optical_edges, build_topology, is_optical, next_hops
+from spherex_des.comms.radio_graph import RadioGraph
+from spherex_des.comms.routing import OpticalEdge, add_optical_edges, is_optical, next_hops
 from spherex_des.comms.scheduler import allocate_shares
 from spherex_des.events import EventLog
 from spherex_des.scenario.comms import Comms
@@ -91,6 +92,7 @@ class Mesh:
         self.cave = cave
         self.rng = rng if rng is not None else np.random.default_rng(0)
         self.positions: dict[Node, tuple[float, float, float]] = {}
+        self.radio = RadioGraph(config, cave, fixed_links)
         self.graph: nx.Graph = nx.Graph()
         self.in_flight: dict[int, Message] = {}
         self.messages: dict[int, Message] = {}
@@ -100,6 +102,7 @@ class Mesh:
         self.next_hop: dict[Node, Node] = {}
         self.route_cost: dict[Node, float] = {}
         self.shares: dict[Node, float] = {}
+        self._routes_memo: tuple[nx.Graph, tuple[Node, int], dict[Node, Node], dict[Node, float]] | None = None
         self.generated_bytes = 0
         self.delivered_bytes = 0
         self.dropped_bytes = 0
@@ -159,8 +162,13 @@ class Mesh:
 
     # -- topology ---------------------------------------------------------------------------------
     def _build(self, positions: Mapping[Node, tuple[float, float, float]]) -> nx.Graph:
-        """The radio graph of ``positions`` plus the optical links of the mirror trail."""
-        graph = build_topology(positions, self.config, self.cave, self.fixed_links)
+        """The radio graph of ``positions`` plus the optical links of the mirror trail.
+
+        The radio links come from :attr:`radio`, which re-evaluates only the rows of the radios that
+        moved since the last call (the same graph as ``build_topology(positions, ...)``).
+        """
+        self.radio.update(positions)
+        graph = self.radio.graph()
         if self.optical is not None:
             add_optical_edges(graph, self.optical(positions), self.config)
         return graph
@@ -251,9 +259,21 @@ class Mesh:
         return out
 
     def _routes_of(self, graph: nx.Graph) -> tuple[dict[Node, Node], dict[Node, float]]:
+        """Next hops and route costs on ``graph`` (Dijkstra; the last answer is reused for the same graph).
+
+        A move that changes the transport computes the routes of its new graph, then applies it through
+        :meth:`run_guarded`, which asks again: the same graph object, sink and edge count (only
+        :meth:`_silence` changes a graph after it is built, by removing edges) give the same routes.
+        """
         if self.sink is None or self.sink not in graph:
             return {}, {}
-        return next_hops(graph, self.sink, self.config.routing_weight)
+        key = (self.sink, graph.number_of_edges())
+        memo = self._routes_memo
+        if memo is not None and memo[0] is graph and memo[1] == key:
+            return memo[2], memo[3]
+        nxt, cost = next_hops(graph, self.sink, self.config.routing_weight)
+        self._routes_memo = (graph, key, nxt, cost)
+        return nxt, cost
 
     def _topology_changed(self, graph: nx.Graph | None = None) -> None:
         """Rebuild the graph and next hops; reroute, hold or drop the packets they affect."""
