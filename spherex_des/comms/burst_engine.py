@@ -561,12 +561,16 @@ def _merge_parts(parts: list[tuple[IntArray, IntArray, FloatArray, FloatArray]]
         return None
     if len(parts) == 1:
         return parts[0]
-    msg, seq, bits, ready = parts[0]
-    for p in parts[1:]:   # each part is in order of arrival: merge them pairwise (a stable sort by time)
-        msg, seq = np.concatenate([msg, p[0]]), np.concatenate([seq, p[1]])
-        bits, both = np.concatenate([bits, p[2]]), np.concatenate([ready, p[3]])
-        if ready.size and p[3].size and p[3][0] < ready[-1]:
-            order = merge_sorted(ready, p[3])
-            msg, seq, bits, both = msg[order], seq[order], bits[order], both[order]
-        ready = both
-    return msg, seq, bits, ready
+    msg = np.concatenate([p[0] for p in parts])
+    seq = np.concatenate([p[1] for p in parts])
+    bits = np.concatenate([p[2] for p in parts])
+    ready = np.concatenate([p[3] for p in parts])
+    # each part is in order of arrival: two are merged by one binary search, more by a stable sort
+    # (a merge of sorted runs)
+    if len(parts) == 2 and parts[0][3].size and parts[1][3].size and parts[1][3][0] < parts[0][3][-1]:
+        order = merge_sorted(parts[0][3], parts[1][3])
+    elif len(parts) > 2 and ready.size > 1 and bool(np.any(ready[1:] < ready[:-1])):
+        order = np.argsort(ready, kind="stable")
+    else:
+        return msg, seq, bits, ready
+    return msg[order], seq[order], bits[order], ready[order]
