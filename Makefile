@@ -53,7 +53,13 @@ test-all: lint typecheck
 docs: $(RUN_STAMP)
 	$(BIN)/python -m spherex_des.scenario.docs > docs/scenarios.md
 
-bench: $(DEV_STAMP)
+BENCH_STAMP := $(VENV)/.stamp-bench
+
+$(BENCH_STAMP): pyproject.toml $(DEV_STAMP)
+	$(BIN)/python -m pip install --quiet -e '.[dev,bench]'
+	@touch $@
+
+bench: $(BENCH_STAMP)
 	$(BIN)/python -m benchmarks
 
 clean:
