@@ -242,3 +242,16 @@ def test_relay_moving_away_splits_the_message_over_two_routes() -> None:
         assert fw == [("s", "r2", False), ("r2", "base", False), ("r1", "base", True)]
         assert delivered[0]["hops"] == 2
     assert_same_trace(relay_moves("packet"), relay_moves("burst"))
+
+
+@pytest.mark.parametrize("extra", [CASES[0], CASES[2], CASES[3]])
+def test_burst_window_changes_no_result(extra: dict[str, Any], monkeypatch: pytest.MonkeyPatch) -> None:
+    """Plans a packet or so ahead (then doubling) give the packet engine's trace, as whole-backlog plans do."""
+    import spherex_des.comms.burst_engine as burst
+
+    monkeypatch.setattr(burst, "MIN_LOOKAHEAD_PACKETS", 1)
+    monkeypatch.setattr(burst, "FIRST_WINDOW_S", 1e-6)
+    runs = [simulate_chain(5, 30_000, chain_config(RATE, fidelity=f, **extra), all_send=True)
+            for f in ("packet", "burst")]
+    assert_same_trace(runs[0].log, runs[1].log)
+    assert_same_trace(relay_moves("packet"), relay_moves("burst"))
