@@ -24,9 +24,11 @@ def semantic_issues(s: Scenario) -> list[tuple[str, str]]:
                     f"reserve ({r.propellant_reserve_kg} kg) exceeds the propellant loaded ({r.propellant_kg} kg)"))
     if r.hop_range_m < c.resolution_m:
         out.append(("robots.hop_range_m",
-                    f"hop range {r.hop_range_m} m is smaller than one grid cell ({c.resolution_m} m)"))
+                    f"hop range {r.hop_range_m} m is smaller than one grid cell "
+                    f"(cave.resolution_m = {c.resolution_m} m)"))
     if s.planner.min_hop_m > r.hop_range_m:
-        out.append(("planner.min_hop_m", f"shortest hop {s.planner.min_hop_m} m exceeds hop range {r.hop_range_m} m"))
+        out.append(("planner.min_hop_m",
+                    f"shortest hop {s.planner.min_hop_m} m exceeds robots.hop_range_m ({r.hop_range_m} m)"))
     if c.min_width_m > c.max_width_m:
         out.append(("cave.min_width_m", f"min width {c.min_width_m} m exceeds max width {c.max_width_m} m"))
     if c.rubble_min_radius_m > c.rubble_max_radius_m:
@@ -37,7 +39,8 @@ def semantic_issues(s: Scenario) -> list[tuple[str, str]]:
         out.append(("cave.resolution_m",
                     f"{c.length_m} x {c.width_m} m at {c.resolution_m} m is {cells:.3g} cells; the limit is 2e8"))
     if c.generator != "map_file" and 2 * r.radius_m >= (c.min_width_m if c.generator == "lava_tube" else c.width_m):
-        out.append(("robots.radius_m", "no robot fits through the tube: its diameter exceeds the tube width"))
+        out.append(("robots.radius_m", "no robot fits through the tube: its diameter exceeds the tube width "
+                    "(cave.width_m / cave.min_width_m)"))
     ex, ey = c.entrance_xy_m
     if c.generator == "map_file":
         out.extend(_map_file_issues(s))
@@ -52,7 +55,8 @@ def semantic_issues(s: Scenario) -> list[tuple[str, str]]:
     if c.map_yaml and c.generator != "map_file":
         out.append(("cave.map_yaml", f"a map file is given but cave.generator is {c.generator!r} (use map_file)"))
     if r.vision_radius_m < c.resolution_m:
-        out.append(("robots.vision_radius_m", "vision radius is smaller than one grid cell"))
+        out.append(("robots.vision_radius_m", f"vision radius {r.vision_radius_m} m is smaller than one grid cell "
+                    f"(cave.resolution_m = {c.resolution_m} m)"))
     out.extend(_fault_issues(s))
     out.extend(_relay_issues(s))
     return out
