@@ -10,6 +10,8 @@ from spherex_des.units import j_to_wh
 
 #: Specific energy of primary lithium thionyl chloride cells (paper §III), Wh/kg.
 LI_SOCL2_WH_PER_KG: Final[float] = 500.0
+#: Specific energy of rechargeable lithium-ion cells, Wh/kg.
+LI_ION_WH_PER_KG: Final[float] = 250.0
 
 
 def battery_capacity_wh(mass_kg: float, specific_energy_wh_per_kg: float = LI_SOCL2_WH_PER_KG) -> float:

@@ -6,7 +6,7 @@ from typing import Literal
 
 from pydantic import model_validator
 
-from spherex_des.physics.energy import LI_SOCL2_WH_PER_KG, battery_capacity_wh
+from spherex_des.physics.energy import LI_ION_WH_PER_KG, LI_SOCL2_WH_PER_KG, battery_capacity_wh
 from spherex_des.scenario.base import StrictModel, field
 
 
@@ -27,8 +27,9 @@ class Robots(StrictModel):
     battery_kind: Literal["primary", "rechargeable"] = field(
         "primary", "primary: Li-SOCl2 cells, never recharged; rechargeable: a pack that beamed power can refill")
     battery_mass_kg: float = field(0.2, "Mass of the battery cells", "kg", gt=0.0, le=100.0)
-    battery_specific_energy_wh_per_kg: float = field(
-        LI_SOCL2_WH_PER_KG, "Specific energy of the cells (Li-SOCl2: 500)", "Wh/kg", gt=0.0, le=10_000.0)
+    battery_specific_energy_wh_per_kg: float | None = field(
+        None, "Specific energy of the cells; default by battery_kind: 500 for primary Li-SOCl2 cells, 250 for "
+        "rechargeable Li-ion", "Wh/kg", gt=0.0, le=10_000.0)
     battery_wh: float | None = field(None, "Battery energy at launch; default battery_mass_kg times the specific "
                                      "energy (0.2 kg x 500 Wh/kg = 100 Wh)", "Wh", gt=0.0)
     avionics_power_w: float = field(4.0, "Electrical power drawn while hopping (GNC, wheels, valves)", "W",
@@ -62,7 +63,11 @@ class Robots(StrictModel):
 
     @model_validator(mode="after")
     def _resolve_battery(self) -> Robots:
+        if self.battery_specific_energy_wh_per_kg is None:
+            object.__setattr__(self, "battery_specific_energy_wh_per_kg",
+                               LI_ION_WH_PER_KG if self.battery_kind == "rechargeable" else LI_SOCL2_WH_PER_KG)
         if self.battery_wh is None:
+            assert self.battery_specific_energy_wh_per_kg is not None
             object.__setattr__(self, "battery_wh",
                                battery_capacity_wh(self.battery_mass_kg, self.battery_specific_energy_wh_per_kg))
         return self

@@ -105,3 +105,17 @@ def test_bookkeeping_adds_up(schedule: list[tuple[float, float, float]], surviva
     assert cap == pytest.approx(bat.level_wh + sum(bat.drawn_wh.values()), abs=1e-9)
     assert sum(booked) == pytest.approx(bat.drawn_wh.get("survival", 0.0), abs=1e-9)
     assert sum(supplied) == pytest.approx(bat.drawn_wh.get("act", 0.0), abs=1e-9)
+
+
+def test_specific_energy_defaults_by_battery_kind() -> None:
+    from spherex_des import load_scenario
+
+    primary = load_scenario("lunar_pit").robots
+    pack = load_scenario("lunar_pit", ["robots.battery_kind=rechargeable"]).robots
+    explicit = load_scenario("lunar_pit", ["robots.battery_kind=rechargeable",
+                                           "robots.battery_specific_energy_wh_per_kg=300"]).robots
+    assert primary.battery_specific_energy_wh_per_kg == 500.0   # Li-SOCl2
+    assert primary.battery_capacity_wh == pytest.approx(primary.battery_mass_kg * 500.0)
+    assert pack.battery_specific_energy_wh_per_kg == 250.0      # Li-ion
+    assert pack.battery_capacity_wh == pytest.approx(pack.battery_mass_kg * 250.0)
+    assert explicit.battery_capacity_wh == pytest.approx(explicit.battery_mass_kg * 300.0)
