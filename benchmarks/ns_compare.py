@@ -23,12 +23,11 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
-import simpy
-
 from benchmarks import Row, case
 from benchmarks.rounds import rounds, summarize
 from spherex_des.comms.chain import chain_config, simulate_chain
 from spherex_des.comms.pipeline import pipeline_time_s
+from spherex_des.counting_env import CountingEnvironment
 
 MIB = 1_048_576
 HOPS = 20
@@ -58,18 +57,6 @@ class NsRun:
     wall_s: float
 
 
-class _CountingEnv(simpy.Environment):
-    """Counts processed events the same way as the chain runner of our transport."""
-
-    def __init__(self) -> None:
-        super().__init__()
-        self.events_processed = 0
-
-    def step(self) -> None:
-        self.events_processed += 1
-        super().step()
-
-
 def ns_available() -> bool:
     """Whether ns.py (PyPI ``ns-py``) is installed."""
     return importlib.util.find_spec("ns") is not None
@@ -87,7 +74,7 @@ def ns_chain(hops: int, size_bytes: int, packet_bits: int, rate_bps: float) -> N
     if packet_bits % 8 or (8 * size_bytes) % packet_bits:
         raise ValueError("the message must be a whole number of whole-byte packets")
     packet_bytes = packet_bits // 8
-    env = _CountingEnv()
+    env = CountingEnvironment()
     source = DistPacketGenerator(env, "source", lambda: 0.0, lambda: packet_bytes, size=size_bytes, flow_id=0)
     ports = [Port(env, rate_bps, element_id=k) for k in range(hops)]   # ns.py rates are bit/s, sizes bytes
     sink = PacketSink(env, rec_arrivals=True, rec_waits=False)

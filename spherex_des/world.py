@@ -7,7 +7,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-import simpy
 
 from spherex_des.agents.faults import FaultInjector
 from spherex_des.agents.mirrors import MirrorTrail, trail_from_scenario
@@ -18,24 +17,12 @@ from spherex_des.cave.generators import build_cave
 from spherex_des.cave.grid import CaveMap
 from spherex_des.cave.known import KnownMap
 from spherex_des.comms.transport import Mesh
+from spherex_des.counting_env import CountingEnvironment
 from spherex_des.events import EventLog
 from spherex_des.planning.connectivity import Adjacency, BudgetModel, OpticalAdjacency, disk_model
 from spherex_des.planning.localization import RelativeLocalizer
 from spherex_des.rng import RandomStreams
 from spherex_des.scenario.schema import Scenario
-
-
-class CountingEnvironment(simpy.Environment):
-    """A ``simpy.Environment`` that counts the events it processes."""
-
-    def __init__(self, initial_time: float = 0.0) -> None:
-        super().__init__(initial_time)
-        self.events_processed = 0
-
-    def step(self) -> None:
-        """Process the next event (and count it)."""
-        self.events_processed += 1
-        super().step()
 
 
 @dataclass

@@ -28,7 +28,7 @@ import numpy as np
 import numpy.typing as npt
 
 from spherex_des.comms.scheduler import allocate_shares
-from spherex_des.comms.trains import GroupSums, cut_after_last, fifo_departures, first_index_by_id, merge_sorted
+from spherex_des.comms.trains import GroupSums, cut_after_last, fifo_departures, first_index_by_id
 
 if TYPE_CHECKING:
     from spherex_des.comms.transport import Mesh
@@ -565,11 +565,7 @@ def _merge_parts(parts: list[tuple[IntArray, IntArray, FloatArray, FloatArray]]
     seq = np.concatenate([p[1] for p in parts])
     bits = np.concatenate([p[2] for p in parts])
     ready = np.concatenate([p[3] for p in parts])
-    # each part is in order of arrival: two are merged by one binary search, more by a stable sort
-    # (a merge of sorted runs)
-    if len(parts) == 2 and parts[0][3].size and parts[1][3].size and parts[1][3][0] < parts[0][3][-1]:
-        order = merge_sorted(parts[0][3], parts[1][3])
-    elif len(parts) > 2 and ready.size > 1 and bool(np.any(ready[1:] < ready[:-1])):
+    if ready.size > 1 and bool(np.any(ready[1:] < ready[:-1])):   # each part is in order: a merge of sorted runs
         order = np.argsort(ready, kind="stable")
     else:
         return msg, seq, bits, ready

@@ -11,6 +11,7 @@ import numpy as np
 import simpy
 
 from spherex_des.comms.transport import Mesh
+from spherex_des.counting_env import CountingEnvironment
 from spherex_des.events import Event, EventLog
 from spherex_des.scenario.comms import Comms
 
@@ -45,16 +46,6 @@ class ChainResult:
     mesh: Mesh | None = None
 
 
-class _Counting(simpy.Environment):
-    def __init__(self) -> None:
-        super().__init__()
-        self.events_processed = 0
-
-    def step(self) -> None:
-        self.events_processed += 1
-        super().step()
-
-
 def chain_config(rate_bps: float, packet_bits: int = 1024, fidelity: str = "burst", channel: str = "per_link",
                  half_duplex: bool = False, packet_error_rate: float = 0.0, **extra: object) -> Comms:
     """A ``comms`` section for a chain with 1 m spacing: disk links of 1.5 m, every link at ``rate_bps``."""
@@ -83,7 +74,7 @@ def simulate_chain(hops: int, size_bytes: int, config: Comms, all_send: bool = F
     kill : (t_s, robot), optional
         Remove a robot from the mesh at a time (a relay dying mid-transfer).
     """
-    env = _Counting()
+    env = CountingEnvironment()
     log = EventLog()
     mesh = Mesh(env, log, config, (), lambda node, duration_s: 0.0, None, np.random.default_rng(seed))
     mesh.add_node("base", (0.0, 0.0, 0.0))

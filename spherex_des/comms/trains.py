@@ -48,26 +48,6 @@ def fifo_departures_loop(ready_s: list[float], service_s: list[float], free_at_s
     return out
 
 
-def runs(ids: IntArray) -> tuple[IntArray, IntArray, IntArray]:
-    """Runs of equal consecutive ids: ``(id of each run, start index, length)``."""
-    if ids.size == 0:
-        empty = np.empty(0, np.int64)
-        return empty, empty, empty
-    starts = np.concatenate([np.zeros(1, np.int64), np.flatnonzero(ids[1:] != ids[:-1]).astype(np.int64) + 1])
-    lengths = np.diff(np.append(starts, ids.size)).astype(np.int64)
-    return ids[starts], starts, lengths
-
-
-def sum_by_id(ids: IntArray, values: FloatArray) -> dict[int, float]:
-    """Sum ``values`` per distinct id (ids are small non-negative integers: message numbers)."""
-    if ids.size == 0:
-        return {}
-    counts = np.bincount(ids)
-    sums = np.bincount(ids, weights=values, minlength=counts.size)
-    present = np.flatnonzero(counts)
-    return dict(zip(present.tolist(), sums[present].tolist(), strict=True))
-
-
 def first_index_by_id(ids: IntArray) -> dict[int, int]:
     """Index of the first occurrence of each distinct id (small non-negative integers)."""
     if ids.size == 0:
@@ -79,25 +59,10 @@ def first_index_by_id(ids: IntArray) -> dict[int, int]:
     return dict(zip((present + lo).tolist(), first[present].tolist(), strict=True))
 
 
-def merge_sorted(a_s: FloatArray, b_s: FloatArray) -> IntArray:
-    """Order of ``concatenate([a_s, b_s])`` by value, ties keeping ``a_s`` first (both sorted).
-
-    The same permutation as a stable argsort, from one binary search of ``b_s`` in ``a_s``.
-    """
-    n_a, n_b = a_s.size, b_s.size
-    pos_b = np.searchsorted(a_s, b_s, side="right") + np.arange(n_b)   # where each b lands in the merge
-    out = np.empty(n_a + n_b, np.int64)
-    is_b = np.zeros(n_a + n_b, bool)
-    is_b[pos_b] = True
-    out[pos_b] = np.arange(n_a, n_a + n_b)
-    out[~is_b] = np.arange(n_a)
-    return out
-
-
 class GroupSums:
     """Per-id sums of several weight arrays over one id array, in one pass each (``np.bincount``).
 
-    The sums add the entries in index order, exactly as :func:`sum_by_id` does, and a masked
+    The sums add the entries in index order, exactly as a loop over the entries would, and a masked
     weight (``w * mask``) gives the same sums as summing the masked entries alone.
 
     Parameters
@@ -122,16 +87,6 @@ class GroupSums:
     def as_dict(self, weights: FloatArray) -> dict[int, float]:
         """Sum of ``weights`` per present id."""
         return dict(zip(self.present, self.sums(weights)[self._present].tolist(), strict=True))
-
-
-def last_index_by_id(ids: IntArray) -> dict[int, int]:
-    """Index of the last occurrence of each distinct id."""
-    if ids.size == 0:
-        return {}
-    last = np.full(int(ids.max()) + 1, -1, dtype=np.int64)
-    np.maximum.at(last, ids, np.arange(ids.size, dtype=np.int64))
-    present = np.flatnonzero(last >= 0)
-    return dict(zip(present.tolist(), last[present].tolist(), strict=True))
 
 
 def cut_after_last(ids: IntArray, seq: IntArray, last_seq: IntArray, ok: BoolArray) -> IntArray:
