@@ -12,8 +12,11 @@ state is *committed* at the current time (which packet is where, how many bits o
 progress are left) and re-planned.
 
 Lossless, this reproduces the packet engine's per-packet times up to rounding; with loss the
-number of attempts of each packet is drawn at once (geometric, truncated at the retry limit), so
-the two agree in distribution.
+number of attempts of each packet is drawn at once (geometric, truncated at the retry limit; only
+the packets whose first attempt fails are drawn, :mod:`~spherex_des.comms.attempts`), so the two
+agree in distribution.  The per-message sums a plan and a commit need (airtime, failed attempts,
+where a message's last packet is) are taken over runs of one message, or packet by packet where
+merged flows interleave (:mod:`~spherex_des.comms.train_sums`).
 """
 
 from __future__ import annotations
@@ -27,8 +30,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
+from spherex_des.comms.attempts import retried_packets
 from spherex_des.comms.scheduler import allocate_shares
-from spherex_des.comms.trains import GroupSums, cut_after_last, fifo_departures, first_index_by_id
+from spherex_des.comms.train_sums import Sums, message_runs, message_sums
+from spherex_des.comms.trains import fifo_departures_and_work, first_index_by_id
 
 if TYPE_CHECKING:
     from spherex_des.comms.transport import Mesh
@@ -44,6 +49,8 @@ FIRST_WINDOW_S = 600.0
 IntArray = npt.NDArray[np.int64]
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
+_NONE: IntArray = np.empty(0, np.int64)
+_ALL: BoolArray = np.ones(0, bool)   # stands for "every entry alive" (never indexed)
 
 
 @dataclass
@@ -57,10 +64,20 @@ class _Train:
     seq: IntArray
     bits: FloatArray
     ready: FloatArray
-    start: FloatArray
+    service: FloatArray
     depart: FloatArray
-    attempts: IntArray
-    doomed: BoolArray
+    #: running sum of ``service`` with a leading zero (airtime of packets ``a..b-1``: ``cum[b] - cum[a]``), s
+    cum: FloatArray
+    #: packets with failed attempts (increasing), their attempts, and the packets that exhaust the retries
+    retry_index: IntArray
+    retry_attempts: IntArray
+    doom_index: IntArray
+    #: runs of one message: starts, ends (exclusive), message
+    run_start: IntArray
+    run_end: IntArray
+    run_msg: IntArray
+    #: packets that are their message's last one
+    lasts: IntArray
     #: packets at the front of the train that were queued at the node when the plan was made
     n_own: int
     head_in_progress: bool
@@ -74,6 +91,30 @@ class _Train:
     @property
     def paused(self) -> bool:
         return self.rate_bps <= 0.0
+
+    def start_s(self, k: int, t0_s: float) -> float:
+        """Start of packet ``k``'s transmission (the head in progress started before the plan: ``t0_s``), s."""
+        if k == 0 and self.head_in_progress:
+            return t0_s
+        return float(self.depart[k] - self.service[k])
+
+    def sums(self, n: int, lasts: IntArray, flagged: IntArray) -> Sums:
+        """Per-message sums over the first ``n`` packets (:func:`~spherex_des.comms.train_sums.message_sums`)."""
+        return message_sums(self.msg, self.service, self.run_start, self.run_end, self.run_msg, self.cum, n,
+                            self.retry_index,
+                            self.retry_attempts - 1, lasts, self.msg[lasts], self.msg[flagged])
+
+
+@dataclass(frozen=True)
+class _Part:
+    """Packets a sender passes to the next hop during a plan, in the order they leave (and arrive)."""
+
+    msg: IntArray
+    seq: IntArray
+    bits: FloatArray
+    ready: FloatArray
+    #: arrival of the first packet of each message, s
+    first_s: dict[int, float]
 
 
 @dataclass(frozen=True)
@@ -116,6 +157,7 @@ class BurstEngine:
         self._dirty = True
         self._force = True
         self._plan_links: list[tuple[Node, Node]] | None = None
+        self._last_seq_now: IntArray = np.empty(0, np.int64)
         self._wake = self.env.event()
         self.proc = self.env.process(self.transmit())
 
@@ -247,6 +289,7 @@ class BurstEngine:
         present = self._present_sets()
         guess = self._guess_shares(present)
         shares = guess if guess is not None else actual
+        self._last_seq_now = self._last_seq()
         self._build_trains(shares)
         self._find_horizon(shares, present)
 
@@ -254,7 +297,7 @@ class BurstEngine:
         mesh, cfg, t0 = self.mesh, self.mesh.config, self._t0
         max_attempts = 1 + cfg.arq_max_retries
         nodes = sorted((n for n in mesh.queues if n in mesh.positions and n != mesh.sink), key=mesh.order_key)
-        incoming: dict[Node, list[tuple[IntArray, IntArray, FloatArray, FloatArray]]] = {}
+        incoming: dict[Node, list[_Part]] = {}
         empty_i, empty_f = np.empty(0, np.int64), np.empty(0, np.float64)
         for node in nodes:
             queue = mesh.queues[node]
@@ -263,9 +306,8 @@ class BurstEngine:
             if n_queued == 0 and not parts:
                 continue
             arrive_s: dict[int, float] = {}
-            for part in parts:   # each part leaves its sender in FIFO order: the first entry is the earliest
-                for m, i in first_index_by_id(part[0]).items():
-                    t_in = float(part[3][i])
+            for part in parts:
+                for m, t_in in part.first_s.items():
                     if t_in < arrive_s.get(m, math.inf):
                         arrive_s[m] = t_in
             came = _merge_parts(parts)
@@ -275,7 +317,8 @@ class BurstEngine:
             work0 = float(queue.work_left) if head_ip and queue.work_left is not None else 0.0
             if link is None or rate <= 0.0:   # paused: nothing leaves; arrivals join the back of the queue
                 self._trains.append(_Train(node, None if link is None else link[0], 0.0, empty_i, empty_i,
-                                           empty_f, empty_f, empty_f, empty_f, empty_i, np.zeros(0, bool), 0,
+                                           empty_f, empty_f, empty_f, empty_f, np.zeros(1), empty_i, empty_i,
+                                           empty_i, empty_i, empty_i, empty_i, empty_i, 0,
                                            head_ip, work0, queue.attempts, came, arrive_s))
                 continue
             limit = self._lookahead(rate, float(mesh.config.packet_bits))
@@ -296,26 +339,25 @@ class BurstEngine:
                     msg, seq, bits, ready = msg[:cut], seq[:cut], bits[:cut], ready[:cut]
             n = len(msg)
             nxt, edge = link
-            per = float(edge["per"])
-            if per > 0.0:
-                draws = mesh.rng.geometric(1.0 - per, size=n).astype(np.int64)
-                allowed = np.full(n, max_attempts, dtype=np.int64)
-                if head_ip:
-                    allowed[0] = max(1, max_attempts - queue.attempts + 1)
-                doomed = draws > allowed
-                attempts = np.minimum(draws, allowed)
-            else:
-                attempts = np.ones(n, dtype=np.int64)
-                doomed = np.zeros(n, dtype=bool)
-            work = attempts * bits
+            retry_index, draws = retried_packets(mesh.rng, float(edge["per"]), n)
+            allowed = np.full(retry_index.size, max_attempts, dtype=np.int64)
+            if head_ip and retry_index.size and retry_index[0] == 0:
+                allowed[0] = max(1, max_attempts - queue.attempts + 1)
+            doom_index = retry_index[draws > allowed]
+            retry_attempts = np.minimum(draws, allowed)
+            work = bits.astype(np.float64, copy=True)
+            if retry_index.size:
+                work[retry_index] = retry_attempts * bits[retry_index]
             if head_ip:
-                work[0] = work0 + (attempts[0] - 1) * bits[0]
+                first = int(retry_attempts[0]) if retry_index.size and retry_index[0] == 0 else 1
+                work[0] = work0 + (first - 1) * bits[0]
             service = work / rate
-            depart = fifo_departures(ready, service, t0)
-            start = depart - service
-            if head_ip:
-                start[0] = t0
-            self._trains.append(_Train(node, nxt, rate, msg, seq, bits, ready, start, depart, attempts, doomed,
+            depart, cum = fifo_departures_and_work(ready, service, t0)
+            run_start, run_end = message_runs(msg)
+            run_msg = msg[run_start]
+            lasts = np.flatnonzero(seq == self._last_seq_now[msg])
+            self._trains.append(_Train(node, nxt, rate, msg, seq, bits, ready, service, depart, cum, retry_index,
+                                       retry_attempts, doom_index, run_start, run_end, run_msg, lasts,
                                        n_own, head_ip, work0, queue.attempts, tail, arrive_s))
             if n_own < n_queued and came is None:
                 self._behind.add(node)
@@ -323,9 +365,11 @@ class BurstEngine:
                 self._lookahead_end = min(self._lookahead_end, float(depart[-1]))
                 self._horizon = min(self._horizon, self._lookahead_end)
             if nxt != mesh.sink:
-                hit = np.flatnonzero(doomed)
-                k = int(hit[0]) if hit.size else n
-                incoming.setdefault(nxt, []).append((msg[:k], seq[:k], bits[:k], depart[:k]))
+                k = int(doom_index[0]) if doom_index.size else n
+                n_runs = int(np.searchsorted(run_start, k))
+                first_s = {m: float(depart[run_start[i]])
+                           for m, i in first_index_by_id(run_msg[:n_runs]).items()}
+                incoming.setdefault(nxt, []).append(_Part(msg[:k], seq[:k], bits[:k], depart[:k], first_s))
 
     def _find_horizon(self, shares: dict[Node, float], present: dict[Node, set[int]]) -> None:
         mesh, cfg = self.mesh, self.mesh.config
@@ -333,7 +377,6 @@ class BurstEngine:
         records: list[_Record] = []
         arrivals: dict[int, list[tuple[FloatArray, tuple[float, int], Node]]] = {}
         partial: dict[int, dict[Node, tuple[float, int, Node]]] = {}
-        last_seq = self._last_seq()
         for tr in self._trains:
             for m in sorted(tr.arrive_s):
                 msg = mesh.in_flight.get(m)
@@ -341,45 +384,42 @@ class BurstEngine:
                     events.append((tr.arrive_s[m], 1, m, tr.node))
             if tr.paused or tr.nxt is None:
                 continue
-            hit = np.flatnonzero(tr.doomed)
-            if hit.size:
-                k = int(hit[0])
+            n_tr = tr.msg.size
+            if tr.doom_index.size:
+                k = int(tr.doom_index[0])
                 self._dooms.append((float(tr.depart[k]), int(tr.msg[k]), tr.node,
                                     f"packet {int(tr.seq[k])} lost after {1 + cfg.arq_max_retries} attempts (ARQ)"))
                 self._horizon = min(self._horizon, float(tr.depart[k]))
-            air_each = tr.depart - tr.start
-            retx_each = (tr.attempts - 1).astype(np.float64)
+                lasts = tr.lasts[~np.isin(tr.lasts, tr.doom_index)]   # a lost packet is nobody's last
+            else:
+                lasts = tr.lasts
             key = mesh.order_key(tr.node)
-            cut = cut_after_last(tr.msg, tr.seq, last_seq, ~tr.doomed)
-            index = np.arange(tr.msg.size)
-            upto = (cut >= 0) & (index <= cut)
-            groups = GroupSums(tr.msg)
-            airtime = groups.as_dict(air_each)
-            retx = groups.as_dict(retx_each)
-            air_upto = groups.as_dict(air_each * upto)
-            retx_upto = groups.as_dict(retx_each * upto)
-            after = groups.as_dict((index > cut).astype(np.float64))   # entries after the last packet
-            lasts = np.flatnonzero(cut == index)
-            last_at = dict(zip(tr.msg[lasts].tolist(), lasts.tolist(), strict=True))
-            for m in groups.present:
+            sums = tr.sums(n_tr, lasts, _NONE)
+            for j, m in enumerate(sums.ids):
                 if m not in mesh.in_flight:
                     continue
-                if m not in last_at:
-                    partial.setdefault(m, {})[tr.node] = (airtime[m], int(round(retx[m])), tr.nxt)
+                i = sums.last[j]
+                if i < 0:
+                    partial.setdefault(m, {})[tr.node] = (sums.airtime_s[j], int(round(sums.retx[j])), tr.nxt)
                     continue
-                i = last_at[m]
-                air_rec = air_upto[m]
-                retx_rec = int(round(retx_upto[m]))
+                air_rec = sums.airtime_upto_s[j]
+                retx_rec = int(round(sums.retx_upto[j]))
                 t_s = float(tr.depart[i])
                 events.append((t_s, -1, m, tr.node))
                 records.append(_Record(t_s, key, 0, m, tr.node, tr.nxt, air_rec, retx_rec))
-                if after[m] > 0.0:   # overtaken packets of the message leave after its last one
-                    partial.setdefault(m, {})[tr.node] = (airtime[m] - air_rec, int(round(retx[m])) - retx_rec,
-                                                          tr.nxt)
-            if tr.nxt == mesh.sink and not bool(tr.doomed.all()):
-                ok = ~tr.doomed
-                for m in groups.present:
-                    arrivals.setdefault(m, []).append((tr.depart[ok & (tr.msg == m)], key, tr.node))
+                if sums.n_after[j] > 0:   # overtaken packets of the message leave after its last one
+                    partial.setdefault(m, {})[tr.node] = (sums.airtime_after_s[j],
+                                                          int(round(sums.retx_after[j])), tr.nxt)
+            if tr.nxt == mesh.sink and tr.doom_index.size < n_tr:
+                ok = np.ones(n_tr, dtype=bool)
+                ok[tr.doom_index] = False
+                for m in sums.ids:
+                    sel = np.flatnonzero(tr.run_msg == m)
+                    if sel.size == 1 and not tr.doom_index.size:
+                        times = tr.depart[int(tr.run_start[sel[0]]):int(tr.run_end[sel[0]])]
+                    else:
+                        times = tr.depart[ok & (tr.msg == m)]
+                    arrivals.setdefault(m, []).append((times, key, tr.node))
         for m, parts in arrivals.items():
             msg = mesh.in_flight.get(m)
             if msg is None:
@@ -459,20 +499,25 @@ class BurstEngine:
                 continue
             n_gone = int(np.searchsorted(tr.depart, t_s, side="right"))   # FIFO: departures never decrease
             if n_gone:
-                self._book_departed(tr, n_gone, last_seq)
+                self._book_departed(tr, n_gone)
             for m in sorted(m for m, t_in in tr.arrive_s.items() if t_in <= t_s):
                 msg = mesh.in_flight.get(m)
                 if msg is not None and tr.node not in msg.passed:
                     msg.present.add(tr.node)
             # the queue: what was queued minus what left, then what came in the train, then from the tail;
             # messages that ended since the plan (delivered, dropped) are already gone from the queue
-            alive = _alive(tr.msg, alive_ids)
-            queue.drop_front(int(np.count_nonzero(alive[:min(n_gone, tr.n_own)])))
+            all_alive = bool(alive_ids[tr.run_msg].all())
+            alive = _ALL if all_alive else _alive(tr.msg, alive_ids)
+            n_drop = min(n_gone, tr.n_own)
+            queue.drop_front(n_drop if all_alive else int(np.count_nonzero(alive[:n_drop])))
             hi = int(np.searchsorted(tr.ready, t_s, side="right"))   # arrived (own entries are ready at t0)
             lo = max(n_gone, tr.n_own)
             if hi > lo:
-                ok = alive[lo:hi]
-                queue.append_arrays(tr.msg[lo:hi][ok], tr.seq[lo:hi][ok], tr.bits[lo:hi][ok])
+                if all_alive:
+                    queue.append_arrays(tr.msg[lo:hi], tr.seq[lo:hi], tr.bits[lo:hi])
+                else:
+                    ok = alive[lo:hi]
+                    queue.append_arrays(tr.msg[lo:hi][ok], tr.seq[lo:hi][ok], tr.bits[lo:hi][ok])
             if tr.tail is not None:
                 k = int(np.searchsorted(tr.tail[3], t_s, side="right"))
                 ok = _alive(tr.tail[0][:k], alive_ids)
@@ -482,12 +527,13 @@ class BurstEngine:
                     queue.reset_head()
                 continue
             k = n_gone
-            if k < hi and tr.start[k] < t_s and bool(alive[k]):
+            start_k = tr.start_s(k, self._t0) if k < hi else math.inf
+            if k < hi and start_k < t_s and (all_alive or bool(alive[k])):
                 first = k == 0 and tr.head_in_progress
                 bits = float(tr.bits[k])
                 w0 = tr.head_work0 if first else bits
                 a0 = tr.head_attempts0 if first else 1
-                done = (t_s - float(tr.start[k])) * tr.rate_bps
+                done = (t_s - start_k) * tr.rate_bps
                 if done < w0:
                     attempts, work_left = a0, w0 - done
                 else:
@@ -500,7 +546,7 @@ class BurstEngine:
                 work_left = min(max(work_left, 0.0), bits)
                 msg = mesh.in_flight.get(int(tr.msg[k]))
                 if msg is not None:
-                    msg.airtime_s[tr.node] = msg.airtime_s.get(tr.node, 0.0) + (t_s - float(tr.start[k]))
+                    msg.airtime_s[tr.node] = msg.airtime_s.get(tr.node, 0.0) + (t_s - start_k)
                     msg.retransmissions[tr.node] = msg.retransmissions.get(tr.node, 0) + (attempts - a0)
                 queue.work_left = work_left
                 queue.attempts = attempts
@@ -514,35 +560,25 @@ class BurstEngine:
         self._horizon = math.inf
         self._t0 = t_s
 
-    def _book_departed(self, tr: _Train, n_gone: int, last_seq: IntArray) -> None:
+    def _book_departed(self, tr: _Train, n_gone: int) -> None:
         """Charge the airtime of the first ``n_gone`` packets of a train and move their messages on."""
         mesh = self.mesh
-        g_msg, g_seq = tr.msg[:n_gone], tr.seq[:n_gone]
-        g_air = tr.depart[:n_gone] - tr.start[:n_gone]
-        g_retx = (tr.attempts[:n_gone] - 1).astype(np.float64)
-        groups = GroupSums(g_msg)
-        air = groups.as_dict(g_air)
-        retx = groups.as_dict(g_retx)
-        count = groups.as_dict((~tr.doomed[:n_gone]).astype(np.float64))
-        g_cut = cut_after_last(g_msg, g_seq, last_seq, np.ones(g_msg.size, dtype=bool))
-        g_index = np.arange(g_msg.size)
-        after = (g_cut >= 0) & (g_index > g_cut)
-        air_after = groups.as_dict(g_air * after)
-        retx_after = groups.as_dict(g_retx * after)
-        finished = set(g_msg[g_cut == g_index].tolist())
-        for m in air:
+        lasts = tr.lasts[:int(np.searchsorted(tr.lasts, n_gone))]
+        lost = tr.doom_index[:int(np.searchsorted(tr.doom_index, n_gone))]
+        sums = tr.sums(n_gone, lasts, lost)
+        for j, m in enumerate(sums.ids):
             msg = mesh.in_flight.get(m)
             if msg is None:
                 continue
             if tr.nxt is not None:
                 msg.next_of[tr.node] = tr.nxt
             if tr.nxt == mesh.sink:
-                msg.delivered_packets += int(round(count[m]))
-            add_air, add_retx = air[m], retx[m]
-            if m in finished:   # its record carried the airtime up to the last packet
+                msg.delivered_packets += sums.counted[j]
+            add_air, add_retx = sums.airtime_s[j], sums.retx[j]
+            if sums.last[j] >= 0:   # its record carried the airtime up to the last packet
                 msg.present.discard(tr.node)
                 msg.passed.add(tr.node)
-                add_air, add_retx = air_after.get(m, 0.0), retx_after.get(m, 0.0)
+                add_air, add_retx = sums.airtime_after_s[j], sums.retx_after[j]
             if add_air > 0.0 or add_retx > 0.0:
                 msg.airtime_s[tr.node] = msg.airtime_s.get(tr.node, 0.0) + add_air
                 msg.retransmissions[tr.node] = msg.retransmissions.get(tr.node, 0) + int(round(add_retx))
@@ -554,17 +590,17 @@ def _alive(msg: IntArray, alive_ids: BoolArray) -> BoolArray:
     return out
 
 
-def _merge_parts(parts: list[tuple[IntArray, IntArray, FloatArray, FloatArray]]
-                 ) -> tuple[IntArray, IntArray, FloatArray, FloatArray] | None:
+def _merge_parts(parts: list[_Part]) -> tuple[IntArray, IntArray, FloatArray, FloatArray] | None:
     """The packets arriving from upstream senders as one sequence in order of arrival (stable)."""
     if not parts:
         return None
     if len(parts) == 1:
-        return parts[0]
-    msg = np.concatenate([p[0] for p in parts])
-    seq = np.concatenate([p[1] for p in parts])
-    bits = np.concatenate([p[2] for p in parts])
-    ready = np.concatenate([p[3] for p in parts])
+        p = parts[0]
+        return p.msg, p.seq, p.bits, p.ready
+    msg = np.concatenate([p.msg for p in parts])
+    seq = np.concatenate([p.seq for p in parts])
+    bits = np.concatenate([p.bits for p in parts])
+    ready = np.concatenate([p.ready for p in parts])
     if ready.size > 1 and bool(np.any(ready[1:] < ready[:-1])):   # each part is in order: a merge of sorted runs
         order = np.argsort(ready, kind="stable")
     else:

@@ -29,13 +29,25 @@ def fifo_departures(ready_s: FloatArray, service_s: FloatArray, free_at_s: float
     free_at_s : float
         Earliest time the transmitter may start, s.
     """
+    return fifo_departures_and_work(ready_s, service_s, free_at_s)[0]
+
+
+def fifo_departures_and_work(ready_s: FloatArray, service_s: FloatArray, free_at_s: float
+                             ) -> tuple[FloatArray, FloatArray]:
+    """Departure times of a FIFO train (s), and the running sum of its service times with a leading zero (s).
+
+    ``cum[k]`` is the time the transmitter spends on the first ``k`` packets, so the airtime of any
+    stretch ``a..b-1`` of the train is ``cum[b] - cum[a]``.
+    """
     if ready_s.size == 0:
-        return np.empty(0)
-    total = np.cumsum(service_s)
-    before = total - service_s
-    start_bound = np.maximum.accumulate(np.maximum(ready_s - before, free_at_s))
+        return np.empty(0), np.zeros(1)
+    cum = np.empty(ready_s.size + 1)
+    cum[0] = 0.0
+    np.cumsum(service_s, out=cum[1:])
+    total = cum[1:]
+    start_bound = np.maximum.accumulate(np.maximum(ready_s - cum[:-1], free_at_s))
     out: FloatArray = total + start_bound
-    return out
+    return out, cum
 
 
 def fifo_departures_loop(ready_s: list[float], service_s: list[float], free_at_s: float) -> list[float]:
@@ -57,55 +69,3 @@ def first_index_by_id(ids: IntArray) -> dict[int, int]:
     np.minimum.at(first, ids - lo, np.arange(ids.size, dtype=np.int64))
     present = np.flatnonzero(first < ids.size)
     return dict(zip((present + lo).tolist(), first[present].tolist(), strict=True))
-
-
-class GroupSums:
-    """Per-id sums of several weight arrays over one id array, in one pass each (``np.bincount``).
-
-    The sums add the entries in index order, exactly as a loop over the entries would, and a masked
-    weight (``w * mask``) gives the same sums as summing the masked entries alone.
-
-    Parameters
-    ----------
-    ids : ndarray
-        Non-negative integer ids (message numbers).
-    """
-
-    def __init__(self, ids: IntArray) -> None:
-        self.lo = int(ids.min()) if ids.size else 0
-        self._idx = ids - self.lo
-        self.counts: IntArray = np.bincount(self._idx).astype(np.int64)
-        present = np.flatnonzero(self.counts)
-        self.present: list[int] = (present + self.lo).tolist()
-        self._present = present
-
-    def sums(self, weights: FloatArray) -> FloatArray:
-        """Sum of ``weights`` per id, indexed by ``id - lo``."""
-        out = np.bincount(self._idx, weights=weights, minlength=self.counts.size)
-        return np.asarray(out, dtype=np.float64)
-
-    def as_dict(self, weights: FloatArray) -> dict[int, float]:
-        """Sum of ``weights`` per present id."""
-        return dict(zip(self.present, self.sums(weights)[self._present].tolist(), strict=True))
-
-
-def cut_after_last(ids: IntArray, seq: IntArray, last_seq: IntArray, ok: BoolArray) -> IntArray:
-    """Index, per entry, of the first entry of its id whose ``seq`` is the id's last (-1 if none).
-
-    ``last_seq[id]`` is the sequence number of each id's last packet (-1 for ids to ignore) and
-    ``ok`` masks the entries that may count as that last packet.  One pass, whatever the number of ids.
-    """
-    n = ids.size
-    cut = np.full(last_seq.size, -1, dtype=np.int64)
-    if n == 0:
-        return np.empty(0, np.int64)
-    hit = np.flatnonzero((seq == last_seq[ids]) & ok)
-    if 0 < hit.size <= 64:   # few hits: one per message at most
-        for i, m in zip(hit.tolist(), ids[hit].tolist(), strict=True):
-            if cut[m] < 0:
-                cut[m] = i
-    elif hit.size:
-        uniq, first = np.unique(ids[hit], return_index=True)
-        cut[uniq] = hit[first]
-    out: IntArray = cut[ids]
-    return out

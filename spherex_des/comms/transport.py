@@ -325,9 +325,14 @@ class Mesh:
 
     def _prune_presence(self) -> None:
         """After a topology change a message stays present only where its packets are or will pass."""
+        where: dict[int, list[Node]] = {}   # the nodes that hold packets of each message, in queue order
+        for n, q in self.queues.items():
+            if n in self.positions:
+                for m in q.counts:
+                    where.setdefault(m, []).append(n)
         for msg in self.in_flight.values():
             ahead: set[Node] = set()
-            for node in self._locations(msg):
+            for node in where.get(msg.msg_id, []):
                 hop: Node | None = node
                 while hop is not None and hop not in ahead and hop != msg.dst:
                     ahead.add(hop)

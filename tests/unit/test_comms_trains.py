@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from spherex_des.comms.trains import GroupSums, fifo_departures, fifo_departures_loop, first_index_by_id
+from spherex_des.comms.trains import fifo_departures, fifo_departures_and_work, fifo_departures_loop, first_index_by_id
 
 
 @pytest.mark.parametrize("seed", range(5))
@@ -19,25 +19,20 @@ def test_closed_form_equals_recursion(seed: int) -> None:
     assert np.allclose(got, want, rtol=0, atol=1e-9)
 
 
-def test_grouping_helpers() -> None:
+def test_first_index_by_id() -> None:
     ids = np.array([4, 4, 7, 7, 7, 4, 9], dtype=np.int64)
-    assert GroupSums(ids).as_dict(np.arange(7, dtype=float)) == {4: 0 + 1 + 5, 7: 2 + 3 + 4, 9: 6}
     assert first_index_by_id(ids) == {4: 0, 7: 2, 9: 6}
-    many = np.tile(np.array([1, 2], dtype=np.int64), 100)
-    assert GroupSums(many).as_dict(np.ones(200)) == {1: 100.0, 2: 100.0}
 
 
-def test_group_sums_of_a_masked_weight_equal_the_sums_of_the_masked_entries() -> None:
-    rng = np.random.default_rng(11)
-    ids = rng.integers(3, 9, 500)
-    w = rng.random(500) * 1e-3
-    mask = rng.random(500) < 0.3
-    got = GroupSums(ids).as_dict(w * mask)
-    for m in np.unique(ids).tolist():
-        alone = 0.0
-        for x in w[(ids == m) & mask].tolist():   # in index order, one addition at a time
-            alone += x
-        assert got[m] == alone   # bit for bit
+def test_running_work_is_the_cumulative_service() -> None:
+    rng = np.random.default_rng(2)
+    ready = np.sort(rng.uniform(0, 10, 300))
+    service = rng.uniform(0.01, 0.2, 300)
+    depart, cum = fifo_departures_and_work(ready, service, 1.0)
+    assert cum[0] == 0.0 and cum.size == 301
+    assert np.allclose(cum[1:], np.cumsum(service), rtol=0, atol=1e-12)
+    assert np.array_equal(depart, fifo_departures(ready, service, 1.0))
+    assert np.all(depart - (cum[1:] - cum[:-1]) >= ready - 1e-12)   # nothing starts before it arrives
 
 
 def test_first_index_by_id_on_interleaved_blocks_matches_unique() -> None:

@@ -1,0 +1,165 @@
+"""Per-message sums over a FIFO train, computed on runs of one message (pure numpy).
+
+A node's queue holds each message's packets in long runs (a message is queued whole, and packets of
+other messages come between runs only where flows merge), so the engine keeps, per train, the runs
+of equal message id and the running sum of the packets' service times.  The airtime of any stretch of
+packets is then a difference of two running sums, and the failed attempts live only at the few
+retried packets: every per-message sum below costs the order of the number of runs and retried
+packets, not of packets.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+IntArray = npt.NDArray[np.int64]
+FloatArray = npt.NDArray[np.float64]
+
+
+def message_runs(msg: IntArray) -> tuple[IntArray, IntArray]:
+    """Starts and ends (exclusive) of the maximal runs of equal values in ``msg``."""
+    if msg.size == 0:
+        empty = np.empty(0, dtype=np.int64)
+        return empty, empty
+    cuts = np.flatnonzero(msg[1:] != msg[:-1]) + 1
+    start = np.concatenate([np.zeros(1, np.int64), cuts])
+    end = np.concatenate([cuts, np.full(1, msg.size, np.int64)])
+    return start, end
+
+
+@dataclass(frozen=True)
+class Sums:
+    """Per-message sums over the first ``n`` packets of a train (arrays over :attr:`ids`, ascending).
+
+    The *last* packet of a message is its first packet among the candidates given; *up to* includes
+    it, *after* is strictly after it; both are empty (zero) for a message without a last packet.
+
+    Attributes
+    ----------
+    ids : list of int
+        Messages with packets among the first ``n``.
+    airtime_s, retx, airtime_upto_s, retx_upto, airtime_after_s, retx_after : list of float
+        Airtime (s) and failed attempts: all, up to the last packet, after it.
+    n_after : list of int
+        Packets after the last one.
+    counted : list of int
+        Packets not flagged (all packets less the flagged ones).
+    last : list of int
+        Index of the last packet (-1: none among the first ``n``).
+    """
+
+    ids: list[int]
+    airtime_s: list[float]
+    retx: list[float]
+    airtime_upto_s: list[float]
+    retx_upto: list[float]
+    airtime_after_s: list[float]
+    retx_after: list[float]
+    n_after: list[int]
+    counted: list[int]
+    last: list[int]
+
+
+def message_sums(msg: IntArray, service_s: FloatArray, run_start: IntArray, run_end: IntArray, run_msg: IntArray,
+                 cum_s: FloatArray, n: int, retry_index: IntArray, retry_extra: IntArray, lasts: IntArray,
+                 last_msg: IntArray, flagged_msg: IntArray) -> Sums:
+    """Sums per message over the first ``n`` packets of a train (see :class:`Sums`).
+
+    Where flows merged, messages alternate packet by packet and runs are as many as packets: then
+    the sums are taken packet by packet (``np.bincount`` over the messages) instead of run by run.
+
+    Parameters
+    ----------
+    msg : ndarray of int
+        Message of each packet of the train.
+    service_s : ndarray
+        Service time of each packet, s.
+    run_start, run_end, run_msg : ndarray of int
+        The train's runs of one message (:func:`message_runs`) and the message of each.
+    cum_s : ndarray
+        Running sum of the service times with a leading zero (length packets + 1), s.
+    n : int
+        Packets summed (a prefix of the train).
+    retry_index, retry_extra : ndarray of int
+        Positions of the packets with failed attempts (increasing) and how many failed.
+    lasts, last_msg : ndarray of int
+        Candidate last packets (increasing positions) and their messages.
+    flagged_msg : ndarray of int
+        The message of each flagged packet among the first ``n`` (for :attr:`Sums.counted`).
+    """
+    keep = run_start < n
+    rs, re, rm = run_start[keep], np.minimum(run_end[keep], n), run_msg[keep]
+    if rs.size == 0:
+        return Sums([], [], [], [], [], [], [], [], [], [])
+    lo = int(rm.min())
+    span = int(rm.max()) - lo + 1
+    cut = np.full(span, -1, dtype=np.int64)
+    sel = lasts < n
+    li, lm = lasts[sel], last_msg[sel]
+    if li.size:   # the earliest candidate of each message
+        first = np.full(span, n, dtype=np.int64)
+        np.minimum.at(first, lm - lo, li)
+        cut = np.where(first < n, first, -1)
+    if 4 * rs.size <= n:   # long runs: sum run by run
+        c = cut[rm - lo]
+        split = np.where(c >= 0, np.clip(c + 1, rs, re), re)   # runs' ends of the part up to the last packet
+        idx = rm - lo
+        count = np.bincount(idx, weights=(re - rs).astype(np.float64), minlength=span)
+        up_w, after_w = cum_s[split] - cum_s[rs], cum_s[re] - cum_s[split]
+        n_after_w = np.where(c >= 0, re - split, 0).astype(np.float64)
+    else:   # interleaved: packet by packet
+        idx = msg[:n] - lo
+        count = np.bincount(idx, minlength=span).astype(np.float64)
+        upto = np.arange(n) <= cut[idx]   # cut -1: no last packet, nothing up to it
+        svc = service_s[:n]
+        up_w, after_w = svc * upto, svc * ~upto
+        n_after_w = None
+    present = np.flatnonzero(count)
+
+    def by_msg(values: FloatArray, at: IntArray = idx) -> list[float]:
+        out: list[float] = np.bincount(at, weights=values, minlength=span)[present].tolist()
+        return out
+
+    has_last = cut[present] >= 0
+    if n_after_w is None:
+        n_upto = np.bincount(idx, weights=upto.astype(np.float64), minlength=span)[present]
+        n_after = np.where(has_last, count[present] - n_upto, 0.0).tolist()
+    else:
+        n_after = by_msg(n_after_w)
+    up_raw, after_raw = by_msg(up_w), by_msg(after_w)   # a message without a last packet is all "up" or all "after"
+    airtime_total = [u + a for u, a in zip(up_raw, after_raw, strict=True)]
+    airtime_upto = np.where(has_last, up_raw, 0.0).tolist()
+    airtime_after = np.where(has_last, after_raw, 0.0).tolist()
+
+    r_sel = retry_index < n
+    r_idx, r_extra = retry_index[r_sel], retry_extra[r_sel].astype(np.float64)
+    if r_idx.size:
+        r_m = _msg_at(rs, rm, r_idx) - lo
+        r_cut = cut[r_m]
+        r_upto = (r_cut >= 0) & (r_idx <= r_cut)
+        r_after = (r_cut >= 0) & (r_idx > r_cut)
+        retx = by_msg(r_extra, r_m)
+        retx_upto, retx_after = by_msg(r_extra * r_upto, r_m), by_msg(r_extra * r_after, r_m)
+    else:
+        retx = retx_upto = retx_after = [0.0] * present.size
+    counted = count[present]
+    if flagged_msg.size:
+        counted = counted - np.bincount(flagged_msg - lo, minlength=span)[present]
+    return Sums(
+        ids=(present + lo).tolist(),
+        airtime_s=airtime_total,
+        retx=retx, airtime_upto_s=airtime_upto, retx_upto=retx_upto,
+        airtime_after_s=airtime_after, retx_after=retx_after,
+        n_after=[int(x) for x in n_after],
+        counted=[int(x) for x in counted.tolist()],
+        last=cut[present].tolist(),
+    )
+
+
+def _msg_at(run_start: IntArray, run_msg: IntArray, index: IntArray) -> IntArray:
+    """The message of the packets at ``index`` (positions inside the runs)."""
+    out: IntArray = run_msg[np.searchsorted(run_start, index, side="right") - 1]
+    return out
