@@ -18,6 +18,9 @@ import numpy.typing as npt
 IntArray = npt.NDArray[np.int64]
 FloatArray = npt.NDArray[np.float64]
 
+#: Trains with at most this many runs are summed in plain Python (a numpy call costs more than a run).
+FEW_RUNS = 16
+
 
 def message_runs(msg: IntArray) -> tuple[IntArray, IntArray]:
     """Starts and ends (exclusive) of the maximal runs of equal values in ``msg``."""
@@ -90,6 +93,9 @@ def message_sums(msg: IntArray, service_s: FloatArray, run_start: IntArray, run_
     flagged_msg : ndarray of int
         The message of each flagged packet among the first ``n`` (for :attr:`Sums.counted`).
     """
+    if run_start.size <= FEW_RUNS:
+        return _few_runs_sums(run_start, run_end, run_msg, cum_s, n, retry_index, retry_extra, lasts, last_msg,
+                              flagged_msg)
     keep = run_start < n
     rs, re, rm = run_start[keep], np.minimum(run_end[keep], n), run_msg[keep]
     if rs.size == 0:
@@ -108,31 +114,42 @@ def message_sums(msg: IntArray, service_s: FloatArray, run_start: IntArray, run_
         split = np.where(c >= 0, np.clip(c + 1, rs, re), re)   # runs' ends of the part up to the last packet
         idx = rm - lo
         count = np.bincount(idx, weights=(re - rs).astype(np.float64), minlength=span)
-        up_w, after_w = cum_s[split] - cum_s[rs], cum_s[re] - cum_s[split]
-        n_after_w = np.where(c >= 0, re - split, 0).astype(np.float64)
-    else:   # interleaved: packet by packet
+        present = np.flatnonzero(count)
+        has_last = cut[present] >= 0
+        per_run = np.stack([cum_s[split] - cum_s[rs], cum_s[re] - cum_s[split],
+                            np.where(c >= 0, re - split, 0).astype(np.float64)])
+        up_raw, after_raw, n_after_raw = (np.bincount(idx, weights=w, minlength=span)[present] for w in per_run)
+        airtime_total = (up_raw + after_raw).tolist()
+        airtime_upto = np.where(has_last, up_raw, 0.0).tolist()
+        airtime_after = np.where(has_last, after_raw, 0.0).tolist()
+        n_after = n_after_raw.tolist()
+    else:   # interleaved: packet by packet, and a prefix up to each last packet
         idx = msg[:n] - lo
         count = np.bincount(idx, minlength=span).astype(np.float64)
-        upto = np.arange(n) <= cut[idx]   # cut -1: no last packet, nothing up to it
-        svc = service_s[:n]
-        up_w, after_w = svc * upto, svc * ~upto
-        n_after_w = None
-    present = np.flatnonzero(count)
+        total = np.bincount(idx, weights=service_s[:n], minlength=span)
+        finishing = np.flatnonzero(cut >= 0)
+        if finishing.size <= 2:   # a prefix sum up to each last packet
+            up = np.zeros(span)
+            n_up = np.zeros(span)
+            for m_off in finishing.tolist():
+                c_m = int(cut[m_off]) + 1
+                head = idx[:c_m]
+                up[m_off] = np.bincount(head, weights=service_s[:c_m], minlength=span)[m_off]
+                n_up[m_off] = np.bincount(head, minlength=span)[m_off]
+        else:   # one pass: the packets up to their message's last one
+            upto = np.arange(n) <= cut[idx]
+            up = np.bincount(idx, weights=service_s[:n] * upto, minlength=span)
+            n_up = np.bincount(idx, weights=upto.astype(np.float64), minlength=span)
+        present = np.flatnonzero(count)
+        has_last = cut[present] >= 0
+        airtime_total = total[present].tolist()
+        airtime_upto = up[present].tolist()
+        airtime_after = np.where(has_last, total[present] - up[present], 0.0).tolist()
+        n_after = np.where(has_last, count[present] - n_up[present], 0.0).tolist()
 
-    def by_msg(values: FloatArray, at: IntArray = idx) -> list[float]:
+    def by_msg(values: FloatArray, at: IntArray) -> list[float]:
         out: list[float] = np.bincount(at, weights=values, minlength=span)[present].tolist()
         return out
-
-    has_last = cut[present] >= 0
-    if n_after_w is None:
-        n_upto = np.bincount(idx, weights=upto.astype(np.float64), minlength=span)[present]
-        n_after = np.where(has_last, count[present] - n_upto, 0.0).tolist()
-    else:
-        n_after = by_msg(n_after_w)
-    up_raw, after_raw = by_msg(up_w), by_msg(after_w)   # a message without a last packet is all "up" or all "after"
-    airtime_total = [u + a for u, a in zip(up_raw, after_raw, strict=True)]
-    airtime_upto = np.where(has_last, up_raw, 0.0).tolist()
-    airtime_after = np.where(has_last, after_raw, 0.0).tolist()
 
     r_sel = retry_index < n
     r_idx, r_extra = retry_index[r_sel], retry_extra[r_sel].astype(np.float64)
@@ -163,3 +180,61 @@ def _msg_at(run_start: IntArray, run_msg: IntArray, index: IntArray) -> IntArray
     """The message of the packets at ``index`` (positions inside the runs)."""
     out: IntArray = run_msg[np.searchsorted(run_start, index, side="right") - 1]
     return out
+
+
+def _few_runs_sums(run_start: IntArray, run_end: IntArray, run_msg: IntArray, cum_s: FloatArray, n: int,
+                   retry_index: IntArray, retry_extra: IntArray, lasts: IntArray, last_msg: IntArray,
+                   flagged_msg: IntArray) -> Sums:
+    """:func:`message_sums` for a train of few runs, run by run in Python (same sums)."""
+    runs = [(a, min(b, n), m) for a, b, m in zip(run_start.tolist(), run_end.tolist(), run_msg.tolist(), strict=True)
+            if a < n]
+    if not runs:
+        return Sums([], [], [], [], [], [], [], [], [], [])
+    cut: dict[int, int] = {}
+    for i, m in zip(lasts.tolist(), last_msg.tolist(), strict=True):
+        if i < n and m not in cut:   # increasing positions: the first is the earliest
+            cut[m] = i
+    splits = [min(max(cut[m] + 1, a), b) if m in cut else b for a, b, m in runs]
+    points = [a for a, _, _ in runs] + [b for _, b, _ in runs] + splits
+    at = cum_s[points].tolist()
+    k = len(runs)
+    rows: dict[int, list[float]] = {}   # message: [up, after, n_after, count]
+    for j, (a, b, m) in enumerate(runs):
+        row = rows.setdefault(m, [0.0, 0.0, 0.0, 0.0])
+        c0, c1, cs = at[j], at[k + j], at[2 * k + j]
+        row[0] += cs - c0
+        row[1] += c1 - cs
+        if m in cut:
+            row[2] += b - splits[j]
+        row[3] += b - a
+    ids = sorted(rows)
+    retx = dict.fromkeys(ids, 0.0)
+    retx_upto = dict.fromkeys(ids, 0.0)
+    retx_after = dict.fromkeys(ids, 0.0)
+    sel = int(np.searchsorted(retry_index, n))
+    if sel:
+        starts = [a for a, _, _ in runs]
+        which = np.searchsorted(run_start[:k], retry_index[:sel], side="right") - 1
+        for i, j, extra in zip(retry_index[:sel].tolist(), which.tolist(), retry_extra[:sel].tolist(), strict=True):
+            m = runs[j][2] if 0 <= j < k and i >= starts[j] else -1
+            if m < 0:
+                continue
+            retx[m] += extra
+            if m in cut:
+                if i <= cut[m]:
+                    retx_upto[m] += extra
+                else:
+                    retx_after[m] += extra
+    counted = {m: int(rows[m][3]) for m in ids}
+    for m in flagged_msg.tolist():
+        counted[m] -= 1
+    return Sums(
+        ids=ids,
+        airtime_s=[rows[m][0] + rows[m][1] for m in ids],
+        retx=[retx[m] for m in ids], airtime_upto_s=[rows[m][0] if m in cut else 0.0 for m in ids],
+        retx_upto=[retx_upto[m] for m in ids],
+        airtime_after_s=[rows[m][1] if m in cut else 0.0 for m in ids],
+        retx_after=[retx_after[m] for m in ids],
+        n_after=[int(rows[m][2]) for m in ids], counted=[counted[m] for m in ids],
+        last=[cut.get(m, -1) for m in ids],
+    )

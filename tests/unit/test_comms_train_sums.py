@@ -37,7 +37,7 @@ def reference(msg: np.ndarray, service: np.ndarray, n: int, retry: dict[int, int
     return out
 
 
-def check(msg: np.ndarray, seed: int, n: int) -> None:
+def check(msg: np.ndarray, seed: int, n: int, lasts_at: list[int] | None = None) -> None:
     rng = np.random.default_rng(seed)
     size = msg.size
     service = rng.uniform(0.001, 0.01, size)
@@ -45,6 +45,8 @@ def check(msg: np.ndarray, seed: int, n: int) -> None:
     retry_index = np.sort(rng.choice(size, size=size // 20, replace=False)).astype(np.int64)
     attempts = rng.integers(2, 6, retry_index.size).astype(np.int64)
     lasts = np.sort(rng.choice(size, size=6, replace=False)).astype(np.int64)
+    if lasts_at is not None:
+        lasts = np.array(sorted(lasts_at), dtype=np.int64)
     flagged = np.sort(rng.choice(retry_index, size=3, replace=False)) if retry_index.size >= 3 else retry_index
     flagged = flagged[flagged < n]
     run_start, run_end = message_runs(msg)
@@ -74,6 +76,20 @@ def test_sums_over_long_runs_equal_the_loop(seed: int, cut: float) -> None:
 def test_sums_over_interleaved_packets_equal_the_loop(seed: int, cut: float) -> None:
     msg = np.tile(np.array([5, 8, 5, 12], dtype=np.int64), 250)   # flows merged packet by packet
     check(msg, seed, int(cut * msg.size))
+
+
+@pytest.mark.parametrize("lasts_at", [[], [17], [17, 602], [3, 17, 602, 900]])
+def test_interleaved_sums_with_few_or_many_finishing_messages(lasts_at: list[int]) -> None:
+    msg = np.tile(np.array([5, 8, 5, 12], dtype=np.int64), 250)
+    check(msg, 1, msg.size, lasts_at)
+    check(msg, 2, 700, lasts_at)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_sums_over_many_runs_equal_the_loop(seed: int) -> None:
+    msg = np.repeat((np.arange(40) % 7 + 3).astype(np.int64), 30)   # more runs than the plain-Python path takes
+    check(msg, seed, msg.size)
+    check(msg, seed, 555)
 
 
 def test_runs() -> None:
