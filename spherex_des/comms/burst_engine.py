@@ -32,7 +32,7 @@ import numpy.typing as npt
 
 from spherex_des.comms.attempts import retried_packets
 from spherex_des.comms.scheduler import allocate_shares
-from spherex_des.comms.train_sums import Sums, message_runs, message_sums
+from spherex_des.comms.train_sums import FEW_RUNS, Sums, message_runs, message_sums
 from spherex_des.comms.trains import fifo_departures_and_work, first_index_by_id
 
 if TYPE_CHECKING:
@@ -97,6 +97,17 @@ class _Train:
         if k == 0 and self.head_in_progress:
             return t0_s
         return float(self.depart[k] - self.service[k])
+
+    def counts(self, lo: int, hi: int) -> dict[int, int] | None:
+        """Packets per message among packets ``lo..hi-1``, from the runs (``None``: too many runs to be worth it)."""
+        if self.run_start.size > FEW_RUNS:
+            return None
+        out: dict[int, int] = {}
+        for a, b, m in zip(self.run_start.tolist(), self.run_end.tolist(), self.run_msg.tolist(), strict=True):
+            k = min(b, hi) - max(a, lo)
+            if k > 0:
+                out[m] = out.get(m, 0) + k
+        return out
 
     def sums(self, n: int, lasts: IntArray, flagged: IntArray) -> Sums:
         """Per-message sums over the first ``n`` packets (:func:`~spherex_des.comms.train_sums.message_sums`)."""
@@ -509,12 +520,15 @@ class BurstEngine:
             all_alive = bool(alive_ids[tr.run_msg].all())
             alive = _ALL if all_alive else _alive(tr.msg, alive_ids)
             n_drop = min(n_gone, tr.n_own)
-            queue.drop_front(n_drop if all_alive else int(np.count_nonzero(alive[:n_drop])))
+            if all_alive:
+                queue.drop_front(n_drop, tr.counts(0, n_drop))
+            else:
+                queue.drop_front(int(np.count_nonzero(alive[:n_drop])))
             hi = int(np.searchsorted(tr.ready, t_s, side="right"))   # arrived (own entries are ready at t0)
             lo = max(n_gone, tr.n_own)
             if hi > lo:
                 if all_alive:
-                    queue.append_arrays(tr.msg[lo:hi], tr.seq[lo:hi], tr.bits[lo:hi])
+                    queue.append_arrays(tr.msg[lo:hi], tr.seq[lo:hi], tr.bits[lo:hi], tr.counts(lo, hi))
                 else:
                     ok = alive[lo:hi]
                     queue.append_arrays(tr.msg[lo:hi][ok], tr.seq[lo:hi][ok], tr.bits[lo:hi][ok])

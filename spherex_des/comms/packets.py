@@ -8,7 +8,7 @@ being transmitted, with the bits left of its current attempt.
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Hashable
+from collections.abc import Hashable, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -144,6 +144,14 @@ class NodeQueue:
             self._chunks.append((np.asarray(m, np.int64), np.asarray(q, np.int64), np.asarray(b, np.float64)))
             self._buf = deque()
 
+    def _add_counts(self, counts: Mapping[int, int], sign: int) -> None:
+        for m, c in counts.items():
+            left = self.counts.get(m, 0) + sign * c
+            if left:
+                self.counts[m] = left
+            else:
+                del self.counts[m]
+
     def _count(self, msg: IntArray, sign: int) -> None:
         if msg.size == 0:
             return
@@ -177,15 +185,19 @@ class NodeQueue:
         self.append_arrays(np.full(bits.size, msg, np.int64), np.arange(bits.size, dtype=np.int64),
                            bits.astype(np.float64))
 
-    def append_arrays(self, msg: IntArray, seq: IntArray, bits: FloatArray) -> None:
-        """Queue a sequence of packets at the back, in order."""
+    def append_arrays(self, msg: IntArray, seq: IntArray, bits: FloatArray,
+                      counts: Mapping[int, int] | None = None) -> None:
+        """Queue a sequence of packets at the back, in order (``counts``: packets per message, if known)."""
         if msg.size == 0:
             return
         self._flush()
         self._chunks.append((msg, seq, bits))
         self._n += int(msg.size)
         self._bits_total += float(bits.sum())
-        self._count(msg, +1)
+        if counts is None:
+            self._count(msg, +1)
+        else:
+            self._add_counts(counts, +1)
 
     def expand(self, limit: int) -> tuple[IntArray, IntArray, FloatArray]:
         """The first ``min(limit, len(self))`` packets as ``(msg, seq, bits)`` arrays, head first."""
@@ -206,14 +218,17 @@ class NodeQueue:
         return (np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts]),
                 np.concatenate([p[2] for p in parts]))
 
-    def drop_front(self, n: int) -> None:
-        """Remove the first ``n`` packets (the head state is left to the caller)."""
+    def drop_front(self, n: int, counts: Mapping[int, int] | None = None) -> None:
+        """Remove the first ``n`` packets (the head state is left to the caller; ``counts``: per message, if known)."""
         self._flush()
+        if counts is not None:
+            self._add_counts(counts, -1)
         while n > 0:
             m, _, b = self._chunks[0]
             h = self._h
             k = min(n, m.size - h)
-            self._count(m[h:h + k], -1)
+            if counts is None:
+                self._count(m[h:h + k], -1)
             self._bits_total -= float(b[h:h + k].sum())
             self._n -= k
             n -= k

@@ -138,8 +138,8 @@ def message_sums(msg: IntArray, service_s: FloatArray, run_start: IntArray, run_
                 n_up[m_off] = np.bincount(head, minlength=span)[m_off]
         else:   # one pass: the packets up to their message's last one
             upto = np.arange(n) <= cut[idx]
-            up = np.bincount(idx, weights=service_s[:n] * upto, minlength=span)
-            n_up = np.bincount(idx, weights=upto.astype(np.float64), minlength=span)
+            up = np.asarray(np.bincount(idx, weights=service_s[:n] * upto, minlength=span), dtype=np.float64)
+            n_up = np.asarray(np.bincount(idx, weights=upto.astype(np.float64), minlength=span), dtype=np.float64)
         present = np.flatnonzero(count)
         has_last = cut[present] >= 0
         airtime_total = total[present].tolist()

@@ -121,3 +121,20 @@ def test_sparse_attempts_edge_cases() -> None:
     a = retried_packets(np.random.default_rng(9), 0.02, 5000)
     b = retried_packets(np.random.default_rng(9), 0.02, 5000)
     assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
+
+
+def test_queue_counts_given_by_the_runs_equal_the_counted_ones() -> None:
+    from spherex_des.comms.packets import NodeQueue
+
+    msg = np.repeat(np.array([3, 9, 3], dtype=np.int64), [5, 4, 6])
+    seq = np.arange(msg.size, dtype=np.int64)
+    bits = np.full(msg.size, 1024.0)
+    a, b = NodeQueue(), NodeQueue()
+    a.append_arrays(msg, seq, bits)
+    b.append_arrays(msg, seq, bits, {3: 11, 9: 4})
+    assert a.counts == b.counts == {3: 11, 9: 4}
+    a.drop_front(7)
+    b.drop_front(7, {3: 5, 9: 2})
+    assert a.counts == b.counts == {3: 6, 9: 2}
+    assert len(a) == len(b) == 8 and a.head() == b.head() == (9, 7, 1024.0)
+    assert a.total_bits() == b.total_bits()
