@@ -27,10 +27,11 @@ def message_runs(msg: IntArray) -> tuple[IntArray, IntArray]:
     if msg.size == 0:
         empty = np.empty(0, dtype=np.int64)
         return empty, empty
-    cuts = np.flatnonzero(msg[1:] != msg[:-1]) + 1
-    start = np.concatenate([np.zeros(1, np.int64), cuts])
-    end = np.concatenate([cuts, np.full(1, msg.size, np.int64)])
-    return start, end
+    change = np.empty(msg.size + 1, dtype=bool)
+    change[0] = change[-1] = True
+    np.not_equal(msg[1:], msg[:-1], out=change[1:-1])
+    edges = np.flatnonzero(change)
+    return edges[:-1], edges[1:]
 
 
 @dataclass(frozen=True)
