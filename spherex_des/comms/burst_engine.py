@@ -428,14 +428,7 @@ class BurstEngine:
                     partial.setdefault(m, {})[tr.node] = (sums.airtime_after_s[j],
                                                           int(round(sums.retx_after[j])), tr.nxt)
             if tr.nxt == mesh.sink and tr.doom_index.size < n_tr:
-                ok = np.ones(n_tr, dtype=bool)
-                ok[tr.doom_index] = False
-                for m in sums.ids:
-                    sel = np.flatnonzero(tr.run_msg == m)
-                    if sel.size == 1 and not tr.doom_index.size:
-                        times = tr.depart[int(tr.run_start[sel[0]]):int(tr.run_end[sel[0]])]
-                    else:
-                        times = tr.depart[ok & (tr.msg == m)]
+                for m, times in _arrivals_by_message(tr).items():
                     arrivals.setdefault(m, []).append((times, key, tr.node))
         for m, parts in arrivals.items():
             msg = mesh.in_flight.get(m)
@@ -602,6 +595,25 @@ class BurstEngine:
             if add_air > 0.0 or add_retx > 0.0:
                 msg.airtime_s[tr.node] = msg.airtime_s.get(tr.node, 0.0) + add_air
                 msg.retransmissions[tr.node] = msg.retransmissions.get(tr.node, 0) + int(round(add_retx))
+
+
+def _arrivals_by_message(tr: _Train) -> dict[int, FloatArray]:
+    """Departure times of each message's packets that get through (not lost), in train order, s."""
+    if tr.run_start.size <= FEW_RUNS and not tr.doom_index.size:
+        out: dict[int, list[FloatArray]] = {}
+        for a, b, m in zip(tr.run_start.tolist(), tr.run_end.tolist(), tr.run_msg.tolist(), strict=True):
+            out.setdefault(m, []).append(tr.depart[a:b])
+        return {m: out[m][0] if len(out[m]) == 1 else np.concatenate(out[m]) for m in sorted(out)}
+    msg, depart = tr.msg, tr.depart
+    if tr.doom_index.size:
+        ok = np.ones(msg.size, dtype=bool)
+        ok[tr.doom_index] = False
+        msg, depart = msg[ok], depart[ok]
+    order = np.argsort(msg, kind="stable")   # grouped by message, train order within a message
+    ids, starts = np.unique(msg[order], return_index=True)
+    ends = np.append(starts[1:], order.size)
+    grouped = depart[order]
+    return {m: grouped[a:b] for m, a, b in zip(ids.tolist(), starts.tolist(), ends.tolist(), strict=True)}
 
 
 def _alive(msg: IntArray, alive_ids: BoolArray) -> BoolArray:

@@ -124,23 +124,24 @@ def message_sums(msg: IntArray, service_s: FloatArray, run_start: IntArray, run_
         airtime_upto = np.where(has_last, up_raw, 0.0).tolist()
         airtime_after = np.where(has_last, after_raw, 0.0).tolist()
         n_after = n_after_raw.tolist()
-    else:   # interleaved: packet by packet, and a prefix up to each last packet
+    else:   # interleaved: packet by packet, the prefix up to each last packet in stretches between them
         idx = msg[:n] - lo
         count = np.bincount(idx, minlength=span).astype(np.float64)
         total = np.bincount(idx, weights=service_s[:n], minlength=span)
+        up = np.zeros(span)
+        n_up = np.zeros(span)
         finishing = np.flatnonzero(cut >= 0)
-        if finishing.size <= 2:   # a prefix sum up to each last packet
-            up = np.zeros(span)
-            n_up = np.zeros(span)
-            for m_off in finishing.tolist():
-                c_m = int(cut[m_off]) + 1
-                head = idx[:c_m]
-                up[m_off] = np.bincount(head, weights=service_s[:c_m], minlength=span)[m_off]
-                n_up[m_off] = np.bincount(head, minlength=span)[m_off]
-        else:   # one pass: the packets up to their message's last one
-            upto = np.arange(n) <= cut[idx]
-            up = np.asarray(np.bincount(idx, weights=service_s[:n] * upto, minlength=span), dtype=np.float64)
-            n_up = np.asarray(np.bincount(idx, weights=upto.astype(np.float64), minlength=span), dtype=np.float64)
+        acc_w = np.zeros(span)
+        acc_n = np.zeros(span)
+        prev = 0
+        for m_off, c_m in sorted(zip(finishing.tolist(), (cut[finishing] + 1).tolist(), strict=True),
+                                 key=lambda pair: pair[1]):
+            if c_m > prev:   # the packets between the previous last packet and this one
+                part = idx[prev:c_m]
+                acc_w += np.bincount(part, weights=service_s[prev:c_m], minlength=span)
+                acc_n += np.bincount(part, minlength=span)
+                prev = c_m
+            up[m_off], n_up[m_off] = acc_w[m_off], acc_n[m_off]
         present = np.flatnonzero(count)
         has_last = cut[present] >= 0
         airtime_total = total[present].tolist()
