@@ -97,12 +97,17 @@ def message_sums(msg: IntArray, service_s: FloatArray, run_start: IntArray, run_
     if run_start.size <= FEW_RUNS:
         return _few_runs_sums(run_start, run_end, run_msg, cum_s, n, retry_index, retry_extra, lasts, last_msg,
                               flagged_msg)
-    keep = run_start < n
-    rs, re, rm = run_start[keep], np.minimum(run_end[keep], n), run_msg[keep]
-    if rs.size == 0:
+    if n <= 0:
         return Sums([], [], [], [], [], [], [], [], [], [])
-    lo = int(rm.min())
-    span = int(rm.max()) - lo + 1
+    long_runs = 4 * run_start.size <= n
+    if long_runs:
+        keep = run_start < n
+        rs, re, rm = run_start[keep], np.minimum(run_end[keep], n), run_msg[keep]
+        lo, hi = int(rm.min()), int(rm.max())
+    else:
+        head = msg[:n]
+        lo, hi = int(head.min()), int(head.max())
+    span = hi - lo + 1
     cut = np.full(span, -1, dtype=np.int64)
     sel = lasts < n
     li, lm = lasts[sel], last_msg[sel]
@@ -110,7 +115,7 @@ def message_sums(msg: IntArray, service_s: FloatArray, run_start: IntArray, run_
         first = np.full(span, n, dtype=np.int64)
         np.minimum.at(first, lm - lo, li)
         cut = np.where(first < n, first, -1)
-    if 4 * rs.size <= n:   # long runs: sum run by run
+    if long_runs:   # sum run by run
         c = cut[rm - lo]
         split = np.where(c >= 0, np.clip(c + 1, rs, re), re)   # runs' ends of the part up to the last packet
         idx = rm - lo
@@ -125,7 +130,7 @@ def message_sums(msg: IntArray, service_s: FloatArray, run_start: IntArray, run_
         airtime_after = np.where(has_last, after_raw, 0.0).tolist()
         n_after = n_after_raw.tolist()
     else:   # interleaved: packet by packet, the prefix up to each last packet in stretches between them
-        idx = msg[:n] - lo
+        idx = head - lo
         count = np.bincount(idx, minlength=span).astype(np.float64)
         total = np.bincount(idx, weights=service_s[:n], minlength=span)
         up = np.zeros(span)
@@ -156,7 +161,7 @@ def message_sums(msg: IntArray, service_s: FloatArray, run_start: IntArray, run_
     r_sel = retry_index < n
     r_idx, r_extra = retry_index[r_sel], retry_extra[r_sel].astype(np.float64)
     if r_idx.size:
-        r_m = _msg_at(rs, rm, r_idx) - lo
+        r_m = msg[r_idx] - lo
         r_cut = cut[r_m]
         r_upto = (r_cut >= 0) & (r_idx <= r_cut)
         r_after = (r_cut >= 0) & (r_idx > r_cut)
@@ -176,12 +181,6 @@ def message_sums(msg: IntArray, service_s: FloatArray, run_start: IntArray, run_
         counted=[int(x) for x in counted.tolist()],
         last=cut[present].tolist(),
     )
-
-
-def _msg_at(run_start: IntArray, run_msg: IntArray, index: IntArray) -> IntArray:
-    """The message of the packets at ``index`` (positions inside the runs)."""
-    out: IntArray = run_msg[np.searchsorted(run_start, index, side="right") - 1]
-    return out
 
 
 def _few_runs_sums(run_start: IntArray, run_end: IntArray, run_msg: IntArray, cum_s: FloatArray, n: int,
