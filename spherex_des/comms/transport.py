@@ -330,14 +330,26 @@ class Mesh:
             if n in self.positions:
                 for m in q.counts:
                     where.setdefault(m, []).append(n)
-        for msg in self.in_flight.values():
-            ahead: set[Node] = set()
-            for node in where.get(msg.msg_id, []):
+        downstream: dict[tuple[Node, Node], frozenset[Node]] = {}   # a node and the hops after it, short of dst
+
+        def route(node: Node, dst: Node) -> frozenset[Node]:
+            key = (node, dst)
+            out = downstream.get(key)
+            if out is None:
+                hops: list[Node] = []
+                seen: set[Node] = set()
                 hop: Node | None = node
-                while hop is not None and hop not in ahead and hop != msg.dst:
-                    ahead.add(hop)
+                while hop is not None and hop not in seen and hop != dst:
+                    seen.add(hop)
+                    hops.append(hop)
                     hop = self.next_hop.get(hop)
-            msg.present &= ahead
+                out = downstream[key] = frozenset(hops)
+            return out
+
+        for msg in self.in_flight.values():
+            if msg.present:
+                ahead: set[Node] = set().union(*(route(node, msg.dst) for node in where.get(msg.msg_id, [])))
+                msg.present &= ahead
 
     # -- channel access ---------------------------------------------------------------------------
     def active_links(self) -> list[tuple[Node, Node]]:
@@ -385,7 +397,8 @@ class Mesh:
         return self._drained
 
     def _check_drained(self) -> None:
-        if self.active == 0 and not self._drained.triggered:
+        moving = any(not m.held for m in self.in_flight.values())   # stops at the first: active > 0
+        if not moving and not self._drained.triggered:
             drained, self._drained = self._drained, self.env.event()
             drained.succeed()
 
