@@ -7,7 +7,10 @@ and scans (a timeout, a ``scan`` record).  No planner, sensing or transport runs
 the engine itself -- our :class:`~spherex_des.world.CountingEnvironment`, the turn token, and every
 record going through :meth:`~spherex_des.events.EventLog.emit` to the observers a
 :class:`~spherex_des.simulation.Simulation` subscribes (the ``events.jsonl`` hasher, the invariant
-monitor and the metrics tally).
+monitor and the metrics tally).  The ``events.jsonl`` lines are encoded in batches
+(:class:`~spherex_des.events.JsonlBatch`): the timed region ends after the run's hash is taken and, when
+streaming, after the writer has written its last batch, so the records still waiting at the end of
+``env.run()`` are counted too.
 
 The reference is a bare loop of ``env.timeout`` processes on a plain ``simpy.Environment`` with
 the same number of processed events, timed in the same round.  ``engine_vs_simpy`` is our wall
@@ -32,8 +35,8 @@ import simpy
 from benchmarks import Row, case
 from benchmarks.headline import bare_simpy_per_event_s
 from benchmarks.rounds import rounds
-from spherex_des.events import EventLog
 from spherex_des.rundir import RunWriter
+from spherex_des.simulation import Simulation
 from spherex_des.world import CountingEnvironment
 
 #: Durations of the steps of a turn, s (Table II orders of magnitude; they only order the events).
@@ -47,7 +50,7 @@ class CycleRun:
     Attributes
     ----------
     wall_s : float
-        Wall time of ``env.run()``, s.
+        Wall time of ``env.run()`` and of the deferred encoding at its end, s.
     events : int
         SimPy events processed.
     records : int
@@ -64,15 +67,14 @@ class CycleRun:
         return self.wall_s / self.events
 
 
-def engine_log() -> EventLog:
-    """The event log of a fresh :class:`~spherex_des.simulation.Simulation`, with the observers it subscribes.
+def engine_simulation() -> Simulation:
+    """A fresh :class:`~spherex_des.simulation.Simulation`, for its event log and the observers it subscribes.
 
-    Only the log is used: the world (cave, team, mesh) is never built.
+    Only the log, its hasher and its metrics tally are used: the world (cave, team, mesh) is never built.
     """
     from spherex_des import load_scenario
-    from spherex_des.simulation import Simulation
 
-    return Simulation(load_scenario("paper_case1")).log
+    return Simulation(load_scenario("paper_case1"))
 
 
 def robot_cycles(robots: int = 10, turns: int = 400, records: bool = True, stream: bool = False) -> CycleRun:
@@ -100,7 +102,8 @@ def robot_cycles(robots: int = 10, turns: int = 400, records: bool = True, strea
 
 def _robot_cycles(robots: int, turns: int, records: bool, writer: RunWriter | None) -> CycleRun:
     env = CountingEnvironment()
-    log = engine_log()
+    sim = engine_simulation()
+    log = sim.log
     if writer is not None:
         log.subscribe(writer)
     turn = simpy.Resource(env, capacity=1)
@@ -137,6 +140,11 @@ def _robot_cycles(robots: int, turns: int, records: bool, writer: RunWriter | No
         env.process(explore(rid))
     t0 = time.perf_counter()
     env.run()
+    # what is deferred to the end of a run: the last batch of lines for the hash (and the file), the last row
+    sim.hasher.hexdigest()
+    sim.tally.finish()
+    if writer is not None:
+        writer.flush()
     wall = time.perf_counter() - t0
     return CycleRun(wall, env.events_processed, len(log))
 

@@ -12,7 +12,9 @@ for team-level events) plus the fields its kind declares in :data:`EVENT_KINDS`.
 from __future__ import annotations
 
 import json
+import json.encoder
 import math
+import operator
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Final, Literal
@@ -186,17 +188,8 @@ class Event:
         return out
 
     def to_json(self) -> str:
-        """One line of ``events.jsonl`` (deterministic bytes for equal records).
-
-        The line of the latest record encoded is kept: the run's hasher and its ``events.jsonl``
-        writer both ask for it, one after the other, and the record is encoded once.
-        """
-        last = _LAST_LINE[0]
-        if last[0] is self:
-            return last[1]
-        line = _ENCODE(self.to_dict())
-        _LAST_LINE[0] = (self, line)   # one assignment: the pair stays consistent between threads
-        return line
+        """One line of ``events.jsonl`` (deterministic bytes for equal records)."""
+        return _encode_record({"t": self.t, "kind": self.kind, "robot": self.robot, **self.fields})
 
     @classmethod
     def from_dict(cls, record: Mapping[str, Any]) -> Event:
@@ -210,13 +203,105 @@ class Event:
 
 #: ``json.dumps(..., separators=(",", ":"), ensure_ascii=False, allow_nan=False)`` with the encoder built once.
 #: Records are trees of fresh lists and dicts (:func:`_jsonable`), so the circular-reference check is off.
-_ENCODE: Final[Callable[[Any], str]] = json.JSONEncoder(separators=(",", ":"), ensure_ascii=False,
-                                                        allow_nan=False, check_circular=False).encode
+_ENCODER: Final = json.JSONEncoder(separators=(",", ":"), ensure_ascii=False, allow_nan=False, check_circular=False)
 
-#: ``[(record, its line)]`` of the latest :meth:`Event.to_json` (records are frozen: the line cannot go stale).
-_LAST_LINE: list[tuple[object, str]] = [(None, "")]
+
+def _chunk_encoder() -> Callable[[Any], str]:
+    """:data:`_ENCODER`'s ``encode`` without its per-call set-up, when the interpreter allows it.
+
+    ``JSONEncoder.encode`` builds the C encoder (``json.encoder.c_make_encoder``) again on every call and
+    joins its chunks.  Built once here with the same arguments ``JSONEncoder.iterencode`` passes, it
+    produces the same text; a probe record checks that, and the plain ``encode`` is kept otherwise
+    (another interpreter, or another signature).
+    """
+    make = getattr(json.encoder, "c_make_encoder", None)
+    plain: Callable[[Any], str] = _ENCODER.encode
+    if make is None:
+        return plain
+    try:
+        chunks = make(None, _ENCODER.default, json.encoder.encode_basestring, None, ":", ",", False, False, False)
+    except TypeError:
+        return plain
+    join = "".join
+
+    def encode(obj: Any) -> str:
+        return join(chunks(obj, 0))
+
+    probe = {"t": 1e-05, "kind": "scan", "robot": None, "a": [1, -2.5e300, "\u00e9\n\"\x01", True, False],
+             "b": {"c": [[]], "d": {}}, "e": 12345678901234567890, "f": 0.1 + 0.2}
+    try:
+        same = encode(probe) == plain(probe)
+    except (TypeError, ValueError):
+        same = False
+    return encode if same else plain
+
+
+#: One record (a JSON object) to its ``events.jsonl`` line, without the newline.
+_encode_record: Final[Callable[[Any], str]] = _chunk_encoder()
+
+
+def jsonl_bytes(events: Sequence[Event]) -> bytes:
+    """The ``events.jsonl`` bytes of ``events``: each record's line and a newline, UTF-8.
+
+    The bytes of the latest batch are kept: the run's hasher and its ``events.jsonl`` writer take the
+    same batches, one after the other, and each batch is encoded once.  A batch is the same only if it
+    holds the same record objects in the same order (records are frozen: their line cannot go stale).
+    """
+    last_events, last_bytes = _LAST_BATCH[0]
+    if len(last_events) == len(events) and all(map(operator.is_, last_events, events)):
+        return last_bytes
+    enc = _encode_record
+    text = "\n".join([enc({"t": e.t, "kind": e.kind, "robot": e.robot, **e.fields}) for e in events])
+    data = (text + "\n").encode("utf-8") if events else b""
+    _LAST_BATCH[0] = (tuple(events), data)   # one assignment: the pair stays consistent between threads
+    return data
+
+
+#: ``[(records, their bytes)]`` of the latest :func:`jsonl_bytes`.
+_LAST_BATCH: list[tuple[tuple[Event, ...], bytes]] = [((), b"")]
+
+#: Records a :class:`JsonlBatch` holds before it encodes them (a few tens of kB of lines).
+JSONL_BATCH: Final = 512
+
+
+class JsonlBatch:
+    """Records waiting to be encoded as ``events.jsonl`` lines, taken in batches of :data:`JSONL_BATCH`.
+
+    The base of the run hasher and of the streaming ``events.jsonl`` writer.  A record is encoded when
+    its batch is full or at :meth:`flush`; ``take`` receives the bytes.  The batch is encoded *before*
+    the new record joins it, and emptied only after ``take`` returned: a ``KeyboardInterrupt`` during the
+    encoding leaves every observer of the log with the same records (none of them saw the new one).
+    """
+
+    def __init__(self) -> None:
+        self._pending: list[Event] = []
+
+    def __call__(self, event: Event) -> None:
+        pending = self._pending
+        if len(pending) >= JSONL_BATCH:
+            self.flush()
+            pending = self._pending
+        pending.append(event)
+
+    def flush(self) -> None:
+        """Encode the waiting records and pass their bytes on."""
+        if self._pending:
+            data = jsonl_bytes(self._pending)
+            self.take(data)
+            self._pending = []
+
+    def take(self, data: bytes) -> None:
+        """Receive the ``events.jsonl`` bytes of a batch (defined by the subclass)."""
+        raise NotImplementedError
+
 
 Observer = Callable[[Event], None]
+
+#: Kind -> its required field names (the one lookup per record).
+_REQUIRED: Final[dict[str, frozenset[str]]] = {kind: spec.required_set for kind, spec in EVENT_KINDS.items()}
+
+_new_object: Final = object.__new__
+_set_attribute: Final = object.__setattr__
 
 
 class EventLog:
@@ -253,18 +338,31 @@ class EventLog:
         ValueError
             If a required field is missing or time runs backwards.
         """
-        spec = EVENT_KINDS.get(kind)
-        if spec is None:
+        required = _REQUIRED.get(kind)
+        if required is None:
             raise KeyError(f"unknown event kind {kind!r}")
-        if not fields.keys() >= spec.required_set:
-            missing = [name for name in spec.required if name not in fields]
+        if not fields.keys() >= required:
+            missing = [name for name in EVENT_KINDS[kind].required if name not in fields]
             raise ValueError(f"event {kind!r} lacks fields {missing}")
         t = float(t)
-        if t < self._last_t:
+        if not (t >= self._last_t and t - t == 0.0):
+            if t - t != 0.0:
+                raise ValueError(f"event {kind!r} at non-finite time t={t}")
             raise ValueError(f"event {kind!r} at t={t} is earlier than the last record t={self._last_t}")
         self._last_t = t
-        event = Event(t, kind, None if robot is None else int(robot),
-                      {k: v if v.__class__ is float and v - v == 0.0 else _jsonable(v) for k, v in fields.items()})
+        # ``fields`` is this call's own dict: plain finite floats, ints and strings stay, the rest is converted
+        for name, value in fields.items():
+            cls = value.__class__
+            if cls is float:
+                if value - value != 0.0:
+                    _jsonable(value)   # raises the non-finite error
+            elif cls is not int and cls is not str and value is not None:
+                fields[name] = _jsonable(value)
+        event = _new_object(Event)
+        # the four attributes at once (the frozen dataclass' ``__init__`` sets them one by one)
+        _set_attribute(event, "__dict__", {"t": t, "kind": kind,
+                                           "robot": robot if robot is None or robot.__class__ is int else int(robot),
+                                           "fields": fields})
         if self._keep:
             self._records.append(event)
         self._count += 1
@@ -294,17 +392,24 @@ def read_jsonl(lines: Iterable[str]) -> list[Event]:
     return [Event.from_dict(json.loads(line)) for line in lines if line.strip()]
 
 
-class JsonlHasher:
-    """Observer that keeps the SHA-256 of the ``events.jsonl`` bytes the log would produce."""
+class JsonlHasher(JsonlBatch):
+    """Observer that keeps the SHA-256 of the ``events.jsonl`` bytes the log would produce.
+
+    Records are hashed in batches (the hash of the concatenation is the same); :meth:`hexdigest` takes
+    the records still waiting first.
+    """
 
     def __init__(self) -> None:
         import hashlib
 
+        super().__init__()
         self._hash = hashlib.sha256()
 
-    def __call__(self, event: Event) -> None:
-        self._hash.update((event.to_json() + "\n").encode("utf-8"))
+    def take(self, data: bytes) -> None:
+        """Hash a batch's bytes."""
+        self._hash.update(data)
 
     def hexdigest(self) -> str:
         """Hex digest of everything seen so far."""
+        self.flush()
         return self._hash.hexdigest()

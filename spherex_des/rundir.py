@@ -26,7 +26,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import IO, Any
 
-from spherex_des.events import Event
+from spherex_des.events import JsonlBatch
 from spherex_des.metrics import TIMESERIES_COLUMNS
 
 PARTIAL_MARKER = "PARTIAL"
@@ -80,8 +80,12 @@ def timeseries_csv(rows: list[dict[str, float]]) -> str:
     return buf.getvalue()
 
 
-class RunWriter:
+class RunWriter(JsonlBatch):
     """Writes one run directory; also an event-log observer that streams ``events.jsonl``.
+
+    Records reach the temporary ``.events.jsonl.tmp`` in batches (:class:`~spherex_des.events.JsonlBatch`;
+    the run's hasher takes the same batches, so each is encoded once); :meth:`finish` writes the last
+    one before ``events.jsonl`` is moved into place, whole, as before.
 
     Parameters
     ----------
@@ -90,11 +94,12 @@ class RunWriter:
     """
 
     def __init__(self, path: Path) -> None:
+        super().__init__()
         self.path = path
         path.mkdir(parents=True, exist_ok=True)
         self._events_tmp = path / ".events.jsonl.tmp"
         self._series_tmp = path / ".timeseries.csv.tmp"
-        self._fh: IO[str] | None = None
+        self._fh: IO[bytes] | None = None
         self._series: Any = None
         self._series_fh: IO[str] | None = None
         atomic_write_text(path / PARTIAL_MARKER, "run in progress (or killed before it finished)\n")
@@ -113,11 +118,11 @@ class RunWriter:
         atomic_write_bytes(target, lambda fh: np.savez_compressed(fh, **arrays))
         return target
 
-    def __call__(self, event: Event) -> None:
+    def take(self, data: bytes) -> None:
+        """Append a batch of ``events.jsonl`` lines to the temporary file."""
         if self._fh is None:
-            self._fh = open(self._events_tmp, "w", encoding="utf-8", newline="\n")  # noqa: SIM115
-        self._fh.write(event.to_json())
-        self._fh.write("\n")
+            self._fh = open(self._events_tmp, "wb")  # noqa: SIM115
+        self._fh.write(data)
 
     def timeseries_row(self, row: dict[str, float]) -> None:
         """Stream one time-series row to disk (for runs that do not keep rows in memory)."""
@@ -133,8 +138,9 @@ class RunWriter:
         Rows streamed with :meth:`timeseries_row` come first, then ``rows``.  A partial run keeps (and
         rewrites) the ``PARTIAL`` marker; a complete one removes it.
         """
+        self.flush()
         if self._fh is None:
-            self._fh = open(self._events_tmp, "w", encoding="utf-8", newline="\n")  # noqa: SIM115
+            self._fh = open(self._events_tmp, "wb")  # noqa: SIM115
         self._fh.flush()
         os.fsync(self._fh.fileno())
         self._fh.close()
