@@ -23,6 +23,15 @@ from spherex_des.events import Event
 ACTIVE_KINDS: Final[frozenset[str]] = frozenset({"hop", "scan", "msg_created", "msg_forwarded", "no_hop"})
 
 
+#: Kinds with a check or bookkeeping of their own (every other kind only has the sign checks).
+_WATCHED_KINDS: Final[frozenset[str]] = frozenset({
+    "robot_lost", "robot_stuck", "hop", "roll", "radio_failure", "base1_outage", "radio_restored", "msg_created",
+    "msg_delivered", "msg_dropped", "msg_forwarded", "msg_held"})
+
+#: Kinds that change the byte counters.
+_BYTE_KINDS: Final[frozenset[str]] = frozenset({"msg_created", "msg_delivered", "msg_dropped"})
+
+
 class InvariantError(AssertionError):
     """A run broke one of its invariants (a bug in the simulator, not bad input)."""
 
@@ -52,13 +61,32 @@ class InvariantMonitor:
 
     def __call__(self, event: Event) -> None:
         kind = event.kind
-        booking = kind == "msg_forwarded" and (event.get("partial") or event.get("node") != str(event.robot))
-        lost_at = self.lost.get(event.robot) if event.robot is not None else None
-        if lost_at is not None and event.t > lost_at and kind in ACTIVE_KINDS and not booking:
+        fields = event.fields
+        robot = event.robot
+        if self.lost and robot is not None and kind in ACTIVE_KINDS:
+            lost_at = self.lost.get(robot)
             # a partial hop is booked when its message completes or is dropped: a record of airtime the
             # robot spent while it was alive, not a new action; what ends at the instant of the loss
             # (the transmission whose energy emptied the battery) is not an action after it
-            self._fail(event, "a lost robot acted")
+            if lost_at is not None and event.t > lost_at and not (
+                    kind == "msg_forwarded" and (fields.get("partial") or fields.get("node") != str(robot))):
+                self._fail(event, "a lost robot acted")
+        if kind in _WATCHED_KINDS:
+            self._watch(event, kind)
+        if kind == "msg_forwarded" and self.radio_down and not fields.get("partial"):
+            self._check_radio(event)
+        value = fields.get("propellant_left_kg")
+        if value is not None and value < 0.0:
+            self._fail(event, f"propellant_left_kg = {value} < 0")
+        value = fields.get("energy_left_wh")
+        if value is not None and value < 0.0:
+            self._fail(event, f"energy_left_wh = {value} < 0")
+        if kind in _BYTE_KINDS and self.bytes_delivered + self.bytes_dropped > self.bytes_generated:
+            # the byte counters change only at these kinds
+            self._fail(event, "more bytes delivered or dropped than generated")
+
+    def _watch(self, event: Event, kind: str) -> None:
+        """The checks and bookkeeping of the kinds in :data:`_WATCHED_KINDS`."""
         if kind == "robot_lost" and event.robot is not None:
             self.lost.setdefault(event.robot, event.t)
         elif kind == "robot_stuck" and event.robot is not None:
@@ -93,14 +121,6 @@ class InvariantMonitor:
                 self.bytes_dropped += self.size[msg]
         elif kind in ("msg_forwarded", "msg_held") and self.state.get(int(event["msg"])) != "in_flight":
             self._fail(event, f"message {event['msg']} moved while not in flight")
-        if kind == "msg_forwarded" and self.radio_down and not event.get("partial"):
-            self._check_radio(event)
-        for name in ("propellant_left_kg", "energy_left_wh"):
-            value = event.get(name)
-            if value is not None and value < 0.0:
-                self._fail(event, f"{name} = {value} < 0")
-        if self.bytes_delivered + self.bytes_dropped > self.bytes_generated:
-            self._fail(event, "more bytes delivered or dropped than generated")
 
     def _check_radio(self, event: Event) -> None:
         """A completed transmission needs a working transmitter at its sender and receiver at its next hop.

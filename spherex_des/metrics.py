@@ -93,105 +93,151 @@ class _Tally:
         self.recoveries_s: list[float] = []
 
     def add(self, ev: Event) -> bool:
-        """Fold one event in; return whether a time-series figure changed."""
+        """Fold one event in; return whether a time-series figure changed.
+
+        ``hop`` and ``scan`` (the commonest records of a turn) are folded here; every other kind has its
+        own method, looked up in :data:`_FOLDS` (one dictionary look-up instead of a chain of tests).
+        """
         kind = ev.kind
-        if ev.robot is not None and "energy_wh" in ev.fields:
-            energy = float(ev.fields["energy_wh"])
+        fields = ev.fields
+        if "energy_wh" in fields and ev.robot is not None:
+            energy = float(fields["energy_wh"])
             self.energy += energy
-            split = ev.fields.get("energy_split_wh")
-            parts = split.items() if isinstance(split, dict) else [(ENERGY_ACTIVITY.get(kind, kind), energy)]
-            for activity, wh in parts:
-                self.energy_by_activity[activity] = self.energy_by_activity.get(activity, 0.0) + float(wh)
+            split = fields.get("energy_split_wh")
+            by_activity = self.energy_by_activity
+            if isinstance(split, dict):
+                for activity, wh in split.items():
+                    by_activity[activity] = by_activity.get(activity, 0.0) + float(wh)
+            else:
+                activity = ENERGY_ACTIVITY.get(kind, kind)
+                by_activity[activity] = by_activity.get(activity, 0.0) + energy
         if kind == "hop":
             self.hops += 1
-            self.hop_distance += ev["distance_m"]
-            self.propellant += ev["propellant_kg"]
-            self.max_depth = max(self.max_depth, ev["depth_m"])
-        elif kind == "scan":
-            self.coverage = ev["coverage"]
-            self.explored_m2 = ev["explored_m2"]
-        elif kind == "msg_created":
-            self.sent += 1
-            self.bytes_generated += ev["size_bytes"]
-            self._sizes[int(ev["msg"])] = int(ev["size_bytes"])
-        elif kind == "msg_delivered":
-            self.delivered += 1
-            self.bytes_delivered += ev["size_bytes"]
-            self.latencies.append(ev["latency_s"])
-            self._sizes.pop(int(ev["msg"]), None)
-        elif kind == "msg_dropped":
-            self.dropped += 1
-            self.bytes_dropped += ev["size_bytes"]
-            self._sizes.pop(int(ev["msg"]), None)
-        elif kind == "robot_deployed":
-            self.robots += 1
-        elif kind == "robot_lost":
-            self.lost += 1
-            self.faults += ev["cause"] != "battery exhausted"
-        elif kind in FAULT_KINDS:
-            self.faults += 1
-            if kind == "hop_mishap":
-                self.propellant += ev["propellant_kg"]
-        elif kind == "team_cut_off":
-            self.cut_since = ev.t
-            self.cut_cause = ev["cause"]
-            return False
-        elif kind == "team_reconnected":
-            if self.cut_since is not None:
-                self.disconnected_s += ev.t - self.cut_since
-                if self.cut_cause in RECOVERY_CAUSES:
-                    self.recoveries_s.append(ev.t - self.cut_since)
-            self.cut_since = None
-            return False
-        elif kind == "mirror_placed":
-            self.mirrors += int(ev.get("tiles", 1))
-            self.mirror_depth_m[int(ev["index"])] = float(ev["depth_m"])
-            self._beam(ev["chain_power_w"])
-        elif kind == "beam_change":
-            self._beam(ev["chain_power_w"])
-            return False
-        elif kind == "localization_reset":
-            self.resets.append(float(ev["error_m"]))
-            self.reset_gain_m.append(float(ev["error_before_m"]) - float(ev["error_m"]))
-            return False
-        elif kind == "recharge":
-            self.recharged_wh += float(ev["recharged_wh"])
-            self.recharge_s += float(ev["duration_s"])
-            self.recharges += 1
-        elif kind == "iteration":
-            self.iterations = ev["k"]
-        elif kind == "no_hop":
-            self.no_hops += 1
-        elif kind == "roll":
-            self.rolls += 1
-            self.roll_distance += ev["distance_m"]
-            self.max_depth = max(self.max_depth, ev["depth_m"])
-        elif kind == "hover":
-            self.propellant += ev["propellant_kg"]
-        elif kind == "hop_refused":
-            self.refused += 1
-            return False
-        elif kind == "msg_forwarded":
-            if ev.get("medium") == "optical" and not ev.get("partial", False):
-                self.optical_bytes += int(ev.get("size_bytes", self._sizes.get(int(ev["msg"]), 0)))
-                self.optical_hops += 1
-            self.retransmissions += int(ev.fields.get("retransmissions", 0))
-            self.airtime += float(ev["duration_s"])
-            return "energy_wh" in ev.fields
-        elif kind == "msg_rerouted":
-            self.rerouted += 1
-            return False
-        elif kind == "msg_held":
-            self.held += 1
-            return False
-        elif kind == "localized":
-            self.loc_errors.append(float(ev["error_m"]))
-            self.loc_chain = max(self.loc_chain, int(ev["chain"]))
-            self.loc_by_chain.setdefault(int(ev["chain"]), []).append(float(ev["error_m"]))
-            return False
-        else:
-            return kind in ("survival_power", "plan", "radio_rx") and "energy_wh" in ev.fields
+            self.hop_distance += fields["distance_m"]
+            self.propellant += fields["propellant_kg"]
+            self.max_depth = max(self.max_depth, fields["depth_m"])
+            return True
+        if kind == "scan":
+            self.coverage = fields["coverage"]
+            self.explored_m2 = fields["explored_m2"]
+            return True
+        fold = _FOLDS.get(kind)
+        if fold is None:
+            return kind in _ENERGY_ONLY_KINDS and "energy_wh" in fields
+        return fold(self, ev)
+
+    def _msg_created(self, ev: Event) -> bool:
+        self.sent += 1
+        self.bytes_generated += ev["size_bytes"]
+        self._sizes[int(ev["msg"])] = int(ev["size_bytes"])
         return True
+
+    def _msg_delivered(self, ev: Event) -> bool:
+        self.delivered += 1
+        self.bytes_delivered += ev["size_bytes"]
+        self.latencies.append(ev["latency_s"])
+        self._sizes.pop(int(ev["msg"]), None)
+        return True
+
+    def _msg_dropped(self, ev: Event) -> bool:
+        self.dropped += 1
+        self.bytes_dropped += ev["size_bytes"]
+        self._sizes.pop(int(ev["msg"]), None)
+        return True
+
+    def _robot_deployed(self, ev: Event) -> bool:
+        self.robots += 1
+        return True
+
+    def _robot_lost(self, ev: Event) -> bool:
+        self.lost += 1
+        self.faults += ev["cause"] != "battery exhausted"
+        return True
+
+    def _fault(self, ev: Event) -> bool:
+        self.faults += 1
+        if ev.kind == "hop_mishap":
+            self.propellant += ev["propellant_kg"]
+        return True
+
+    def _team_cut_off(self, ev: Event) -> bool:
+        self.cut_since = ev.t
+        self.cut_cause = ev["cause"]
+        return False
+
+    def _team_reconnected(self, ev: Event) -> bool:
+        if self.cut_since is not None:
+            self.disconnected_s += ev.t - self.cut_since
+            if self.cut_cause in RECOVERY_CAUSES:
+                self.recoveries_s.append(ev.t - self.cut_since)
+        self.cut_since = None
+        return False
+
+    def _mirror_placed(self, ev: Event) -> bool:
+        self.mirrors += int(ev.get("tiles", 1))
+        self.mirror_depth_m[int(ev["index"])] = float(ev["depth_m"])
+        self._beam(ev["chain_power_w"])
+        return True
+
+    def _beam_change(self, ev: Event) -> bool:
+        self._beam(ev["chain_power_w"])
+        return False
+
+    def _localization_reset(self, ev: Event) -> bool:
+        self.resets.append(float(ev["error_m"]))
+        self.reset_gain_m.append(float(ev["error_before_m"]) - float(ev["error_m"]))
+        return False
+
+    def _recharge(self, ev: Event) -> bool:
+        self.recharged_wh += float(ev["recharged_wh"])
+        self.recharge_s += float(ev["duration_s"])
+        self.recharges += 1
+        return True
+
+    def _iteration(self, ev: Event) -> bool:
+        self.iterations = ev["k"]
+        return True
+
+    def _no_hop(self, ev: Event) -> bool:
+        self.no_hops += 1
+        return True
+
+    def _roll(self, ev: Event) -> bool:
+        self.rolls += 1
+        self.roll_distance += ev["distance_m"]
+        self.max_depth = max(self.max_depth, ev["depth_m"])
+        return True
+
+    def _hover(self, ev: Event) -> bool:
+        self.propellant += ev["propellant_kg"]
+        return True
+
+    def _hop_refused(self, ev: Event) -> bool:
+        self.refused += 1
+        return False
+
+    def _msg_forwarded(self, ev: Event) -> bool:
+        fields = ev.fields
+        if fields.get("medium") == "optical" and not fields.get("partial", False):
+            self.optical_bytes += int(fields.get("size_bytes", self._sizes.get(int(fields["msg"]), 0)))
+            self.optical_hops += 1
+        self.retransmissions += int(fields.get("retransmissions", 0))
+        self.airtime += float(fields["duration_s"])
+        return "energy_wh" in fields
+
+    def _msg_rerouted(self, ev: Event) -> bool:
+        self.rerouted += 1
+        return False
+
+    def _msg_held(self, ev: Event) -> bool:
+        self.held += 1
+        return False
+
+    def _localized(self, ev: Event) -> bool:
+        self.loc_errors.append(float(ev["error_m"]))
+        self.loc_chain = max(self.loc_chain, int(ev["chain"]))
+        self.loc_by_chain.setdefault(int(ev["chain"]), []).append(float(ev["error_m"]))
+        return False
 
     def _beam(self, chain_power_w: list[float]) -> None:
         """Keep the peak power seen at each mirror."""
@@ -208,6 +254,23 @@ class _Tally:
     @property
     def in_flight(self) -> int:
         return self.sent - self.delivered - self.dropped
+
+
+#: Kind -> the :class:`_Tally` method that folds it in (``hop`` and ``scan`` are folded in ``add`` itself).
+_FOLDS: dict[str, Callable[[_Tally, Event], bool]] = {
+    "msg_created": _Tally._msg_created, "msg_delivered": _Tally._msg_delivered, "msg_dropped": _Tally._msg_dropped,
+    "robot_deployed": _Tally._robot_deployed, "robot_lost": _Tally._robot_lost,
+    **{kind: _Tally._fault for kind in sorted(FAULT_KINDS)},
+    "team_cut_off": _Tally._team_cut_off, "team_reconnected": _Tally._team_reconnected,
+    "mirror_placed": _Tally._mirror_placed, "beam_change": _Tally._beam_change,
+    "localization_reset": _Tally._localization_reset, "recharge": _Tally._recharge, "iteration": _Tally._iteration,
+    "no_hop": _Tally._no_hop, "roll": _Tally._roll, "hover": _Tally._hover, "hop_refused": _Tally._hop_refused,
+    "msg_forwarded": _Tally._msg_forwarded, "msg_rerouted": _Tally._msg_rerouted, "msg_held": _Tally._msg_held,
+    "localized": _Tally._localized,
+}
+
+#: Kinds without a fold of their own whose energy (when they carry one) is a time-series change.
+_ENERGY_ONLY_KINDS: frozenset[str] = frozenset({"survival_power", "plan", "radio_rx"})
 
 
 class MetricsObserver:
