@@ -148,9 +148,9 @@ def _jsonable_other(value: Any) -> Any:
     raise TypeError(f"cannot put {type(value).__name__} into an event record")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Event:
-    """One record of the event log.
+    """One record of the event log (slotted: no instance dictionary per record).
 
     Attributes
     ----------
@@ -251,10 +251,33 @@ def jsonl_bytes(events: Sequence[Event]) -> bytes:
     if len(last_events) == len(events) and all(map(operator.is_, last_events, events)):
         return last_bytes
     enc = _encode_record
-    text = "\n".join([enc({"t": e.t, "kind": e.kind, "robot": e.robot, **e.fields}) for e in events])
-    data = (text + "\n").encode("utf-8") if events else b""
+    kinds = _KIND_PREFIX
+    lines = []
+    for e in events:
+        t, robot, fields = e.t, e.robot, e.fields
+        # the line is ``{"t":<t>,"kind":"<kind>","robot":<robot>`` and the fields' object without its brace:
+        # written out directly when ``t`` is a finite float and ``robot`` an int or None (what ``emit``
+        # makes), else the whole record goes through the encoder
+        if (t.__class__ is float and t - t == 0.0 and (robot is None or robot.__class__ is int)
+                and "t" not in fields and "kind" not in fields and "robot" not in fields):
+            head = kinds.get(e.kind) or _kind_prefix(e.kind)
+            lines.append(f'{{"t":{t!r}{head}{"null" if robot is None else robot},{enc(fields)[1:]}' if fields
+                         else f'{{"t":{t!r}{head}{"null" if robot is None else robot}}}')
+        else:
+            lines.append(enc({"t": t, "kind": e.kind, "robot": robot, **fields}))
+    data = ("\n".join(lines) + "\n").encode("utf-8") if lines else b""
     _LAST_BATCH[0] = (tuple(events), data)   # one assignment: the pair stays consistent between threads
     return data
+
+
+#: Kind -> the text between a line's time and its robot id: ``,"kind":"<kind>","robot":``.
+_KIND_PREFIX: dict[str, str] = {}
+
+
+def _kind_prefix(kind: str) -> str:
+    """``,"kind":<kind as a JSON string>,"robot":`` (kept in :data:`_KIND_PREFIX`)."""
+    head = _KIND_PREFIX[kind] = f',"kind":{_encode_record(kind)},"robot":'
+    return head
 
 
 #: ``[(records, their bytes)]`` of the latest :func:`jsonl_bytes`.
@@ -301,7 +324,8 @@ Observer = Callable[[Event], None]
 _REQUIRED: Final[dict[str, frozenset[str]]] = {kind: spec.required_set for kind, spec in EVENT_KINDS.items()}
 
 _new_object: Final = object.__new__
-_set_attribute: Final = object.__setattr__
+#: The setters of :class:`Event`'s slots (they bypass the frozen ``__setattr__``).
+_set_t, _set_kind, _set_robot, _set_fields = (Event.__dict__[name].__set__ for name in ("t", "kind", "robot", "fields"))
 
 
 class EventLog:
@@ -359,10 +383,11 @@ class EventLog:
             elif cls is not int and cls is not str and value is not None:
                 fields[name] = _jsonable(value)
         event = _new_object(Event)
-        # the four attributes at once (the frozen dataclass' ``__init__`` sets them one by one)
-        _set_attribute(event, "__dict__", {"t": t, "kind": kind,
-                                           "robot": robot if robot is None or robot.__class__ is int else int(robot),
-                                           "fields": fields})
+        # the frozen dataclass' ``__init__`` without its call: the four slots set directly
+        _set_t(event, t)
+        _set_kind(event, kind)
+        _set_robot(event, robot if robot is None or robot.__class__ is int else int(robot))
+        _set_fields(event, fields)
         if self._keep:
             self._records.append(event)
         self._count += 1
