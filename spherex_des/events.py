@@ -380,6 +380,8 @@ class EventLog:
             if cls is float:
                 if value - value != 0.0:
                     _jsonable(value)   # raises the non-finite error
+            elif cls is list or cls is tuple:   # the list branch of ``_jsonable``, without its call
+                fields[name] = [v if v.__class__ is float and v - v == 0.0 else _jsonable(v) for v in value]
             elif cls is not int and cls is not str and value is not None:
                 fields[name] = _jsonable(value)
         event = _new_object(Event)

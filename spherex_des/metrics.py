@@ -269,6 +269,9 @@ _FOLDS: dict[str, Callable[[_Tally, Event], bool]] = {
     "localized": _Tally._localized,
 }
 
+#: The kinds that end the mission or its exploration (their ``reason`` goes into the metrics).
+_END_KINDS: frozenset[str] = frozenset({"mission_end", "exploration_end"})
+
 #: Kinds without a fold of their own whose energy (when they carry one) is a time-series change.
 _ENERGY_ONLY_KINDS: frozenset[str] = frozenset({"survival_power", "plan", "radio_rx"})
 
@@ -292,15 +295,21 @@ class MetricsObserver:
     def __call__(self, ev: Event) -> None:
         tally = self.tally
         changed = tally.add(ev)
-        self.sim_time_s = ev.t
-        if ev.kind == "mission_end":
-            self.stop_reason = ev["reason"]
-        elif ev.kind == "exploration_end":
-            self.exploration_end = ev["reason"]
+        t = ev.t
+        self.sim_time_s = t
+        kind = ev.kind
+        if kind in _END_KINDS:
+            if kind == "mission_end":
+                self.stop_reason = ev["reason"]
+            else:
+                self.exploration_end = ev["reason"]
         if not changed:
             return
-        row = {
-            "t_s": ev.t,
+        pending = self._pending
+        if pending is not None and pending["t_s"] != t:
+            self._flush()
+        self._pending = {
+            "t_s": t,
             "coverage_fraction": tally.coverage,
             "explored_area_m2": tally.explored_m2,
             "max_depth_m": tally.max_depth,
@@ -310,12 +319,9 @@ class MetricsObserver:
             "messages_sent": tally.sent,
             "messages_delivered": tally.delivered,
             "bytes_delivered": tally.bytes_delivered,
-            "messages_in_flight": tally.in_flight,
+            "messages_in_flight": tally.sent - tally.delivered - tally.dropped,
             "robots_alive": tally.robots - tally.lost,
         }
-        if self._pending is not None and self._pending["t_s"] != ev.t:
-            self._flush()
-        self._pending = row
 
     def _flush(self) -> None:
         if self._pending is None:
