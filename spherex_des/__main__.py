@@ -1,5 +1,5 @@
 """``python -m spherex_des`` is the ``spherex-des`` command."""
 
-from spherex_des.cli import main
+from spherex_des.cli import entry
 
-raise SystemExit(main())
+entry()

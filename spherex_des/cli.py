@@ -6,6 +6,7 @@ Exit codes: 0 success, 1 internal error, 2 bad input, 130 interrupted (Ctrl-C).
 from __future__ import annotations
 
 import argparse
+import gc
 import sys
 import traceback
 from collections.abc import Sequence
@@ -47,3 +48,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         sys.stderr.write("spherex-des: internal error (please report it with the output below)\n")
         traceback.print_exc()
         return EXIT_INTERNAL
+
+
+def entry() -> None:
+    """The ``spherex-des`` program (and ``python -m spherex_des``): :func:`main`, then exit.
+
+    Every command has closed its files when :func:`main` returns; what is left is the run's object
+    graph (simulation processes, maps, event records), which the interpreter would otherwise walk
+    in a last garbage collection before exiting: about 0.2 s after ``paper_case1``.  Freezing the
+    collector hands it all back to the operating system with the process instead.
+    """
+    code = main()
+    gc.freeze()
+    raise SystemExit(code)

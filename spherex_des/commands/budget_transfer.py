@@ -10,8 +10,6 @@ from typing import Any
 from rich.table import Table
 
 from spherex_des.commands.context import EXIT_OK, Context, bad_input
-from spherex_des.comms.packets import split_packets
-from spherex_des.comms.pipeline import all_send_time_s, packet_time_s, pipeline_time_s
 
 MAX_HOPS = 1000
 
@@ -50,6 +48,8 @@ def _parse_hops(text: str) -> list[int]:
 
 def _row(hops: int, args: argparse.Namespace, rate: float) -> dict[str, Any]:
     from spherex_des.comms.chain import chain_config, simulate_chain  # simpy and networkx: on use
+    from spherex_des.comms.packets import split_packets  # numpy: on use, not at the command line's start
+    from spherex_des.comms.pipeline import all_send_time_s, packet_time_s, pipeline_time_s
 
     packets, _ = split_packets(args.size_bytes, args.packet_bits)
     analytic = pipeline_time_s(hops, args.size_bytes, args.packet_bits, rate)

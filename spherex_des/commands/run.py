@@ -45,9 +45,7 @@ def handle(args: argparse.Namespace, ctx: Context) -> int:
     from spherex_des.rundir import RunWriter, default_run_dir  # the simulator is imported when it runs
     from spherex_des.scenario import dump_scenario, load_scenario
     from spherex_des.simulation import Simulation
-    from spherex_des.terminal.live import LivePanel
     from spherex_des.terminal.summary import summary_table
-    from spherex_des.terminal.timeline import TimelinePrinter
 
 
     scenario = load_scenario(args.scenario, args.overrides, args.faults)
@@ -74,8 +72,12 @@ def handle(args: argparse.Namespace, ctx: Context) -> int:
     if args.quiet:
         pass
     elif ctx.out.is_terminal and not ctx.out.is_dumb_terminal and not args.plain:
+        from spherex_des.terminal.live import LivePanel  # rich.live: only for the panel
+
         printer = LivePanel(ctx.out, sim.scenario, FILTERS[args.timeline], args.robots)
     elif args.timeline != "none":
+        from spherex_des.terminal.timeline import TimelinePrinter
+
         printer = TimelinePrinter(ctx.out, FILTERS[args.timeline], args.robots, scenario.mission.max_iterations)
     if printer is not None:
         sim.subscribe(printer)

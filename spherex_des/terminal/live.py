@@ -131,33 +131,43 @@ class LivePanel:
         Timeline lines kept on screen.
     refresh_s : float
         Shortest wall time between redraws, s.
+    max_share : float
+        Largest share of the wall time spent redrawing: after a redraw that took ``d`` seconds the
+        next one waits at least ``d / max_share`` (a frame of 15 robot gauges costs about 20 ms).
     """
 
     MAX_ROBOT_ROWS = 16
 
     def __init__(self, console: Console, scenario: Scenario, categories: Iterable[str], robots: Iterable[int] = (),
-                 timeline_lines: int = 10, refresh_s: float = 0.2) -> None:
+                 timeline_lines: int = 10, refresh_s: float = 0.2, max_share: float = 0.05) -> None:
         self.console = console
         self.state = PanelState(scenario)
         self.categories = frozenset(categories)
         self.robots = frozenset(robots)
-        self.lines: deque[Text] = deque(maxlen=timeline_lines)
+        self.shown: deque[Event] = deque(maxlen=timeline_lines)
         self.refresh_s = refresh_s
-        self._last = 0.0
+        self.max_share = max_share
+        self._next = 0.0
         self.live = Live(self.render(), console=console, auto_refresh=False, transient=False)
         self.live.start()
 
     def __call__(self, event: Event) -> None:
         self.state.add(event)
         if self.categories and shows(event, self.categories, self.robots):
-            line = format_event(event)
-            line.no_wrap = True
-            line.overflow = "ellipsis"
-            self.lines.append(line)
+            self.shown.append(event)  # formatted when drawn: only the last few lines are ever on screen
         now = time.monotonic()
-        if now - self._last >= self.refresh_s or event.kind == "mission_end":
-            self._last = now
+        if now >= self._next or event.kind == "mission_end":
             self.live.update(self.render(), refresh=True)
+            done = time.monotonic()
+            self._next = now + max(self.refresh_s, (done - now) / self.max_share if self.max_share > 0 else 0.0)
+
+    @staticmethod
+    def timeline_line(event: Event) -> Text:
+        """One line of the scrolling timeline: the plain timeline's line, cut at the panel's edge."""
+        line = format_event(event)
+        line.no_wrap = True
+        line.overflow = "ellipsis"
+        return line
 
     def render(self) -> RenderableType:
         """The panel as a rich renderable."""
@@ -188,8 +198,9 @@ class LivePanel:
                          f" (iteration {s.iteration}/{s.scenario.mission.max_iterations})"))
         parts: list[RenderableType] = [head, gauges]
         if self.categories:
-            parts.append(Panel(Group(*self.lines) if self.lines else Text(""), title="timeline",
-                               title_align="left", height=self.lines.maxlen + 2 if self.lines.maxlen else None))
+            lines = [self.timeline_line(ev) for ev in self.shown]
+            parts.append(Panel(Group(*lines) if lines else Text(""), title="timeline",
+                               title_align="left", height=self.shown.maxlen + 2 if self.shown.maxlen else None))
         parts.append(bar)
         return Panel(Group(*parts), title=f"{s.scenario.name} (seed {s.scenario.seed})", title_align="left")
 

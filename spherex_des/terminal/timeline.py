@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable
+from typing import TYPE_CHECKING
 
 from rich.console import Console
-from rich.progress import BarColumn, Progress, TextColumn
 from rich.text import Text
 
 from spherex_des.events import Event
 from spherex_des.units import format_mission_clock
+
+if TYPE_CHECKING:
+    from rich.progress import Progress
 
 STYLE = {
     "mission": "bold yellow",
@@ -121,18 +124,39 @@ FORMATS: dict[str, Callable[[Event], str]] = {
 }
 
 
-def format_event(event: Event) -> Text:
-    """One timeline line for an event."""
+def _parts(event: Event) -> tuple[str, str, str, str]:
+    """The four pieces of a timeline line: clock, who (padded), kind (padded), body."""
     who = f"R{event.robot:02d}" if event.robot is not None else "team"
     fmt = FORMATS.get(event.kind)
     body = fmt(event) if fmt else " ".join(f"{k}={v}" for k, v in event.fields.items())
-    style = STYLE[event.category]
+    return format_mission_clock(event.t), f"  {who:<4}  ", f"{event.kind:<18}", body
+
+
+def format_event(event: Event) -> Text:
+    """One timeline line for an event."""
+    clock, who, kind, body = _parts(event)
     line = Text()
-    line.append(format_mission_clock(event.t), style="dim")
-    line.append(f"  {who:<4}  ")
-    line.append(f"{event.kind:<18}", style=style)
+    line.append(clock, style="dim")
+    line.append(who)
+    line.append(kind, style=STYLE[event.category])
     line.append(body)
     return line
+
+
+def format_plain(event: Event) -> str:
+    """The text of :func:`format_event` without its styles (rich also drops control characters)."""
+    return "".join(_parts(event))
+
+
+def plain_output(console: Console) -> bool:
+    """Whether ``console.print(text, soft_wrap=True)`` writes just ``text.plain`` and a newline.
+
+    True for a console that is not a terminal, has no colours, does not record and is not muted:
+    the usual pipe or file.  Lines of printable characters only are written that way (rich
+    removes control characters and expands tabs; those lines still go through rich).
+    """
+    return (not console.is_terminal and console.color_system is None and not console.record
+            and not console.quiet and not console.is_jupyter and not console.legacy_windows)
 
 
 def shows(event: Event, categories: frozenset[str], robots: frozenset[int]) -> bool:
@@ -174,15 +198,30 @@ class TimelinePrinter:
         self.progress: Progress | None = None
         self._task = None
         if console.is_terminal and total_iterations > 0:
+            from rich.progress import BarColumn, Progress, TextColumn  # the progress line: only on a terminal
+
             self.progress = Progress(TextColumn("{task.description}"), BarColumn(),
                                      TextColumn("iteration {task.completed:.0f}/{task.total:.0f}"),
                                      console=console, transient=True)
             self._task = self.progress.add_task("T+00:00:00.0", total=total_iterations)
             self.progress.start()
+        self._plain = self.progress is None and plain_output(console)
+
+    def _print(self, event: Event) -> None:
+        """Print one line; on a pipe, write its text directly (the bytes rich would write, without
+        building and rendering a styled ``Text``: 0.2 ms a line)."""
+        if self._plain:
+            text = format_plain(event)
+            if text.isprintable():
+                file = self.console.file
+                file.write(text + "\n")
+                file.flush()  # as rich does after each print: a reader of the pipe sees every line at once
+                return
+        self.console.print(format_event(event), soft_wrap=True)
 
     def __call__(self, event: Event) -> None:
         if shows(event, self.categories, self.robots):
-            self.console.print(format_event(event), soft_wrap=True)
+            self._print(event)
         if self.progress is not None and self._task is not None:
             update: dict[str, object] = {"description": format_mission_clock(event.t)}
             if event.kind == "iteration":

@@ -3,15 +3,17 @@
 from __future__ import annotations
 
 import io
+import itertools
 import re
 
 import pytest
 from rich.console import Console
 
 from spherex_des import load_scenario
+from spherex_des.events import Event
 from spherex_des.simulation import Simulation
 from spherex_des.terminal.live import LivePanel, PanelState
-from spherex_des.terminal.timeline import FILTERS, shows
+from spherex_des.terminal.timeline import FILTERS, format_event, shows
 
 SMALL = ["cave.resolution_m=0.05", "robots.count=3", "mission.max_iterations=3"]
 
@@ -90,3 +92,45 @@ def test_every_event_kind_has_a_timeline_line() -> None:
     from spherex_des.terminal.timeline import FORMATS
 
     assert sorted(set(EVENT_KINDS) - set(FORMATS)) == []
+
+
+def test_redraws_take_at_most_their_share_of_the_wall_time(result, monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    import types
+
+    from spherex_des.terminal import live
+
+    clock = [100.0]
+    monkeypatch.setattr(live, "time", types.SimpleNamespace(monotonic=lambda: clock[0]))
+    console = Console(file=io.StringIO(), force_terminal=True, width=140, _environ={})
+    panel = LivePanel(console, result.scenario, FILTERS["all"], refresh_s=0.2, max_share=0.05)
+    draws: list[float] = []
+    real_update = panel.live.update
+
+    def slow_update(*args, **kwargs) -> None:  # type: ignore[no-untyped-def]
+        draws.append(clock[0])
+        real_update(*args, **kwargs)
+        clock[0] += 0.1  # a frame that takes 0.1 s: the next one waits 0.1 / 0.05 = 2 s
+
+    monkeypatch.setattr(panel.live, "update", slow_update)
+    for _ in range(100):  # events 0.05 s apart, none of them the mission's end
+        panel(Event(1.0, "link_change", None, {"edges": 3}))
+        clock[0] += 0.05
+    assert len(draws) > 2
+    assert all(b - a >= 2.0 - 1e-9 for a, b in itertools.pairwise(draws))
+    panel(Event(2.0, "mission_end", None, {"reason": "done"}))  # the last state is always drawn
+    assert draws[-1] == clock[0] - 0.1
+    panel.close()
+
+
+def test_the_timeline_shows_the_last_events_formatted(result) -> None:  # type: ignore[no-untyped-def]
+    console = Console(file=io.StringIO(), force_terminal=True, width=200, _environ={"NO_COLOR": "1"})
+    panel = LivePanel(console, result.scenario, FILTERS["all"], timeline_lines=4, refresh_s=0.0)
+    for ev in result.events:
+        panel(ev)
+    shown = [ev for ev in result.events if shows(ev, FILTERS["all"], frozenset())][-4:]
+    assert list(panel.shown) == shown
+    out = re.sub(r"\x1b\[[0-9;?]*[A-Za-z]", "", console.file.getvalue())  # type: ignore[attr-defined]
+    last = out[out.rfind("paper_case2 (seed 1)"):]
+    for ev in shown:
+        assert format_event(ev).plain[:60] in last
+    panel.close()

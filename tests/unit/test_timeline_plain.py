@@ -1,0 +1,82 @@
+"""The timeline on a pipe: the lines written directly are the bytes rich writes for the styled line."""
+
+from __future__ import annotations
+
+import io
+
+import pytest
+from rich.console import Console
+
+from spherex_des import load_scenario
+from spherex_des.events import Event
+from spherex_des.simulation import Simulation
+from spherex_des.terminal.timeline import (
+    FILTERS,
+    TimelinePrinter,
+    format_event,
+    format_plain,
+    plain_output,
+    shows,
+)
+from tests.conftest import SMALL
+
+
+@pytest.fixture(scope="module")
+def events() -> list[Event]:
+    """A small run with a lost robot, plus records rich changes (tab, control codes) or has no format for."""
+    scenario = load_scenario("paper_case2", SMALL, ["robot_loss:robot=2,t=30"])
+    records = list(Simulation(scenario).run().events)
+    odd = [Event(5.0, "exploration_end", None, {"reason": "tab\there"}),
+           Event(5.0, "exploration_end", None, {"reason": "bell\x07 and return\r"}),
+           Event(5.0, "exploration_end", None, {"reason": "two\nlines"}),
+           Event(5.0, "exploration_end", None, {"reason": "wide 日本 and Δv → m²"}),
+           Event(5.0, "mission_end", None, {"reason": "trailing spaces   "})]
+    return records + odd
+
+
+def _pipe() -> Console:
+    return Console(file=io.StringIO(), highlight=False, _environ={})
+
+
+def _rich_reference(events: list[Event], categories: str) -> str:
+    """What the printer wrote before the direct path: ``console.print`` of each styled line."""
+    console = _pipe()
+    for ev in events:
+        if shows(ev, FILTERS[categories], frozenset()):
+            console.print(format_event(ev), soft_wrap=True)
+    assert isinstance(console.file, io.StringIO)
+    return console.file.getvalue()
+
+
+@pytest.mark.parametrize("categories", ["all", "comms", "faults"])
+def test_pipe_output_is_what_rich_writes(events: list[Event], categories: str) -> None:
+    console = _pipe()
+    assert plain_output(console)
+    printer = TimelinePrinter(console, FILTERS[categories], total_iterations=3)
+    for ev in events:
+        printer(ev)
+    printer.close()
+    assert isinstance(console.file, io.StringIO)
+    out = console.file.getvalue()
+    assert out == _rich_reference(events, categories)
+    assert out.count("\n") >= 10
+
+
+def test_plain_text_is_the_styled_line_without_styles(events: list[Event]) -> None:
+    printable = [ev for ev in events if format_plain(ev).isprintable()]
+    assert len(printable) == len(events) - 3  # the tab, the control codes and the newline
+    for ev in printable:
+        assert format_plain(ev) == format_event(ev).plain
+
+
+def test_colour_recording_and_muted_consoles_go_through_rich(events: list[Event]) -> None:
+    assert not plain_output(Console(file=io.StringIO(), force_terminal=True, color_system="truecolor", _environ={}))
+    assert not plain_output(Console(file=io.StringIO(), color_system="standard", _environ={"FORCE_COLOR": "1"}))
+    assert not plain_output(Console(file=io.StringIO(), record=True, _environ={}))
+    assert not plain_output(Console(file=io.StringIO(), quiet=True, _environ={}))
+    coloured = Console(file=io.StringIO(), highlight=False, color_system="truecolor", force_terminal=False,
+                       _environ={"FORCE_COLOR": "1"})
+    printer = TimelinePrinter(coloured, FILTERS["all"])
+    printer(events[0])
+    assert isinstance(coloured.file, io.StringIO)
+    assert "\x1b[" in coloured.file.getvalue()  # styles still rendered where colour is on
