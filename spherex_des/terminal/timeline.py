@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable, Iterable
 from typing import TYPE_CHECKING
 
@@ -188,15 +189,21 @@ class TimelinePrinter:
         Show only events of these robots (team events are always shown).
     total_iterations : int
         Progress bar length (the mission's iteration limit).
+    batch_s : float
+        With the progress line, lines are printed together at most this often, s: rich redraws the
+        line after every print (1.4 ms), which is what printing one line at a time cost.
     """
 
     def __init__(self, console: Console, categories: Iterable[str], robots: Iterable[int] = (),
-                 total_iterations: int = 0) -> None:
+                 total_iterations: int = 0, batch_s: float = 0.1) -> None:
         self.console = console
         self.categories = frozenset(categories)
         self.robots = frozenset(robots)
         self.progress: Progress | None = None
         self._task = None
+        self.batch_s = batch_s
+        self._pending: list[Text] = []
+        self._print_at = 0.0
         if console.is_terminal and total_iterations > 0:
             from rich.progress import BarColumn, Progress, TextColumn  # the progress line: only on a terminal
 
@@ -217,7 +224,20 @@ class TimelinePrinter:
                 file.write(text + "\n")
                 file.flush()  # as rich does after each print: a reader of the pipe sees every line at once
                 return
+        if self.progress is not None:
+            self._pending.append(format_event(event))
+            now = time.monotonic()
+            if now >= self._print_at:
+                self._print_at = now + self.batch_s
+                self._print_pending()
+            return
         self.console.print(format_event(event), soft_wrap=True)
+
+    def _print_pending(self) -> None:
+        """Print the lines held back for the progress line, as one block."""
+        if self._pending:
+            self.console.print(Text("\n").join(self._pending), soft_wrap=True)
+            self._pending.clear()
 
     def __call__(self, event: Event) -> None:
         if shows(event, self.categories, self.robots):
@@ -229,7 +249,8 @@ class TimelinePrinter:
             self.progress.update(self._task, **update)  # type: ignore[arg-type]
 
     def close(self) -> None:
-        """Remove the progress line."""
+        """Print the lines held back and remove the progress line."""
         if self.progress is not None:
+            self._print_pending()
             self.progress.stop()
             self.progress = None

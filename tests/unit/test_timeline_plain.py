@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import io
+import re
 
 import pytest
 from rich.console import Console
@@ -80,3 +81,29 @@ def test_colour_recording_and_muted_consoles_go_through_rich(events: list[Event]
     printer(events[0])
     assert isinstance(coloured.file, io.StringIO)
     assert "\x1b[" in coloured.file.getvalue()  # styles still rendered where colour is on
+
+
+def test_with_the_progress_line_every_line_is_shown_in_order(events: list[Event]) -> None:
+    plain = _pipe()
+    reference = TimelinePrinter(plain, FILTERS["all"])
+    for ev in events:
+        reference(ev)
+    assert isinstance(plain.file, io.StringIO)
+    expected = plain.file.getvalue().splitlines()
+
+    terminal = Console(file=io.StringIO(), highlight=False, force_terminal=True, width=400, _environ={})
+    printer = TimelinePrinter(terminal, FILTERS["all"], total_iterations=3, batch_s=0.0)
+    held = TimelinePrinter(Console(file=io.StringIO(), force_terminal=True, width=400, _environ={}),
+                           FILTERS["all"], total_iterations=3, batch_s=3600.0)
+    for ev in events:
+        printer(ev)
+        held(ev)
+    assert held._pending  # held back for the next block ...
+    held.close()
+    assert not held._pending  # ... and printed when the run ends
+    printer.close()
+    assert printer.progress is None
+    assert isinstance(terminal.file, io.StringIO)
+    text = re.sub(r"\x1b\[[0-9;?]*[A-Za-z]", "", terminal.file.getvalue()).replace("\r", "\n")
+    wanted = set(expected)
+    assert [line for line in text.split("\n") if line in wanted] == expected
