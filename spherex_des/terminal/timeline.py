@@ -221,8 +221,11 @@ class TimelinePrinter:
             text = format_plain(event)
             if text.isprintable():
                 file = self.console.file
-                file.write(text + "\n")
-                file.flush()  # as rich does after each print: a reader of the pipe sees every line at once
+                try:
+                    file.write(text + "\n")
+                    file.flush()  # as rich does after each print: a reader of the pipe sees every line at once
+                except BrokenPipeError:  # the reader has gone (``| head``): rich's way out, exit code 1
+                    self.console.on_broken_pipe()
                 return
         if self.progress is not None:
             self._pending.append(format_event(event))

@@ -107,3 +107,25 @@ def test_with_the_progress_line_every_line_is_shown_in_order(events: list[Event]
     text = re.sub(r"\x1b\[[0-9;?]*[A-Za-z]", "", terminal.file.getvalue()).replace("\r", "\n")
     wanted = set(expected)
     assert [line for line in text.split("\n") if line in wanted] == expected
+
+
+class _ClosedPipe(io.StringIO):
+    def write(self, text: str) -> int:
+        raise BrokenPipeError(32, "Broken pipe")
+
+
+class _PipeConsole(Console):
+    broken = 0
+
+    def on_broken_pipe(self) -> None:  # rich's own also points stdout at /dev/null first
+        self.broken += 1
+        raise SystemExit(1)
+
+
+@pytest.mark.parametrize("line", ["plain text", "tab\there"])  # the direct path and rich's
+def test_a_closed_pipe_ends_the_run_as_rich_does(line: str) -> None:
+    console = _PipeConsole(file=_ClosedPipe(), highlight=False, _environ={})
+    printer = TimelinePrinter(console, FILTERS["all"])
+    with pytest.raises(SystemExit) as info:
+        printer(Event(1.0, "exploration_end", None, {"reason": line}))
+    assert info.value.code == 1 and console.broken == 1
