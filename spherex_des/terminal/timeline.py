@@ -2,14 +2,18 @@
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable, Iterable
+from typing import TYPE_CHECKING
 
 from rich.console import Console
-from rich.progress import BarColumn, Progress, TextColumn
 from rich.text import Text
 
 from spherex_des.events import Event
 from spherex_des.units import format_mission_clock
+
+if TYPE_CHECKING:
+    from rich.progress import Progress
 
 STYLE = {
     "mission": "bold yellow",
@@ -121,18 +125,39 @@ FORMATS: dict[str, Callable[[Event], str]] = {
 }
 
 
-def format_event(event: Event) -> Text:
-    """One timeline line for an event."""
+def _parts(event: Event) -> tuple[str, str, str, str]:
+    """The four pieces of a timeline line: clock, who (padded), kind (padded), body."""
     who = f"R{event.robot:02d}" if event.robot is not None else "team"
     fmt = FORMATS.get(event.kind)
     body = fmt(event) if fmt else " ".join(f"{k}={v}" for k, v in event.fields.items())
-    style = STYLE[event.category]
+    return format_mission_clock(event.t), f"  {who:<4}  ", f"{event.kind:<18}", body
+
+
+def format_event(event: Event) -> Text:
+    """One timeline line for an event."""
+    clock, who, kind, body = _parts(event)
     line = Text()
-    line.append(format_mission_clock(event.t), style="dim")
-    line.append(f"  {who:<4}  ")
-    line.append(f"{event.kind:<18}", style=style)
+    line.append(clock, style="dim")
+    line.append(who)
+    line.append(kind, style=STYLE[event.category])
     line.append(body)
     return line
+
+
+def format_plain(event: Event) -> str:
+    """The text of :func:`format_event` without its styles (rich also drops control characters)."""
+    return "".join(_parts(event))
+
+
+def plain_output(console: Console) -> bool:
+    """Whether ``console.print(text, soft_wrap=True)`` writes just ``text.plain`` and a newline.
+
+    True for a console that is not a terminal, has no colours, does not record and is not muted:
+    the usual pipe or file.  Lines of printable characters only are written that way (rich
+    removes control characters and expands tabs; those lines still go through rich).
+    """
+    return (not console.is_terminal and console.color_system is None and not console.record
+            and not console.quiet and not console.is_jupyter and not console.legacy_windows)
 
 
 def shows(event: Event, categories: frozenset[str], robots: frozenset[int]) -> bool:
@@ -164,25 +189,62 @@ class TimelinePrinter:
         Show only events of these robots (team events are always shown).
     total_iterations : int
         Progress bar length (the mission's iteration limit).
+    batch_s : float
+        With the progress line, lines are printed together at most this often, s: rich redraws the
+        line after every print (1.4 ms), which is what printing one line at a time cost.
     """
 
     def __init__(self, console: Console, categories: Iterable[str], robots: Iterable[int] = (),
-                 total_iterations: int = 0) -> None:
+                 total_iterations: int = 0, batch_s: float = 0.1) -> None:
         self.console = console
         self.categories = frozenset(categories)
         self.robots = frozenset(robots)
         self.progress: Progress | None = None
         self._task = None
+        self.batch_s = batch_s
+        self._pending: list[Text] = []
+        self._print_at = 0.0
         if console.is_terminal and total_iterations > 0:
+            from rich.progress import BarColumn, Progress, TextColumn  # the progress line: only on a terminal
+
             self.progress = Progress(TextColumn("{task.description}"), BarColumn(),
                                      TextColumn("iteration {task.completed:.0f}/{task.total:.0f}"),
                                      console=console, transient=True)
             self._task = self.progress.add_task("T+00:00:00.0", total=total_iterations)
             self.progress.start()
+        self._plain = self.progress is None and plain_output(console)
+
+    def _print(self, event: Event) -> None:
+        """Print one line; on a pipe, write its text directly (the bytes rich would write, without
+        building and rendering a styled ``Text``: 0.2 ms a line)."""
+        if self._plain:
+            text = format_plain(event)
+            if text.isprintable():
+                file = self.console.file
+                try:
+                    file.write(text + "\n")
+                    file.flush()  # as rich does after each print: a reader of the pipe sees every line at once
+                except BrokenPipeError:  # the reader has gone (``| head``): rich's way out, exit code 1
+                    self.console.on_broken_pipe()
+                return
+        if self.progress is not None:
+            self._pending.append(format_event(event))
+            now = time.monotonic()
+            if now >= self._print_at:
+                self._print_at = now + self.batch_s
+                self._print_pending()
+            return
+        self.console.print(format_event(event), soft_wrap=True)
+
+    def _print_pending(self) -> None:
+        """Print the lines held back for the progress line, as one block."""
+        if self._pending:
+            self.console.print(Text("\n").join(self._pending), soft_wrap=True)
+            self._pending.clear()
 
     def __call__(self, event: Event) -> None:
         if shows(event, self.categories, self.robots):
-            self.console.print(format_event(event), soft_wrap=True)
+            self._print(event)
         if self.progress is not None and self._task is not None:
             update: dict[str, object] = {"description": format_mission_clock(event.t)}
             if event.kind == "iteration":
@@ -190,7 +252,8 @@ class TimelinePrinter:
             self.progress.update(self._task, **update)  # type: ignore[arg-type]
 
     def close(self) -> None:
-        """Remove the progress line."""
+        """Print the lines held back and remove the progress line."""
         if self.progress is not None:
+            self._print_pending()
             self.progress.stop()
             self.progress = None
