@@ -47,6 +47,25 @@ def adjacency_rows(adjacency: Adjacency, positions: npt.NDArray[np.float64],
     return part
 
 
+def adjacency_to(adjacency: Adjacency, points: npt.NDArray[np.float64],
+                 others: npt.NDArray[np.float64]) -> npt.NDArray[np.bool_]:
+    """Links of each of ``points`` (m, 3) to each of ``others`` (n, 3), shape ``(m, n)``.
+
+    The value equals the block ``[n:, :n]`` of ``adjacency(vstack([others, points]))``: the rows of the
+    points, the columns of the others.  A link model with a ``links_to(points, others)`` method
+    (:class:`DiskModel`, :class:`OpticalAdjacency`) evaluates only those ``m * n`` pairs; any other
+    goes through :func:`adjacency_rows` and drops the columns of the points.
+    """
+    n, m = len(others), len(points)
+    method = getattr(adjacency, "links_to", None)
+    if method is None:
+        rows = adjacency_rows(adjacency, np.vstack([others, points]), np.arange(n, n + m))
+        block: npt.NDArray[np.bool_] = rows[:, :n]
+        return block
+    links: npt.NDArray[np.bool_] = np.asarray(method(points, others), dtype=bool).reshape(m, n)
+    return links
+
+
 class OpticalAdjacency:
     """A radio link model plus the optical links of a mirror trail to the base.
 
@@ -70,6 +89,10 @@ class OpticalAdjacency:
         """Rows of the radio links (see :func:`adjacency_rows`)."""
         return adjacency_rows(self.radio, positions, rows)
 
+    def links_to(self, points: npt.NDArray[np.float64], others: npt.NDArray[np.float64]) -> npt.NDArray[np.bool_]:
+        """Radio links of ``points`` to ``others`` (see :func:`adjacency_to`)."""
+        return adjacency_to(self.radio, points, others)
+
     def optical(self, points: npt.NDArray[np.float64],
                 mover_xyz: npt.NDArray[np.float64] | None = None) -> npt.NDArray[np.bool_]:
         """Which points have an optical path to the base (``mover_xyz``: see :data:`OpticalReach`)."""
@@ -88,6 +111,18 @@ class DiskModel:
     def rows(self, positions: npt.NDArray[np.float64], rows: npt.ArrayLike) -> npt.NDArray[np.bool_]:
         """Rows ``rows`` of the matrix, value for value (:func:`~spherex_des.comms.links.disk_rows`)."""
         return disk_rows(np.asarray(positions, dtype=float).reshape(-1, 3), rows, self.range_m)
+
+    def links_to(self, points: npt.NDArray[np.float64], others: npt.NDArray[np.float64]) -> npt.NDArray[np.bool_]:
+        """Links of ``points`` to ``others``, value for value the block of the full matrix (:func:`adjacency_to`).
+
+        The distance of each pair is computed by the same expression as in
+        :func:`~spherex_des.comms.links.disk_rows`, so it is the same number bit for bit.
+        """
+        a = np.asarray(points, dtype=float).reshape(-1, 3)
+        b = np.asarray(others, dtype=float).reshape(-1, 3)
+        diff = a[:, None, :] - b[None, :, :]
+        links: npt.NDArray[np.bool_] = np.sqrt(np.einsum("ijk,ijk->ij", diff, diff)) <= self.range_m
+        return links
 
 
 def disk_model(range_m: float) -> DiskModel:
@@ -118,11 +153,43 @@ class BudgetModel:
         return link_rows(positions, rows, self.comms, self.cave).adjacency
 
 
+#: Graphs up to this many nodes are labelled by a plain search (cheaper than building a sparse matrix).
+SMALL_GRAPH_NODES = 64
+
+
 def _components(adj: npt.NDArray[np.bool_]) -> tuple[int, npt.NDArray[np.int64]]:
-    if len(adj) == 0:
+    """Connected components of an undirected graph: their number and each node's label.
+
+    Labels count from 0 in the order of each component's lowest node, as
+    :func:`scipy.sparse.csgraph.connected_components` numbers them (a link in either direction
+    counts).  Small graphs are searched in plain Python, larger ones go to scipy.
+    """
+    n = len(adj)
+    if n == 0:
         return 0, np.zeros(0, dtype=np.int64)
-    n_comp, labels = connected_components(csr_matrix(adj), directed=False)
-    return int(n_comp), np.asarray(labels, dtype=np.int64)
+    if n > SMALL_GRAPH_NODES:
+        n_comp, labels = connected_components(csr_matrix(adj), directed=False)
+        return int(n_comp), np.asarray(labels, dtype=np.int64)
+    sym = np.asarray(adj, dtype=bool)
+    sym = sym | sym.T
+    neighbours: list[list[int]] = [[] for _ in range(n)]
+    src, dst = np.nonzero(sym)
+    for i, j in zip(src.tolist(), dst.tolist(), strict=True):
+        neighbours[i].append(j)
+    label = [-1] * n
+    n_comp = 0
+    for seed in range(n):
+        if label[seed] >= 0:
+            continue
+        label[seed] = n_comp
+        stack = [seed]
+        while stack:
+            for j in neighbours[stack.pop()]:
+                if label[j] < 0:
+                    label[j] = n_comp
+                    stack.append(j)
+        n_comp += 1
+    return n_comp, np.asarray(label, dtype=np.int64)
 
 
 class LinkCheck:
@@ -184,8 +251,8 @@ class LinkCheck:
             return np.zeros(0, dtype=bool)
         if n == 0 or self.free_to_roam:
             return np.ones(m, dtype=bool)
-        rows = adjacency_rows(self.adjacency, np.vstack([self.fixed, candidates_xyz]), np.arange(n, n + m))
-        touched = (rows[:, :n].astype(np.int64) @ self.onehot) > 0  # (m, n_comp)
+        links = adjacency_to(self.adjacency, np.asarray(candidates_xyz, dtype=float).reshape(m, 3), self.fixed)
+        touched = (links.astype(np.int64) @ self.onehot) > 0  # (m, n_comp)
         if self.optical is not None and self.anchor is not None:
             touched[self.optical(candidates_xyz, self.current), self.labels[self.anchor]] = True
         if self.anchor is None:
