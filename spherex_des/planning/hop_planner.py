@@ -88,23 +88,68 @@ class PlannerLimits:
     apex_per_distance: float = 0.25
 
 
+#: Samples of the first piece of a track read by :func:`hop_towards` (each further piece is 4 times longer).
+FIRST_PIECE_SAMPLES = 256
+
+
+def _sample_count(length_m: float, resolution_m: float) -> int:
+    """Samples of a track of ``length_m``: one every ~0.7 cell, both ends included."""
+    return max(2, int(np.ceil(length_m / (0.7 * resolution_m))) + 1)
+
+
+def _axis_cells(start_m: float, direction: float, s: npt.NDArray[np.float64], origin_m: float,
+                resolution_m: float) -> npt.NDArray[np.int64]:
+    """Cell index along one axis of the samples ``start + s * direction`` (m), in place on a scratch array.
+
+    The value is ``floor((start + s * direction - origin) / resolution)`` bit for bit (the same IEEE
+    operations in the same order).  It is monotone in ``s`` (every step is), so the extremes are at
+    the two ends of the track.
+    """
+    x = s * direction
+    x += start_m
+    x -= origin_m
+    x /= resolution_m
+    np.floor(x, out=x)
+    cells: npt.NDArray[np.int64] = x.astype(np.int64)
+    return cells
+
+
+def _ray_cells(known: KnownMap, start: npt.NDArray[np.float64], direction: npt.NDArray[np.float64],
+               s: npt.NDArray[np.float64]) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64], bool]:
+    """Rows and columns of the samples at distances ``s`` (m, ascending) along a ray; whether all lie on the map.
+
+    The indices are monotone along the ray, so the whole track lies on the map when both of its
+    ends do.
+    """
+    g = known.geometry
+    cols = _axis_cells(float(start[0]), float(direction[0]), s, g.origin_xy_m[0], g.resolution_m)
+    rows = _axis_cells(float(start[1]), float(direction[1]), s, g.origin_xy_m[1], g.resolution_m)
+    c_a, c_b, r_a, r_b = int(cols[0]), int(cols[-1]), int(rows[0]), int(rows[-1])
+    inside = (min(c_a, c_b) >= 0 and max(c_a, c_b) < g.shape[1]
+              and min(r_a, r_b) >= 0 and max(r_a, r_b) < g.shape[0])
+    return rows, cols, inside
+
+
 def _track(known: KnownMap, start: npt.NDArray[np.float64], direction: npt.NDArray[np.float64],
            length_m: float) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.uint8], npt.NDArray[np.float32]]:
-    """Sample the known map along a ray every ~0.7 cell: distances (m), states, ceilings (m)."""
+    """Sample the known map along a ray every ~0.7 cell: distances (m), states, ceilings (m).
+
+    Samples off the map read as rock with no headroom.
+    """
     g = known.geometry
-    n = max(2, int(np.ceil(length_m / (0.7 * g.resolution_m))) + 1)
+    n = _sample_count(length_m, g.resolution_m)
     s: npt.NDArray[np.float64] = np.arange(n, dtype=np.float64) * (length_m / (n - 1))
-    cols = np.floor((start[0] + s * direction[0] - g.origin_xy_m[0]) / g.resolution_m).astype(np.int64)
-    rows = np.floor((start[1] + s * direction[1] - g.origin_xy_m[1]) / g.resolution_m).astype(np.int64)
+    rows, cols, all_inside = _ray_cells(known, start, direction, s)
+    if all_inside:
+        flat = rows * g.shape[1] + cols
+        states: npt.NDArray[np.uint8] = known.state.reshape(-1).take(flat)
+        ceiling: npt.NDArray[np.float32] = known.truth.ceiling_m.reshape(-1).take(flat)
+        return s, states, ceiling
     inside = (rows >= 0) & (rows < g.shape[0]) & (cols >= 0) & (cols < g.shape[1])
     states = np.full(n, OCCUPIED, dtype=np.uint8)
     ceiling = np.zeros(n, dtype=np.float32)
-    if inside.all():
-        states = known.state[rows, cols]
-        ceiling = known.truth.ceiling_m[rows, cols]
-    else:
-        states[inside] = known.state[rows[inside], cols[inside]]
-        ceiling[inside] = known.truth.ceiling_m[rows[inside], cols[inside]]
+    states[inside] = known.state[rows[inside], cols[inside]]
+    ceiling[inside] = known.truth.ceiling_m[rows[inside], cols[inside]]
     return s, states, ceiling
 
 
@@ -161,9 +206,27 @@ def hop_towards(known: KnownMap, mover_xyz: npt.NDArray[np.float64], point_xy: n
     if dist < limits.min_hop_m:
         return None
     u = delta / dist
-    s, states, ceiling = _track(known, start, u, dist)
-    if np.any(states == OCCUPIED):
-        return None  # the direction crosses a known obstacle
+    # the states of the whole track first (an obstacle anywhere rules the direction out), read in
+    # growing pieces from the mover outwards so that a nearby obstacle ends the search early; the
+    # ceiling only up to the longest candidate hop
+    n_s = _sample_count(dist, g.resolution_m)
+    step = dist / (n_s - 1)
+    state = known.state.reshape(-1)
+    pieces: list[npt.NDArray[np.int64]] = []
+    lo, size = 0, FIRST_PIECE_SAMPLES
+    while lo < n_s:
+        hi = min(n_s, lo + size)
+        rows, cols, all_inside = _ray_cells(known, start, u, np.arange(lo, hi, dtype=np.float64) * step)
+        if not all_inside:
+            return None  # off the map counts as rock
+        piece = rows * g.shape[1] + cols
+        if (state.take(piece) == OCCUPIED).any():
+            return None  # the direction crosses a known obstacle
+        pieces.append(piece)
+        lo, size = hi, size * 4
+    flat = pieces[0] if len(pieces) == 1 else np.concatenate(pieces)
+    s: npt.NDArray[np.float64] = np.arange(n_s, dtype=np.float64) * step
+    states = state.take(flat)
     blocked = np.flatnonzero(states != FREE)
     path_max = float(s[blocked[0]]) - 0.5 * g.resolution_m if blocked.size else dist
     d_max = min(limits.hop_range_m, dist, path_max)
@@ -172,8 +235,9 @@ def hop_towards(known: KnownMap, mover_xyz: npt.NDArray[np.float64], point_xy: n
     n = int(np.floor((d_max - limits.min_hop_m) / limits.step_m + 1e-9)) + 1
     dists = d_max - limits.step_m * np.arange(n)
     # ceiling: the lowest ceiling over the track up to each candidate distance
-    low = np.minimum.accumulate(ceiling)
     k = np.minimum(np.searchsorted(s, dists, side="right") - 1, len(s) - 1)
+    # dists[0] = d_max is the longest candidate: no k exceeds k[0]
+    low = np.minimum.accumulate(known.truth.ceiling_m.reshape(-1).take(flat[: int(k[0]) + 1]))
     ok = limits.apex_per_distance * dists + limits.robot_radius_m <= low[k]
     pts = start[None, :] + dists[:, None] * u[None, :]
     if len(robots_xyz):

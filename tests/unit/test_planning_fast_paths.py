@@ -7,8 +7,10 @@ import pytest
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import connected_components
 
+from spherex_des.cave.grid import FREE, OCCUPIED, UNKNOWN, CaveMap, GridGeometry, paint_circles
+from spherex_des.cave.known import KnownMap
 from spherex_des.comms.links import disk_rows
-from spherex_des.planning import connectivity
+from spherex_des.planning import connectivity, hop_planner
 from spherex_des.planning.connectivity import (
     Adjacency,
     BudgetModel,
@@ -18,6 +20,7 @@ from spherex_des.planning.connectivity import (
     adjacency_to,
     disk_model,
 )
+from spherex_des.planning.hop_planner import HopPlan, PlannerLimits, _track, footprint_free, hop_towards
 from spherex_des.scenario.comms import Comms
 
 
@@ -134,3 +137,143 @@ def test_link_check_allows_equals_the_row_evaluation() -> None:
             for anchor in (0, None):
                 check = LinkCheck(fixed, cur, model, anchor)
                 assert np.array_equal(check.allows(cand), _allows_reference(check, cand))
+
+
+# --- the track sampler and the hop search -------------------------------------------------------
+
+
+def _track_reference(known: KnownMap, start: np.ndarray, direction: np.ndarray,
+                     length_m: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The track sampler as it was: every sample's inside test, 2-D fancy indexing."""
+    g = known.geometry
+    n = max(2, int(np.ceil(length_m / (0.7 * g.resolution_m))) + 1)
+    s = np.arange(n, dtype=np.float64) * (length_m / (n - 1))
+    cols = np.floor((start[0] + s * direction[0] - g.origin_xy_m[0]) / g.resolution_m).astype(np.int64)
+    rows = np.floor((start[1] + s * direction[1] - g.origin_xy_m[1]) / g.resolution_m).astype(np.int64)
+    inside = (rows >= 0) & (rows < g.shape[0]) & (cols >= 0) & (cols < g.shape[1])
+    states = np.full(n, OCCUPIED, dtype=np.uint8)
+    ceiling = np.zeros(n, dtype=np.float32)
+    if inside.all():
+        states = known.state[rows, cols]
+        ceiling = known.truth.ceiling_m[rows, cols]
+    else:
+        states[inside] = known.state[rows[inside], cols[inside]]
+        ceiling[inside] = known.truth.ceiling_m[rows[inside], cols[inside]]
+    return s, states, ceiling
+
+
+def _hop_towards_reference(known: KnownMap, mover_xyz: np.ndarray, point_xy: np.ndarray, robots_xyz: np.ndarray,
+                           limits: PlannerLimits, links: LinkCheck | None, attempt: int = 1) -> HopPlan | None:
+    """The hop search as it was: the whole track's states and ceilings, then the candidates."""
+    g = known.geometry
+    start = mover_xyz[:2].astype(float)
+    z = float(mover_xyz[2])
+    delta = point_xy - start
+    dist = float(np.hypot(delta[0], delta[1]))
+    if dist < limits.min_hop_m:
+        return None
+    u = delta / dist
+    s, states, ceiling = _track_reference(known, start, u, dist)
+    if np.any(states == OCCUPIED):
+        return None
+    blocked = np.flatnonzero(states != FREE)
+    path_max = float(s[blocked[0]]) - 0.5 * g.resolution_m if blocked.size else dist
+    d_max = min(limits.hop_range_m, dist, path_max)
+    if d_max < limits.min_hop_m:
+        return None
+    n = int(np.floor((d_max - limits.min_hop_m) / limits.step_m + 1e-9)) + 1
+    dists = d_max - limits.step_m * np.arange(n)
+    low = np.minimum.accumulate(ceiling)
+    k = np.minimum(np.searchsorted(s, dists, side="right") - 1, len(s) - 1)
+    ok = limits.apex_per_distance * dists + limits.robot_radius_m <= low[k]
+    pts = start[None, :] + dists[:, None] * u[None, :]
+    if len(robots_xyz):
+        sep = np.hypot(pts[:, None, 0] - robots_xyz[None, :, 0], pts[:, None, 1] - robots_xyz[None, :, 1])
+        ok &= (sep >= limits.separation_m).all(axis=1)
+    idx = np.flatnonzero(ok)
+    if idx.size == 0:
+        return None
+    if links is not None:
+        idx = idx[links.allows(np.column_stack([pts[idx], np.full(len(idx), z)]))]
+    for lo in range(0, idx.size, 8):
+        chunk = idx[lo : lo + 8]
+        good = chunk[footprint_free(known, pts[chunk], limits.footprint_m)]
+        if good.size:
+            best = int(good[0])
+            return HopPlan((float(pts[best, 0]), float(pts[best, 1])), float(dists[best]),
+                           (float(point_xy[0]), float(point_xy[1])), attempt)
+    return None
+
+
+def _random_known(rng: np.random.Generator) -> KnownMap:
+    """A map with rock blobs, a low sloping ceiling in places, and explored patches with unknown gaps."""
+    res = float(rng.choice([0.01, 0.05, 0.1]))
+    shape = (int(rng.integers(30, 90)), int(rng.integers(60, 200)))
+    g = GridGeometry(res, (float(rng.uniform(-1.0, 1.0)), float(rng.uniform(-1.0, 1.0))), shape)
+    occ = np.zeros(shape, dtype=bool)
+    x0, y0 = g.origin_xy_m
+    w, h = shape[1] * res, shape[0] * res
+    circles = [(x0 + float(rng.uniform(0, w)), y0 + float(rng.uniform(0, h)), float(rng.uniform(0.5, 4.0)) * res * 3)
+               for _ in range(int(rng.integers(0, 6)))]
+    paint_circles(occ, g, circles)
+    ramp = np.linspace(0.3, 3.0, shape[1], dtype=np.float32)[None, :] + np.zeros((shape[0], 1), dtype=np.float32)
+    ceiling = np.where(occ, 0.0, ramp * float(rng.uniform(0.2, 2.0))).astype(np.float32)
+    known = KnownMap(CaveMap(g, occ, ceiling, (x0 + res, y0 + res)))
+    known.state[:] = np.where(occ, OCCUPIED, FREE)
+    for _ in range(int(rng.integers(0, 4))):
+        r, c = int(rng.integers(0, shape[0])), int(rng.integers(0, shape[1]))
+        known.state[r : r + int(rng.integers(1, 20)), c : c + int(rng.integers(1, 40))] = UNKNOWN
+    return known
+
+
+def _random_point(rng: np.random.Generator, known: KnownMap, margin_cells: float) -> np.ndarray:
+    g = known.geometry
+    lo = np.array(g.origin_xy_m) - margin_cells * g.resolution_m
+    hi = np.array(g.origin_xy_m) + (np.array(g.shape[::-1]) + margin_cells) * g.resolution_m
+    return rng.uniform(lo, hi)
+
+
+def test_track_equals_the_reference_sampler() -> None:
+    rng = np.random.default_rng(21)
+    for _ in range(60):
+        known = _random_known(rng)
+        for _ in range(30):
+            start = _random_point(rng, known, 5.0)
+            end = _random_point(rng, known, 5.0)
+            delta = end - start
+            length = float(np.hypot(*delta))
+            if length == 0.0:
+                continue
+            got = _track(known, start, delta / length, length)
+            want = _track_reference(known, start, delta / length, length)
+            for a, b in zip(got, want, strict=True):
+                assert a.dtype == b.dtype and np.array_equal(a, b)
+
+
+@pytest.mark.parametrize("first_piece", [1, 7, hop_planner.FIRST_PIECE_SAMPLES])
+def test_hop_towards_equals_the_reference_search(first_piece: int, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Also with short pieces, so that tracks of many pieces (and obstacles in later ones) are covered."""
+    monkeypatch.setattr(hop_planner, "FIRST_PIECE_SAMPLES", first_piece)
+    rng = np.random.default_rng(22)
+    tried = found = 0
+    for _ in range(50):
+        known = _random_known(rng)
+        g = known.geometry
+        scale = g.resolution_m * min(g.shape)
+        limits = PlannerLimits(hop_range_m=float(rng.uniform(0.3, 1.0)) * scale, min_hop_m=2 * g.resolution_m,
+                               step_m=g.resolution_m * float(rng.choice([0.5, 1.0, 2.5])),
+                               footprint_m=g.resolution_m * float(rng.uniform(0.0, 3.0)),
+                               separation_m=g.resolution_m * 3, tries=1, robot_radius_m=0.1 * scale,
+                               apex_per_distance=float(rng.choice([0.0, 0.25, 1.0])))
+        robots = np.column_stack([_random_point(rng, known, 0.0)[None, :].repeat(4, 0)
+                                  + rng.normal(0, scale / 4, (4, 2)), np.zeros(4)])
+        fixed = np.vstack([robots, [[g.origin_xy_m[0], g.origin_xy_m[1], 0.0]]])
+        for _ in range(25):
+            mover = np.append(_random_point(rng, known, 2.0), float(rng.uniform(0, 1)))
+            point = _random_point(rng, known, 2.0)
+            links = None if rng.random() < 0.3 else LinkCheck(fixed, mover, disk_model(scale / 2), len(fixed) - 1)
+            want = _hop_towards_reference(known, mover, point, robots, limits, links, 3)
+            assert hop_towards(known, mover, point, robots, limits, links, 3) == want
+            tried += 1
+            found += want is not None
+    assert found > tried // 10  # the comparison covers plans, not only refusals
