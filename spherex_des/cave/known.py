@@ -76,15 +76,23 @@ class KnownMap:
         if n_new == 0:
             return 0
         rock = self.truth.occupied[window]
-        new_rock = new & rock
-        sub[new_rock] = OCCUPIED
-        sub[new & ~rock] = FREE
+        n_rock = int(np.count_nonzero(new & rock))
+        np.copyto(sub, np.where(rock, np.uint8(OCCUPIED), np.uint8(FREE)), where=new)
         self.explored_cells += n_new
-        self.explored_free += n_new - int(np.count_nonzero(new_rock))
-        self._update_frontier(window)
+        self.explored_free += n_new - n_rock
+        # only cells next to a changed one can enter or leave the frontier: the changed cells' box
+        r_any = np.flatnonzero(new.any(axis=1))
+        c_any = np.flatnonzero(new.any(axis=0))
+        r0, c0 = int(window[0].start), int(window[1].start)
+        self._update_frontier((slice(r0 + int(r_any[0]), r0 + int(r_any[-1]) + 1),
+                               slice(c0 + int(c_any[0]), c0 + int(c_any[-1]) + 1)))
         return n_new
 
     def _update_frontier(self, window: tuple[slice, slice]) -> None:
+        """Re-evaluate the frontier around ``window`` (grown by one cell), where cells changed state.
+
+        Cells entering and leaving the frontier are applied to the index set in row-major order.
+        """
         rows, cols = self.geometry.shape
         r0 = max(0, int(window[0].start) - 1)
         r1 = min(rows, int(window[0].stop) + 1)
@@ -94,12 +102,17 @@ class KnownMap:
         pr0, pr1, pc0, pc1 = max(0, r0 - 1), min(rows, r1 + 1), max(0, c0 - 1), min(cols, c1 + 1)
         front = frontier_of(self.state[pr0:pr1, pc0:pc1])[r0 - pr0 : r1 - pr0, c0 - pc0 : c1 - pc0]
         old = self.frontier[r0:r1, c0:c1]
-        added = np.argwhere(front & ~old)
-        removed = np.argwhere(old & ~front)
-        if len(removed):
-            self.frontier_set.discard_many(((removed[:, 0] + r0) * cols + removed[:, 1] + c0).tolist())
-        if len(added):
-            self.frontier_set.add_many(((added[:, 0] + r0) * cols + added[:, 1] + c0).tolist())
+        changed = np.flatnonzero(front ^ old)  # row-major in the window
+        if changed.size:
+            w_rows, w_cols = np.divmod(changed, c1 - c0)
+            flat = (w_rows + r0) * cols + w_cols + c0
+            entering = front[w_rows, w_cols]
+            removed = flat[~entering]
+            added = flat[entering]
+            if removed.size:
+                self.frontier_set.discard_many(removed.tolist())
+            if added.size:
+                self.frontier_set.add_many(added.tolist())
         self.frontier[r0:r1, c0:c1] = front
 
     def frontier_cells(self) -> npt.NDArray[np.int64]:

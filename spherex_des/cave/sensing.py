@@ -87,6 +87,15 @@ class RayStencil:
         Index of the ray nearest in bearing to each disk cell.
     ray_flat, disk_flat : ndarray of int
         The same window cells as flat indices (row-major, width ``2 * half + 1``).
+    disk_mask : ndarray of bool, shape ((2 * half + 1) ** 2,)
+        The vision disk as a flat window mask (what an unobstructed scan sees).
+    by_ray_flat : ndarray of int
+        ``disk_flat`` grouped by ray, each ray's cells by ascending distance.
+    by_ray_start : ndarray of int, shape (n_rays + 1,)
+        Where each ray's group starts in ``by_ray_flat`` (and the end of the last).
+    seen_count : ndarray of int, shape (n_rays, n_steps)
+        ``seen_count[r, i]``: how many cells of ray ``r`` lie no farther than ``steps[i] + 0.5`` --
+        those a ray stopped at sample ``i`` sees (a prefix of its group).
     """
 
     half: int
@@ -99,6 +108,10 @@ class RayStencil:
     disk_ray: npt.NDArray[np.int64]
     ray_flat: npt.NDArray[np.intp]
     disk_flat: npt.NDArray[np.intp]
+    disk_mask: npt.NDArray[np.bool_]
+    by_ray_flat: npt.NDArray[np.intp]
+    by_ray_start: npt.NDArray[np.int64]
+    seen_count: npt.NDArray[np.int64]
 
 
 @lru_cache(maxsize=32)
@@ -119,7 +132,62 @@ def ray_stencil(radius_cells: float) -> RayStencil:
     size = 2 * half + 1
     ray_flat = (ray_rows * size + ray_cols).astype(np.intp)
     disk_flat = ((drr + half) * size + dcc + half).astype(np.intp)
-    return RayStencil(half, ray_rows, ray_cols, steps, drr + half, dcc + half, rho, ray, ray_flat, disk_flat)
+    disk_mask = np.zeros(size * size, dtype=bool)
+    disk_mask[disk_flat] = True
+    order = np.lexsort((rho, ray))  # by ray, then by distance
+    start = np.searchsorted(ray[order], np.arange(n_rays + 1)).astype(np.int64)
+    reach = steps + 0.5  # the same sums as the scan's ``stop + 0.5``
+    seen_count = np.zeros((n_rays, steps.size), dtype=np.int64)
+    rho_sorted = rho[order]
+    for r in range(n_rays):
+        seen_count[r] = np.searchsorted(rho_sorted[start[r] : start[r + 1]], reach, side="right")
+    return RayStencil(half, ray_rows, ray_cols, steps, drr + half, dcc + half, rho, ray, ray_flat, disk_flat,
+                      disk_mask, disk_flat[order], start, seen_count)
+
+
+def _shadow(st: RayStencil, hit: npt.NDArray[np.int64], first: npt.NDArray[np.int64]) -> npt.NDArray[np.intp]:
+    """Window cells of the disk hidden behind rock: on each ray ``hit[j]`` (stopped at sample ``first[j]``),
+    the cells beyond the ones it sees."""
+    lo = st.by_ray_start[hit] + st.seen_count[hit, first]
+    length = st.by_ray_start[hit + 1] - lo
+    total = int(length.sum())
+    if total == 0:
+        return np.zeros(0, dtype=np.intp)
+    # concatenated ranges lo[j] .. lo[j] + length[j]
+    offsets = np.cumsum(length) - length
+    idx = np.repeat(lo - offsets, length) + np.arange(total)
+    hidden: npt.NDArray[np.intp] = st.by_ray_flat[idx]
+    return hidden
+
+
+def seen_window(st: RayStencil, occ: npt.NDArray[np.bool_]) -> npt.NDArray[np.bool_]:
+    """The cells of the square window ``occ`` (rock, centred on the sensor) in line of sight.
+
+    Each ray stops at its first rock sample; a disk cell is seen when it lies no farther than the stop
+    of its nearest ray plus half a cell.  The seen cells of a ray are a prefix of its group (cells by
+    distance), so only the hidden tails of the rays that hit rock are worked out.
+
+    Parameters
+    ----------
+    st : RayStencil
+        The scan's stencil.
+    occ : ndarray of bool, shape (2 * half + 1, 2 * half + 1)
+        Rock in the window.
+
+    Returns
+    -------
+    ndarray of bool
+        Seen cells, same shape as ``occ``.
+    """
+    size = 2 * st.half + 1
+    mask = st.disk_mask.copy()
+    if st.steps.size and occ.any():
+        along = occ.reshape(-1).take(st.ray_flat)
+        first = along.argmax(axis=1)
+        hit = np.flatnonzero(along[np.arange(len(first)), first])
+        if hit.size:
+            mask[_shadow(st, hit, first[hit])] = False
+    return mask.reshape(size, size)
 
 
 def raycast_scan(known: KnownMap, x_m: float, y_m: float, radius_m: float) -> int:
@@ -153,15 +221,7 @@ def raycast_scan(known: KnownMap, x_m: float, y_m: float, radius_m: float) -> in
     c_lo, c_hi = max(0, col - h), min(cols, col + h + 1)
     occ[r_lo - (row - h) : r_hi - (row - h), c_lo - (col - h) : c_hi - (col - h)] = \
         known.truth.occupied[r_lo:r_hi, c_lo:c_hi]
-    if st.steps.size:
-        along = occ.ravel()[st.ray_flat]
-        first = along.argmax(axis=1)
-        stop = np.where(along[np.arange(len(first)), first], st.steps[first], np.inf)
-    else:
-        stop = np.full(1, np.inf)
-    seen_disk = st.disk_rho <= stop[st.disk_ray] + 0.5
-    mask = np.zeros((size, size), dtype=bool)
-    mask.ravel()[st.disk_flat[seen_disk]] = True
+    mask = seen_window(st, occ)
     sub = mask[r_lo - (row - h) : r_hi - (row - h), c_lo - (col - h) : c_hi - (col - h)]
     return known.reveal((slice(r_lo, r_hi), slice(c_lo, c_hi)), sub)
 

@@ -6,7 +6,7 @@ import numpy as np
 
 from spherex_des.cave.grid import FREE, OCCUPIED, UNKNOWN, CaveMap, GridGeometry
 from spherex_des.cave.known import KnownMap
-from spherex_des.cave.sensing import disk_scan, raycast_scan
+from spherex_des.cave.sensing import RayStencil, disk_scan, ray_stencil, raycast_scan, seen_window
 
 
 def _known(occupied: np.ndarray) -> KnownMap:
@@ -95,3 +95,40 @@ def test_raycast_agrees_with_brute_force_line_of_sight() -> None:
         total += int(disk.sum())
     # the two differ only in cells grazed by a shadow edge
     assert agree / total > 0.97
+
+
+def _seen_window_reference(st: RayStencil, occ: np.ndarray) -> np.ndarray:
+    """The line-of-sight mask as it was computed: every disk cell against its ray's stop."""
+    size = 2 * st.half + 1
+    if st.steps.size:
+        along = occ.ravel()[st.ray_flat]
+        first = along.argmax(axis=1)
+        stop = np.where(along[np.arange(len(first)), first], st.steps[first], np.inf)
+    else:
+        stop = np.full(1, np.inf)
+    seen_disk = st.disk_rho <= stop[st.disk_ray] + 0.5
+    mask = np.zeros((size, size), dtype=bool)
+    mask.ravel()[st.disk_flat[seen_disk]] = True
+    return mask
+
+
+def test_seen_window_equals_the_per_cell_reference() -> None:
+    """The shadow-tail computation gives the same cells as comparing every disk cell with its ray's stop."""
+    rng = np.random.default_rng(31)
+    for radius in (0.4, 1.0, 1.5, 2.0, 3.7, 8.0, 12.5, 40.0):
+        st = ray_stencil(radius)
+        size = 2 * st.half + 1
+        for density in (0.0, 0.001, 0.02, 0.2, 0.9):
+            for _ in range(4):
+                occ = rng.random((size, size)) < density
+                if rng.random() < 0.5 and size > 2:  # a straight wall, as at a map edge
+                    occ[: int(rng.integers(0, size // 2 + 1)), :] = True
+                occ[st.half, st.half] = False
+                assert np.array_equal(seen_window(st, occ), _seen_window_reference(st, occ))
+
+
+def test_stencil_groups_every_disk_cell_once() -> None:
+    st = ray_stencil(6.3)
+    assert sorted(st.by_ray_flat.tolist()) == sorted(st.disk_flat.tolist())
+    assert st.by_ray_start[0] == 0 and st.by_ray_start[-1] == len(st.disk_flat)
+    assert int(st.disk_mask.sum()) == len(st.disk_flat)
