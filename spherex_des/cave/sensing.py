@@ -136,11 +136,11 @@ def ray_stencil(radius_cells: float) -> RayStencil:
     disk_mask[disk_flat] = True
     order = np.lexsort((rho, ray))  # by ray, then by distance
     start = np.searchsorted(ray[order], np.arange(n_rays + 1)).astype(np.int64)
-    reach = steps + 0.5  # the same sums as the scan's ``stop + 0.5``
-    seen_count = np.zeros((n_rays, steps.size), dtype=np.int64)
-    rho_sorted = rho[order]
-    for r in range(n_rays):
-        seen_count[r] = np.searchsorted(rho_sorted[start[r] : start[r + 1]], reach, side="right")
+    # a cell is seen by a ray stopped at sample i when rho <= steps[i] + 0.5 (the scan's own sum):
+    # from sample ``need`` on; count the cells of each ray by ``need``, then accumulate
+    need = np.searchsorted(steps + 0.5, rho, side="left")
+    per_need = np.bincount(ray * (steps.size + 1) + need, minlength=n_rays * (steps.size + 1))
+    seen_count = np.cumsum(per_need.reshape(n_rays, steps.size + 1), axis=1)[:, : steps.size].astype(np.int64)
     return RayStencil(half, ray_rows, ray_cols, steps, drr + half, dcc + half, rho, ray, ray_flat, disk_flat,
                       disk_mask, disk_flat[order], start, seen_count)
 

@@ -88,10 +88,6 @@ class PlannerLimits:
     apex_per_distance: float = 0.25
 
 
-#: Samples of the first piece of a track read by :func:`hop_towards` (each further piece is 4 times longer).
-FIRST_PIECE_SAMPLES = 256
-
-
 def _sample_count(length_m: float, resolution_m: float) -> int:
     """Samples of a track of ``length_m``: one every ~0.7 cell, both ends included."""
     return max(2, int(np.ceil(length_m / (0.7 * resolution_m))) + 1)
@@ -206,27 +202,17 @@ def hop_towards(known: KnownMap, mover_xyz: npt.NDArray[np.float64], point_xy: n
     if dist < limits.min_hop_m:
         return None
     u = delta / dist
-    # the states of the whole track first (an obstacle anywhere rules the direction out), read in
-    # growing pieces from the mover outwards so that a nearby obstacle ends the search early; the
+    # the states of the whole track first (an obstacle anywhere rules the direction out), the
     # ceiling only up to the longest candidate hop
     n_s = _sample_count(dist, g.resolution_m)
-    step = dist / (n_s - 1)
-    state = known.state.reshape(-1)
-    pieces: list[npt.NDArray[np.int64]] = []
-    lo, size = 0, FIRST_PIECE_SAMPLES
-    while lo < n_s:
-        hi = min(n_s, lo + size)
-        rows, cols, all_inside = _ray_cells(known, start, u, np.arange(lo, hi, dtype=np.float64) * step)
-        if not all_inside:
-            return None  # off the map counts as rock
-        piece = rows * g.shape[1] + cols
-        if (state.take(piece) == OCCUPIED).any():
-            return None  # the direction crosses a known obstacle
-        pieces.append(piece)
-        lo, size = hi, size * 4
-    flat = pieces[0] if len(pieces) == 1 else np.concatenate(pieces)
-    s: npt.NDArray[np.float64] = np.arange(n_s, dtype=np.float64) * step
-    states = state.take(flat)
+    s: npt.NDArray[np.float64] = np.arange(n_s, dtype=np.float64) * (dist / (n_s - 1))
+    rows, cols, all_inside = _ray_cells(known, start, u, s)
+    if not all_inside:
+        return None  # off the map counts as rock
+    flat = rows * g.shape[1] + cols
+    states = known.state.reshape(-1).take(flat)
+    if (states == OCCUPIED).any():
+        return None  # the direction crosses a known obstacle
     blocked = np.flatnonzero(states != FREE)
     path_max = float(s[blocked[0]]) - 0.5 * g.resolution_m if blocked.size else dist
     d_max = min(limits.hop_range_m, dist, path_max)

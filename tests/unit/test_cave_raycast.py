@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from spherex_des.cave.grid import FREE, OCCUPIED, UNKNOWN, CaveMap, GridGeometry
 from spherex_des.cave.known import KnownMap
@@ -127,8 +128,12 @@ def test_seen_window_equals_the_per_cell_reference() -> None:
                 assert np.array_equal(seen_window(st, occ), _seen_window_reference(st, occ))
 
 
-def test_stencil_groups_every_disk_cell_once() -> None:
-    st = ray_stencil(6.3)
+@pytest.mark.parametrize("radius", [0.5, 1.0, 6.3, 20.7])
+def test_stencil_groups_every_disk_cell_once(radius: float) -> None:
+    st = ray_stencil(radius)
     assert sorted(st.by_ray_flat.tolist()) == sorted(st.disk_flat.tolist())
     assert st.by_ray_start[0] == 0 and st.by_ray_start[-1] == len(st.disk_flat)
     assert int(st.disk_mask.sum()) == len(st.disk_flat)
+    for r in range(len(st.by_ray_start) - 1):
+        rho = np.sort(st.disk_rho[st.disk_ray == r])
+        assert st.seen_count[r].tolist() == [int(np.count_nonzero(rho <= k + 0.5)) for k in st.steps]

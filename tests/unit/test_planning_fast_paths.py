@@ -10,7 +10,7 @@ from scipy.sparse.csgraph import connected_components
 from spherex_des.cave.grid import FREE, OCCUPIED, UNKNOWN, CaveMap, GridGeometry, paint_circles
 from spherex_des.cave.known import KnownMap
 from spherex_des.comms.links import disk_rows
-from spherex_des.planning import connectivity, hop_planner
+from spherex_des.planning import connectivity
 from spherex_des.planning.connectivity import (
     Adjacency,
     BudgetModel,
@@ -250,10 +250,7 @@ def test_track_equals_the_reference_sampler() -> None:
                 assert a.dtype == b.dtype and np.array_equal(a, b)
 
 
-@pytest.mark.parametrize("first_piece", [1, 7, hop_planner.FIRST_PIECE_SAMPLES])
-def test_hop_towards_equals_the_reference_search(first_piece: int, monkeypatch: pytest.MonkeyPatch) -> None:
-    """Also with short pieces, so that tracks of many pieces (and obstacles in later ones) are covered."""
-    monkeypatch.setattr(hop_planner, "FIRST_PIECE_SAMPLES", first_piece)
+def test_hop_towards_equals_the_reference_search() -> None:
     rng = np.random.default_rng(22)
     tried = found = 0
     for _ in range(50):
