@@ -93,37 +93,38 @@ def _sample_count(length_m: float, resolution_m: float) -> int:
     return max(2, int(np.ceil(length_m / (0.7 * resolution_m))) + 1)
 
 
-def _axis_cells(start_m: float, direction: float, s: npt.NDArray[np.float64], origin_m: float,
-                resolution_m: float) -> npt.NDArray[np.int64]:
-    """Cell index along one axis of the samples ``start + s * direction`` (m), in place on a scratch array.
+def _axis_position(start_m: float, direction: float, s: npt.NDArray[np.float64], origin_m: float,
+                   resolution_m: float) -> npt.NDArray[np.float64]:
+    """Position along one grid axis of the samples ``start + s * direction`` (m), in cells, not floored.
 
-    The value is ``floor((start + s * direction - origin) / resolution)`` bit for bit (the same IEEE
-    operations in the same order).  It is monotone in ``s`` (every step is), so the extremes are at
-    the two ends of the track.
+    The value is ``(start + s * direction - origin) / resolution`` bit for bit: the same IEEE operations
+    in the same order (subtracting an origin of 0.0 changes no value, so it is skipped).  It is
+    monotone in ``s`` (every step is), so its extremes are at the two ends of the track.
     """
     x = s * direction
     x += start_m
-    x -= origin_m
+    if origin_m != 0.0:
+        x -= origin_m
     x /= resolution_m
-    np.floor(x, out=x)
-    cells: npt.NDArray[np.int64] = x.astype(np.int64)
-    return cells
+    return x
 
 
 def _ray_cells(known: KnownMap, start: npt.NDArray[np.float64], direction: npt.NDArray[np.float64],
-               s: npt.NDArray[np.float64]) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64], bool]:
-    """Rows and columns of the samples at distances ``s`` (m, ascending) along a ray; whether all lie on the map.
+               s: npt.NDArray[np.float64]) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64]] | None:
+    """Rows and columns of the samples at distances ``s`` (m, ascending) along a ray, or ``None`` if one is off the map.
 
-    The indices are monotone along the ray, so the whole track lies on the map when both of its
-    ends do.
+    The positions are monotone along the ray, so the whole track lies on the map when both of its
+    ends do; on the map they are not negative, and truncation gives the same cell as the floor.
     """
     g = known.geometry
-    cols = _axis_cells(float(start[0]), float(direction[0]), s, g.origin_xy_m[0], g.resolution_m)
-    rows = _axis_cells(float(start[1]), float(direction[1]), s, g.origin_xy_m[1], g.resolution_m)
-    c_a, c_b, r_a, r_b = int(cols[0]), int(cols[-1]), int(rows[0]), int(rows[-1])
-    inside = (min(c_a, c_b) >= 0 and max(c_a, c_b) < g.shape[1]
-              and min(r_a, r_b) >= 0 and max(r_a, r_b) < g.shape[0])
-    return rows, cols, inside
+    xs = _axis_position(float(start[0]), float(direction[0]), s, g.origin_xy_m[0], g.resolution_m)
+    ys = _axis_position(float(start[1]), float(direction[1]), s, g.origin_xy_m[1], g.resolution_m)
+    x_a, x_b, y_a, y_b = float(xs[0]), float(xs[-1]), float(ys[0]), float(ys[-1])
+    # floor(x) lies in [0, n) exactly when x does (n an integer)
+    if not (min(x_a, x_b) >= 0.0 and max(x_a, x_b) < g.shape[1]
+            and min(y_a, y_b) >= 0.0 and max(y_a, y_b) < g.shape[0]):
+        return None
+    return ys.astype(np.int64), xs.astype(np.int64)
 
 
 def _track(known: KnownMap, start: npt.NDArray[np.float64], direction: npt.NDArray[np.float64],
@@ -135,12 +136,16 @@ def _track(known: KnownMap, start: npt.NDArray[np.float64], direction: npt.NDArr
     g = known.geometry
     n = _sample_count(length_m, g.resolution_m)
     s: npt.NDArray[np.float64] = np.arange(n, dtype=np.float64) * (length_m / (n - 1))
-    rows, cols, all_inside = _ray_cells(known, start, direction, s)
-    if all_inside:
-        flat = rows * g.shape[1] + cols
+    cells = _ray_cells(known, start, direction, s)
+    if cells is not None:
+        flat = cells[0] * g.shape[1] + cells[1]
         states: npt.NDArray[np.uint8] = known.state.reshape(-1).take(flat)
         ceiling: npt.NDArray[np.float32] = known.truth.ceiling_m.reshape(-1).take(flat)
         return s, states, ceiling
+    cols = np.floor(_axis_position(float(start[0]), float(direction[0]), s, g.origin_xy_m[0],
+                                   g.resolution_m)).astype(np.int64)
+    rows = np.floor(_axis_position(float(start[1]), float(direction[1]), s, g.origin_xy_m[1],
+                                   g.resolution_m)).astype(np.int64)
     inside = (rows >= 0) & (rows < g.shape[0]) & (cols >= 0) & (cols < g.shape[1])
     states = np.full(n, OCCUPIED, dtype=np.uint8)
     ceiling = np.zeros(n, dtype=np.float32)
@@ -206,10 +211,10 @@ def hop_towards(known: KnownMap, mover_xyz: npt.NDArray[np.float64], point_xy: n
     # ceiling only up to the longest candidate hop
     n_s = _sample_count(dist, g.resolution_m)
     s: npt.NDArray[np.float64] = np.arange(n_s, dtype=np.float64) * (dist / (n_s - 1))
-    rows, cols, all_inside = _ray_cells(known, start, u, s)
-    if not all_inside:
+    cells = _ray_cells(known, start, u, s)
+    if cells is None:
         return None  # off the map counts as rock
-    flat = rows * g.shape[1] + cols
+    flat = cells[0] * g.shape[1] + cells[1]
     states = known.state.reshape(-1).take(flat)
     if (states == OCCUPIED).any():
         return None  # the direction crosses a known obstacle

@@ -209,7 +209,8 @@ def _random_known(rng: np.random.Generator) -> KnownMap:
     """A map with rock blobs, a low sloping ceiling in places, and explored patches with unknown gaps."""
     res = float(rng.choice([0.01, 0.05, 0.1]))
     shape = (int(rng.integers(30, 90)), int(rng.integers(60, 200)))
-    g = GridGeometry(res, (float(rng.uniform(-1.0, 1.0)), float(rng.uniform(-1.0, 1.0))), shape)
+    origin = (0.0, 0.0) if rng.random() < 0.5 else (float(rng.uniform(-1.0, 1.0)), float(rng.uniform(-1.0, 1.0)))
+    g = GridGeometry(res, origin, shape)
     occ = np.zeros(shape, dtype=bool)
     x0, y0 = g.origin_xy_m
     w, h = shape[1] * res, shape[0] * res
