@@ -96,6 +96,8 @@ class RayStencil:
     seen_count : ndarray of int, shape (n_rays, n_steps)
         ``seen_count[r, i]``: how many cells of ray ``r`` lie no farther than ``steps[i] + 0.5`` --
         those a ray stopped at sample ``i`` sees (a prefix of its group).
+    ray_box : ndarray of int, shape (4, n_rays)
+        Lowest and highest window row, lowest and highest window column of each ray's samples.
     """
 
     half: int
@@ -112,6 +114,7 @@ class RayStencil:
     by_ray_flat: npt.NDArray[np.intp]
     by_ray_start: npt.NDArray[np.int64]
     seen_count: npt.NDArray[np.int64]
+    ray_box: npt.NDArray[np.int64]
 
 
 @lru_cache(maxsize=32)
@@ -141,8 +144,12 @@ def ray_stencil(radius_cells: float) -> RayStencil:
     need = np.searchsorted(steps + 0.5, rho, side="left")
     per_need = np.bincount(ray * (steps.size + 1) + need, minlength=n_rays * (steps.size + 1))
     seen_count = np.cumsum(per_need.reshape(n_rays, steps.size + 1), axis=1)[:, : steps.size].astype(np.int64)
+    if steps.size:
+        ray_box = np.stack([ray_rows.min(axis=1), ray_rows.max(axis=1), ray_cols.min(axis=1), ray_cols.max(axis=1)])
+    else:
+        ray_box = np.zeros((4, n_rays), dtype=np.int64)
     return RayStencil(half, ray_rows, ray_cols, steps, drr + half, dcc + half, rho, ray, ray_flat, disk_flat,
-                      disk_mask, disk_flat[order], start, seen_count)
+                      disk_mask, disk_flat[order], start, seen_count, ray_box.astype(np.int64))
 
 
 def _shadow(st: RayStencil, hit: npt.NDArray[np.int64], first: npt.NDArray[np.int64]) -> npt.NDArray[np.intp]:
@@ -165,7 +172,8 @@ def seen_window(st: RayStencil, occ: npt.NDArray[np.bool_]) -> npt.NDArray[np.bo
 
     Each ray stops at its first rock sample; a disk cell is seen when it lies no farther than the stop
     of its nearest ray plus half a cell.  The seen cells of a ray are a prefix of its group (cells by
-    distance), so only the hidden tails of the rays that hit rock are worked out.
+    distance), so only the hidden tails of the rays that hit rock are worked out, and only the rays
+    that pass through the box around the window's rock are cast.
 
     Parameters
     ----------
@@ -181,12 +189,22 @@ def seen_window(st: RayStencil, occ: npt.NDArray[np.bool_]) -> npt.NDArray[np.bo
     """
     size = 2 * st.half + 1
     mask = st.disk_mask.copy()
-    if st.steps.size and occ.any():
-        along = occ.reshape(-1).take(st.ray_flat)
+    if not st.steps.size:
+        return mask.reshape(size, size)
+    rock_rows = np.flatnonzero(occ.any(axis=1))
+    if not rock_rows.size:
+        return mask.reshape(size, size)
+    rock_cols = np.flatnonzero(occ.any(axis=0))
+    # only a ray with a sample in the box around the rock can hit it
+    box = st.ray_box
+    near = np.flatnonzero((box[1] >= rock_rows[0]) & (box[0] <= rock_rows[-1])
+                          & (box[3] >= rock_cols[0]) & (box[2] <= rock_cols[-1]))
+    if near.size:
+        along = occ.reshape(-1).take(st.ray_flat[near])
         first = along.argmax(axis=1)
-        hit = np.flatnonzero(along[np.arange(len(first)), first])
-        if hit.size:
-            mask[_shadow(st, hit, first[hit])] = False
+        hits = along[np.arange(len(near)), first]
+        if hits.any():
+            mask[_shadow(st, near[hits], first[hits])] = False
     return mask.reshape(size, size)
 
 

@@ -126,6 +126,12 @@ def test_seen_window_equals_the_per_cell_reference() -> None:
                     occ[: int(rng.integers(0, size // 2 + 1)), :] = True
                 occ[st.half, st.half] = False
                 assert np.array_equal(seen_window(st, occ), _seen_window_reference(st, occ))
+        for _ in range(12):  # a small block of rock: most rays pass outside its box
+            occ = np.zeros((size, size), dtype=bool)
+            r, c = int(rng.integers(0, size)), int(rng.integers(0, size))
+            occ[r : r + int(rng.integers(1, 4)), c : c + int(rng.integers(1, 4))] = True
+            occ[st.half, st.half] = False
+            assert np.array_equal(seen_window(st, occ), _seen_window_reference(st, occ))
 
 
 @pytest.mark.parametrize("radius", [0.5, 1.0, 6.3, 20.7])
