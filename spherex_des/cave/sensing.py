@@ -87,6 +87,17 @@ class RayStencil:
         Index of the ray nearest in bearing to each disk cell.
     ray_flat, disk_flat : ndarray of int
         The same window cells as flat indices (row-major, width ``2 * half + 1``).
+    disk_mask : ndarray of bool, shape ((2 * half + 1) ** 2,)
+        The vision disk as a flat window mask (what an unobstructed scan sees).
+    by_ray_flat : ndarray of int
+        ``disk_flat`` grouped by ray, each ray's cells by ascending distance.
+    by_ray_start : ndarray of int, shape (n_rays + 1,)
+        Where each ray's group starts in ``by_ray_flat`` (and the end of the last).
+    seen_count : ndarray of int, shape (n_rays, n_steps)
+        ``seen_count[r, i]``: how many cells of ray ``r`` lie no farther than ``steps[i] + 0.5`` --
+        those a ray stopped at sample ``i`` sees (a prefix of its group).
+    ray_box : ndarray of int, shape (4, n_rays)
+        Lowest and highest window row, lowest and highest window column of each ray's samples.
     """
 
     half: int
@@ -99,6 +110,11 @@ class RayStencil:
     disk_ray: npt.NDArray[np.int64]
     ray_flat: npt.NDArray[np.intp]
     disk_flat: npt.NDArray[np.intp]
+    disk_mask: npt.NDArray[np.bool_]
+    by_ray_flat: npt.NDArray[np.intp]
+    by_ray_start: npt.NDArray[np.int64]
+    seen_count: npt.NDArray[np.int64]
+    ray_box: npt.NDArray[np.int64]
 
 
 @lru_cache(maxsize=32)
@@ -119,7 +135,77 @@ def ray_stencil(radius_cells: float) -> RayStencil:
     size = 2 * half + 1
     ray_flat = (ray_rows * size + ray_cols).astype(np.intp)
     disk_flat = ((drr + half) * size + dcc + half).astype(np.intp)
-    return RayStencil(half, ray_rows, ray_cols, steps, drr + half, dcc + half, rho, ray, ray_flat, disk_flat)
+    disk_mask = np.zeros(size * size, dtype=bool)
+    disk_mask[disk_flat] = True
+    order = np.lexsort((rho, ray))  # by ray, then by distance
+    start = np.searchsorted(ray[order], np.arange(n_rays + 1)).astype(np.int64)
+    # a cell is seen by a ray stopped at sample i when rho <= steps[i] + 0.5 (the scan's own sum):
+    # from sample ``need`` on; count the cells of each ray by ``need``, then accumulate
+    need = np.searchsorted(steps + 0.5, rho, side="left")
+    per_need = np.bincount(ray * (steps.size + 1) + need, minlength=n_rays * (steps.size + 1))
+    seen_count = np.cumsum(per_need.reshape(n_rays, steps.size + 1), axis=1)[:, : steps.size].astype(np.int64)
+    if steps.size:
+        ray_box = np.stack([ray_rows.min(axis=1), ray_rows.max(axis=1), ray_cols.min(axis=1), ray_cols.max(axis=1)])
+    else:
+        ray_box = np.zeros((4, n_rays), dtype=np.int64)
+    return RayStencil(half, ray_rows, ray_cols, steps, drr + half, dcc + half, rho, ray, ray_flat, disk_flat,
+                      disk_mask, disk_flat[order], start, seen_count, ray_box.astype(np.int64))
+
+
+def _shadow(st: RayStencil, hit: npt.NDArray[np.int64], first: npt.NDArray[np.int64]) -> npt.NDArray[np.intp]:
+    """Window cells of the disk hidden behind rock: on each ray ``hit[j]`` (stopped at sample ``first[j]``),
+    the cells beyond the ones it sees."""
+    lo = st.by_ray_start[hit] + st.seen_count[hit, first]
+    length = st.by_ray_start[hit + 1] - lo
+    total = int(length.sum())
+    if total == 0:
+        return np.zeros(0, dtype=np.intp)
+    # concatenated ranges lo[j] .. lo[j] + length[j]
+    offsets = np.cumsum(length) - length
+    idx = np.repeat(lo - offsets, length) + np.arange(total)
+    hidden: npt.NDArray[np.intp] = st.by_ray_flat[idx]
+    return hidden
+
+
+def seen_window(st: RayStencil, occ: npt.NDArray[np.bool_]) -> npt.NDArray[np.bool_]:
+    """The cells of the square window ``occ`` (rock, centred on the sensor) in line of sight.
+
+    Each ray stops at its first rock sample; a disk cell is seen when it lies no farther than the stop
+    of its nearest ray plus half a cell.  The seen cells of a ray are a prefix of its group (cells by
+    distance), so only the hidden tails of the rays that hit rock are worked out, and only the rays
+    that pass through the box around the window's rock are cast.
+
+    Parameters
+    ----------
+    st : RayStencil
+        The scan's stencil.
+    occ : ndarray of bool, shape (2 * half + 1, 2 * half + 1)
+        Rock in the window.
+
+    Returns
+    -------
+    ndarray of bool
+        Seen cells, same shape as ``occ``.
+    """
+    size = 2 * st.half + 1
+    mask = st.disk_mask.copy()
+    if not st.steps.size:
+        return mask.reshape(size, size)
+    rock_rows = np.flatnonzero(occ.any(axis=1))
+    if not rock_rows.size:
+        return mask.reshape(size, size)
+    rock_cols = np.flatnonzero(occ.any(axis=0))
+    # only a ray with a sample in the box around the rock can hit it
+    box = st.ray_box
+    near = np.flatnonzero((box[1] >= rock_rows[0]) & (box[0] <= rock_rows[-1])
+                          & (box[3] >= rock_cols[0]) & (box[2] <= rock_cols[-1]))
+    if near.size:
+        along = occ.reshape(-1).take(st.ray_flat[near])
+        first = along.argmax(axis=1)
+        hits = along[np.arange(len(near)), first]
+        if hits.any():
+            mask[_shadow(st, near[hits], first[hits])] = False
+    return mask.reshape(size, size)
 
 
 def raycast_scan(known: KnownMap, x_m: float, y_m: float, radius_m: float) -> int:
@@ -153,15 +239,7 @@ def raycast_scan(known: KnownMap, x_m: float, y_m: float, radius_m: float) -> in
     c_lo, c_hi = max(0, col - h), min(cols, col + h + 1)
     occ[r_lo - (row - h) : r_hi - (row - h), c_lo - (col - h) : c_hi - (col - h)] = \
         known.truth.occupied[r_lo:r_hi, c_lo:c_hi]
-    if st.steps.size:
-        along = occ.ravel()[st.ray_flat]
-        first = along.argmax(axis=1)
-        stop = np.where(along[np.arange(len(first)), first], st.steps[first], np.inf)
-    else:
-        stop = np.full(1, np.inf)
-    seen_disk = st.disk_rho <= stop[st.disk_ray] + 0.5
-    mask = np.zeros((size, size), dtype=bool)
-    mask.ravel()[st.disk_flat[seen_disk]] = True
+    mask = seen_window(st, occ)
     sub = mask[r_lo - (row - h) : r_hi - (row - h), c_lo - (col - h) : c_hi - (col - h)]
     return known.reveal((slice(r_lo, r_hi), slice(c_lo, c_hi)), sub)
 

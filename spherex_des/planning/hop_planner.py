@@ -88,23 +88,69 @@ class PlannerLimits:
     apex_per_distance: float = 0.25
 
 
+def _sample_count(length_m: float, resolution_m: float) -> int:
+    """Samples of a track of ``length_m``: one every ~0.7 cell, both ends included."""
+    return max(2, int(np.ceil(length_m / (0.7 * resolution_m))) + 1)
+
+
+def _axis_position(start_m: float, direction: float, s: npt.NDArray[np.float64], origin_m: float,
+                   resolution_m: float) -> npt.NDArray[np.float64]:
+    """Position along one grid axis of the samples ``start + s * direction`` (m), in cells, not floored.
+
+    The value is ``(start + s * direction - origin) / resolution`` bit for bit: the same IEEE operations
+    in the same order (subtracting an origin of 0.0 changes no value, so it is skipped).  It is
+    monotone in ``s`` (every step is), so its extremes are at the two ends of the track.
+    """
+    x = s * direction
+    x += start_m
+    if origin_m != 0.0:
+        x -= origin_m
+    x /= resolution_m
+    return x
+
+
+def _ray_cells(known: KnownMap, start: npt.NDArray[np.float64], direction: npt.NDArray[np.float64],
+               s: npt.NDArray[np.float64]) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64]] | None:
+    """Rows and columns of the samples at distances ``s`` (m, ascending) along a ray, or ``None`` if one is off the map.
+
+    The positions are monotone along the ray, so the whole track lies on the map when both of its
+    ends do; on the map they are not negative, and truncation gives the same cell as the floor.
+    """
+    g = known.geometry
+    xs = _axis_position(float(start[0]), float(direction[0]), s, g.origin_xy_m[0], g.resolution_m)
+    ys = _axis_position(float(start[1]), float(direction[1]), s, g.origin_xy_m[1], g.resolution_m)
+    x_a, x_b, y_a, y_b = float(xs[0]), float(xs[-1]), float(ys[0]), float(ys[-1])
+    # floor(x) lies in [0, n) exactly when x does (n an integer)
+    if not (min(x_a, x_b) >= 0.0 and max(x_a, x_b) < g.shape[1]
+            and min(y_a, y_b) >= 0.0 and max(y_a, y_b) < g.shape[0]):
+        return None
+    return ys.astype(np.int64), xs.astype(np.int64)
+
+
 def _track(known: KnownMap, start: npt.NDArray[np.float64], direction: npt.NDArray[np.float64],
            length_m: float) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.uint8], npt.NDArray[np.float32]]:
-    """Sample the known map along a ray every ~0.7 cell: distances (m), states, ceilings (m)."""
+    """Sample the known map along a ray every ~0.7 cell: distances (m), states, ceilings (m).
+
+    Samples off the map read as rock with no headroom.
+    """
     g = known.geometry
-    n = max(2, int(np.ceil(length_m / (0.7 * g.resolution_m))) + 1)
+    n = _sample_count(length_m, g.resolution_m)
     s: npt.NDArray[np.float64] = np.arange(n, dtype=np.float64) * (length_m / (n - 1))
-    cols = np.floor((start[0] + s * direction[0] - g.origin_xy_m[0]) / g.resolution_m).astype(np.int64)
-    rows = np.floor((start[1] + s * direction[1] - g.origin_xy_m[1]) / g.resolution_m).astype(np.int64)
+    cells = _ray_cells(known, start, direction, s)
+    if cells is not None:
+        flat = cells[0] * g.shape[1] + cells[1]
+        states: npt.NDArray[np.uint8] = known.state.reshape(-1).take(flat)
+        ceiling: npt.NDArray[np.float32] = known.truth.ceiling_m.reshape(-1).take(flat)
+        return s, states, ceiling
+    cols = np.floor(_axis_position(float(start[0]), float(direction[0]), s, g.origin_xy_m[0],
+                                   g.resolution_m)).astype(np.int64)
+    rows = np.floor(_axis_position(float(start[1]), float(direction[1]), s, g.origin_xy_m[1],
+                                   g.resolution_m)).astype(np.int64)
     inside = (rows >= 0) & (rows < g.shape[0]) & (cols >= 0) & (cols < g.shape[1])
     states = np.full(n, OCCUPIED, dtype=np.uint8)
     ceiling = np.zeros(n, dtype=np.float32)
-    if inside.all():
-        states = known.state[rows, cols]
-        ceiling = known.truth.ceiling_m[rows, cols]
-    else:
-        states[inside] = known.state[rows[inside], cols[inside]]
-        ceiling[inside] = known.truth.ceiling_m[rows[inside], cols[inside]]
+    states[inside] = known.state[rows[inside], cols[inside]]
+    ceiling[inside] = known.truth.ceiling_m[rows[inside], cols[inside]]
     return s, states, ceiling
 
 
@@ -161,8 +207,16 @@ def hop_towards(known: KnownMap, mover_xyz: npt.NDArray[np.float64], point_xy: n
     if dist < limits.min_hop_m:
         return None
     u = delta / dist
-    s, states, ceiling = _track(known, start, u, dist)
-    if np.any(states == OCCUPIED):
+    # the states of the whole track first (an obstacle anywhere rules the direction out), the
+    # ceiling only up to the longest candidate hop
+    n_s = _sample_count(dist, g.resolution_m)
+    s: npt.NDArray[np.float64] = np.arange(n_s, dtype=np.float64) * (dist / (n_s - 1))
+    cells = _ray_cells(known, start, u, s)
+    if cells is None:
+        return None  # off the map counts as rock
+    flat = cells[0] * g.shape[1] + cells[1]
+    states = known.state.reshape(-1).take(flat)
+    if (states == OCCUPIED).any():
         return None  # the direction crosses a known obstacle
     blocked = np.flatnonzero(states != FREE)
     path_max = float(s[blocked[0]]) - 0.5 * g.resolution_m if blocked.size else dist
@@ -172,8 +226,9 @@ def hop_towards(known: KnownMap, mover_xyz: npt.NDArray[np.float64], point_xy: n
     n = int(np.floor((d_max - limits.min_hop_m) / limits.step_m + 1e-9)) + 1
     dists = d_max - limits.step_m * np.arange(n)
     # ceiling: the lowest ceiling over the track up to each candidate distance
-    low = np.minimum.accumulate(ceiling)
     k = np.minimum(np.searchsorted(s, dists, side="right") - 1, len(s) - 1)
+    # dists[0] = d_max is the longest candidate: no k exceeds k[0]
+    low = np.minimum.accumulate(known.truth.ceiling_m.reshape(-1).take(flat[: int(k[0]) + 1]))
     ok = limits.apex_per_distance * dists + limits.robot_radius_m <= low[k]
     pts = start[None, :] + dists[:, None] * u[None, :]
     if len(robots_xyz):
