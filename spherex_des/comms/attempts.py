@@ -44,9 +44,11 @@ def retried_packets(rng: np.random.Generator, per: float, n: int) -> tuple[IntAr
     while last < n - 1:
         k = int(min(n, n * per * 1.25 + 8 * np.sqrt(n * per + 1.0) + 8))
         pos = last + np.cumsum(rng.geometric(per, size=k).astype(np.int64))
+        if not found and pos[0] >= n:   # no failure in the whole train (the usual case on a good link)
+            return empty, empty
         found.append(pos)
         last = int(pos[-1])
-    index = np.concatenate(found)
+    index = found[0] if len(found) == 1 else np.concatenate(found)
     index = index[:int(np.searchsorted(index, n))]
     attempts = 1 + rng.geometric(1.0 - per, size=index.size).astype(np.int64)
     return index, attempts

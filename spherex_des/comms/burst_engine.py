@@ -351,18 +351,24 @@ class BurstEngine:
             n = len(msg)
             nxt, edge = link
             retry_index, draws = retried_packets(mesh.rng, float(edge["per"]), n)
-            allowed = np.full(retry_index.size, max_attempts, dtype=np.int64)
-            if head_ip and retry_index.size and retry_index[0] == 0:
-                allowed[0] = max(1, max_attempts - queue.attempts + 1)
-            doom_index = retry_index[draws > allowed]
-            retry_attempts = np.minimum(draws, allowed)
-            work = bits.astype(np.float64, copy=True)
             if retry_index.size:
-                work[retry_index] = retry_attempts * bits[retry_index]
-            if head_ip:
-                first = int(retry_attempts[0]) if retry_index.size and retry_index[0] == 0 else 1
-                work[0] = work0 + (first - 1) * bits[0]
-            service = work / rate
+                allowed = np.full(retry_index.size, max_attempts, dtype=np.int64)
+                if head_ip and retry_index[0] == 0:
+                    allowed[0] = max(1, max_attempts - queue.attempts + 1)
+                doom_index = retry_index[draws > allowed]
+                retry_attempts = np.minimum(draws, allowed)
+            else:   # no packet fails its first attempt
+                doom_index = retry_attempts = retry_index
+            if retry_index.size or head_ip:
+                work = bits.astype(np.float64, copy=True)
+                if retry_index.size:
+                    work[retry_index] = retry_attempts * bits[retry_index]
+                if head_ip:
+                    first = int(retry_attempts[0]) if retry_index.size and retry_index[0] == 0 else 1
+                    work[0] = work0 + (first - 1) * bits[0]
+                service = work / rate
+            else:
+                service = bits / rate
             depart, cum = fifo_departures_and_work(ready, service, t0)
             run_start, run_end = message_runs(msg)
             run_msg = msg[run_start]
