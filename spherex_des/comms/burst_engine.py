@@ -111,9 +111,10 @@ class _Train:
 
     def sums(self, n: int, lasts: IntArray, flagged: IntArray) -> Sums:
         """Per-message sums over the first ``n`` packets (:func:`~spherex_des.comms.train_sums.message_sums`)."""
+        extra = self.retry_attempts - 1 if self.retry_index.size else self.retry_index
         return message_sums(self.msg, self.service, self.run_start, self.run_end, self.run_msg, self.cum, n,
-                            self.retry_index,
-                            self.retry_attempts - 1, lasts, self.msg[lasts], self.msg[flagged])
+                            self.retry_index, extra, lasts, self.msg[lasts] if lasts.size else lasts,
+                            self.msg[flagged] if flagged.size else flagged)
 
 
 @dataclass(frozen=True)
@@ -583,7 +584,7 @@ class BurstEngine:
         """Charge the airtime of the first ``n_gone`` packets of a train and move their messages on."""
         mesh = self.mesh
         lasts = tr.lasts[:int(np.searchsorted(tr.lasts, n_gone))]
-        lost = tr.doom_index[:int(np.searchsorted(tr.doom_index, n_gone))]
+        lost = tr.doom_index[:int(np.searchsorted(tr.doom_index, n_gone))] if tr.doom_index.size else _NONE
         sums = tr.sums(n_gone, lasts, lost)
         for j, m in enumerate(sums.ids):
             msg = mesh.in_flight.get(m)

@@ -109,8 +109,8 @@ def message_sums(msg: IntArray, service_s: FloatArray, run_start: IntArray, run_
         lo, hi = int(head.min()), int(head.max())
     span = hi - lo + 1
     cut = np.full(span, -1, dtype=np.int64)
-    sel = lasts < n
-    li, lm = lasts[sel], last_msg[sel]
+    k_last = int(np.searchsorted(lasts, n)) if lasts.size else 0   # candidates are in increasing order
+    li, lm = lasts[:k_last], last_msg[:k_last]
     if li.size:   # the earliest candidate of each message
         first = np.full(span, n, dtype=np.int64)
         np.minimum.at(first, lm - lo, li)
@@ -158,9 +158,9 @@ def message_sums(msg: IntArray, service_s: FloatArray, run_start: IntArray, run_
         out: list[float] = np.bincount(at, weights=values, minlength=span)[present].tolist()
         return out
 
-    r_sel = retry_index < n
-    r_idx, r_extra = retry_index[r_sel], retry_extra[r_sel].astype(np.float64)
+    r_idx = retry_index[:int(np.searchsorted(retry_index, n))] if retry_index.size else retry_index
     if r_idx.size:
+        r_extra = retry_extra[:r_idx.size].astype(np.float64)
         r_m = msg[r_idx] - lo
         r_cut = cut[r_m]
         r_upto = (r_cut >= 0) & (r_idx <= r_cut)
@@ -212,7 +212,7 @@ def _few_runs_sums(run_start: IntArray, run_end: IntArray, run_msg: IntArray, cu
     retx = dict.fromkeys(ids, 0.0)
     retx_upto = dict.fromkeys(ids, 0.0)
     retx_after = dict.fromkeys(ids, 0.0)
-    sel = int(np.searchsorted(retry_index, n))
+    sel = int(np.searchsorted(retry_index, n)) if retry_index.size else 0
     if sel:
         starts = [a for a, _, _ in runs]
         which = np.searchsorted(run_start[:k], retry_index[:sel], side="right") - 1
