@@ -12,7 +12,6 @@ from typing import Any
 
 import numpy as np
 import numpy.typing as npt
-from scipy.special import erfc
 
 from spherex_des.units import C_MPS, K_B_DBW_PER_K_HZ
 
@@ -104,7 +103,15 @@ def ebn0_db(snr_db: Any, bandwidth_hz: float, rate_bps: Any) -> Any:
 def bpsk_ber(ebn0: Any) -> Any:
     """Bit error rate of uncoded BPSK, ``Q(sqrt(2 Eb/N0)) = erfc(sqrt(Eb/N0)) / 2``; ``ebn0`` in dB."""
     lin = 10.0 ** (np.asarray(ebn0, dtype=float) / 10.0)
-    return 0.5 * erfc(np.sqrt(lin))
+    return 0.5 * _erfc(np.sqrt(lin))
+
+
+def _erfc(x: FloatArray) -> Any:
+    """Complementary error function, element by element (the C library's ``erfc``, as ``math.erfc``)."""
+    arr = np.asarray(x, dtype=float)
+    if arr.ndim == 0:
+        return np.float64(math.erfc(float(arr)))
+    return np.fromiter((math.erfc(v) for v in arr.ravel().tolist()), dtype=float, count=arr.size).reshape(arr.shape)
 
 
 def packet_error_rate(ber: Any, packet_bits: int) -> Any:

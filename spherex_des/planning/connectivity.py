@@ -17,8 +17,6 @@ from collections.abc import Callable
 
 import numpy as np
 import numpy.typing as npt
-from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import connected_components
 
 from spherex_des.cave.grid import CaveMap
 from spherex_des.comms.links import disk_adjacency, disk_rows, link_adjacency, link_rows
@@ -168,6 +166,9 @@ def _components(adj: npt.NDArray[np.bool_]) -> tuple[int, npt.NDArray[np.int64]]
     if n == 0:
         return 0, np.zeros(0, dtype=np.int64)
     if n > SMALL_GRAPH_NODES:
+        from scipy.sparse import csr_matrix  # only large graphs: a run of a few robots never imports scipy
+        from scipy.sparse.csgraph import connected_components
+
         n_comp, labels = connected_components(csr_matrix(adj), directed=False)
         return int(n_comp), np.asarray(labels, dtype=np.int64)
     sym = np.asarray(adj, dtype=bool)

@@ -53,3 +53,18 @@ def test_bpsk_and_packet_error_rate() -> None:
     ber = float(budget.bpsk_ber(10.0))
     assert ber == pytest.approx(0.5 * math.erfc(math.sqrt(ebn0)), rel=1e-12)
     assert float(budget.packet_error_rate(ber, 1024)) == pytest.approx(1 - (1 - ber) ** 1024, rel=1e-9)
+
+
+def test_erfc_without_scipy_matches_scipy() -> None:
+    import numpy as np
+    from scipy.special import erfc
+
+    from spherex_des.comms.budget import _erfc, bpsk_ber
+
+    x = np.concatenate([np.linspace(0.0, 26.0, 20_001), np.geomspace(1e-9, 26.0, 500)])
+    want = erfc(x)
+    assert np.allclose(_erfc(x), want, rtol=1e-13, atol=0.0)
+    assert float(_erfc(np.float64(1.5))) == pytest.approx(float(erfc(1.5)), rel=1e-15)
+    grid = np.linspace(-5.0, 15.0, 81).reshape(9, 9)   # Eb/N0, dB, as a link table
+    assert bpsk_ber(grid).shape == (9, 9)
+    assert np.allclose(bpsk_ber(grid), 0.5 * erfc(np.sqrt(10.0 ** (grid / 10.0))), rtol=1e-13, atol=0.0)
