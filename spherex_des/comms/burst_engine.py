@@ -534,14 +534,19 @@ class BurstEngine:
             lo = max(n_gone, tr.n_own)
             if hi > lo:
                 if all_alive:
-                    queue.append_arrays(tr.msg[lo:hi], tr.seq[lo:hi], tr.bits[lo:hi], tr.counts(lo, hi))
+                    # copies: a queue chunk must not keep the whole train's arrays alive
+                    queue.append_arrays(tr.msg[lo:hi].copy(), tr.seq[lo:hi].copy(), tr.bits[lo:hi].copy(),
+                                        tr.counts(lo, hi))
                 else:
                     ok = alive[lo:hi]
                     queue.append_arrays(tr.msg[lo:hi][ok], tr.seq[lo:hi][ok], tr.bits[lo:hi][ok])
             if tr.tail is not None:
                 k = int(np.searchsorted(tr.tail[3], t_s, side="right"))
                 ok = _alive(tr.tail[0][:k], alive_ids)
-                queue.append_arrays(tr.tail[0][:k][ok], tr.tail[1][:k][ok], tr.tail[2][:k][ok])
+                if bool(ok.all()):
+                    queue.append_arrays(tr.tail[0][:k].copy(), tr.tail[1][:k].copy(), tr.tail[2][:k].copy())
+                else:
+                    queue.append_arrays(tr.tail[0][:k][ok], tr.tail[1][:k][ok], tr.tail[2][:k][ok])
             if tr.paused:
                 if not (tr.head_in_progress and len(queue)):
                     queue.reset_head()
