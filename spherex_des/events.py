@@ -264,7 +264,7 @@ def jsonl_bytes(events: Sequence[Event]) -> bytes:
             lines.append(f'{{"t":{t!r}{head}{"null" if robot is None else robot},{enc(fields)[1:]}' if fields
                          else f'{{"t":{t!r}{head}{"null" if robot is None else robot}}}')
         else:
-            lines.append(enc({"t": t, "kind": e.kind, "robot": robot, **fields}))
+            lines.append(e.to_json())
     data = ("\n".join(lines) + "\n").encode("utf-8") if lines else b""
     _LAST_BATCH[0] = (tuple(events), data)   # one assignment: the pair stays consistent between threads
     return data

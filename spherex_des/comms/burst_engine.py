@@ -385,14 +385,7 @@ class BurstEngine:
             if nxt != mesh.sink:
                 k = int(doom_index[0]) if doom_index.size else n
                 n_runs = int(np.searchsorted(run_start, k))
-                if n_runs <= FEW_RUNS:
-                    first_s = {}
-                    for m, i in zip(run_msg[:n_runs].tolist(), run_start[:n_runs].tolist(), strict=True):
-                        if m not in first_s:
-                            first_s[m] = float(depart[i])
-                else:
-                    first_s = {m: float(depart[run_start[i]])
-                               for m, i in first_index_by_id(run_msg[:n_runs]).items()}
+                first_s = {m: float(depart[run_start[i]]) for m, i in first_index_by_id(run_msg[:n_runs]).items()}
                 incoming.setdefault(nxt, []).append(_Part(msg[:k], seq[:k], bits[:k], depart[:k], first_s))
 
     def _find_horizon(self, shares: dict[Node, float], present: dict[Node, set[int]]) -> None:

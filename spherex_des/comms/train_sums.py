@@ -4,8 +4,9 @@ A node's queue holds each message's packets in long runs (a message is queued wh
 other messages come between runs only where flows merge), so the engine keeps, per train, the runs
 of equal message id and the running sum of the packets' service times.  The airtime of any stretch of
 packets is then a difference of two running sums, and the failed attempts live only at the few
-retried packets: every per-message sum below costs the order of the number of runs and retried
-packets, not of packets.
+retried packets: a train of long runs costs the order of its runs and retried packets, not of its
+packets.  Where flows merged and messages alternate packet by packet, runs are as many as packets and
+the sums are taken packet by packet instead.
 """
 
 from __future__ import annotations

@@ -61,11 +61,16 @@ def fifo_departures_loop(ready_s: list[float], service_s: list[float], free_at_s
 
 
 def first_index_by_id(ids: IntArray) -> dict[int, int]:
-    """Index of the first occurrence of each distinct id (small non-negative integers)."""
+    """Index of the first occurrence of each distinct id (small non-negative integers), by increasing id."""
     if ids.size == 0:
         return {}
+    if ids.size <= 16:   # a numpy call costs more than a few elements in Python
+        first: dict[int, int] = {}
+        for i, m in enumerate(ids.tolist()):
+            first.setdefault(m, i)
+        return dict(sorted(first.items()))
     lo = int(ids.min())
-    first = np.full(int(ids.max()) - lo + 1, ids.size, dtype=np.int64)
-    np.minimum.at(first, ids - lo, np.arange(ids.size, dtype=np.int64))
-    present = np.flatnonzero(first < ids.size)
-    return dict(zip((present + lo).tolist(), first[present].tolist(), strict=True))
+    at = np.full(int(ids.max()) - lo + 1, ids.size, dtype=np.int64)
+    np.minimum.at(at, ids - lo, np.arange(ids.size, dtype=np.int64))
+    present = np.flatnonzero(at < ids.size)
+    return dict(zip((present + lo).tolist(), at[present].tolist(), strict=True))

@@ -388,17 +388,20 @@ class Mesh:
         """Messages in flight that are not waiting for a route."""
         return sum(1 for m in self.in_flight.values() if not m.held)
 
+    def _moving(self) -> bool:
+        """Whether some message in flight is not waiting for a route (``active > 0``, stopping at the first)."""
+        return any(not m.held for m in self.in_flight.values())
+
     def drained(self) -> simpy.Event:
         """An event that fires when no message is actively moving (held ones may remain)."""
-        if self.active == 0:
+        if not self._moving():
             ev = self.env.event()
             ev.succeed()
             return ev
         return self._drained
 
     def _check_drained(self) -> None:
-        moving = any(not m.held for m in self.in_flight.values())   # stops at the first: active > 0
-        if not moving and not self._drained.triggered:
+        if not self._moving() and not self._drained.triggered:
             drained, self._drained = self._drained, self.env.event()
             drained.succeed()
 

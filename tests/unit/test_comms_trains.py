@@ -22,6 +22,10 @@ def test_closed_form_equals_recursion(seed: int) -> None:
 def test_first_index_by_id() -> None:
     ids = np.array([4, 4, 7, 7, 7, 4, 9], dtype=np.int64)
     assert first_index_by_id(ids) == {4: 0, 7: 2, 9: 6}
+    small = np.array([9, 4, 9, 7], dtype=np.int64)   # the plain-Python path, ordered by id as the numpy one
+    assert list(first_index_by_id(small).items()) == [(4, 1), (7, 3), (9, 0)]
+    large = np.tile(small, 10)
+    assert list(first_index_by_id(large).items()) == [(4, 1), (7, 3), (9, 0)]
 
 
 def test_running_work_is_the_cumulative_service() -> None:
