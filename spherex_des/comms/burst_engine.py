@@ -25,13 +25,13 @@ import dataclasses
 import math
 from collections.abc import Hashable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 import numpy.typing as npt
 
 from spherex_des.comms.attempts import retried_packets
-from spherex_des.comms.scheduler import allocate_shares
+from spherex_des.comms.planned_engine import PlannedEngine, PresenceEvent, Record
 from spherex_des.comms.train_sums import FEW_RUNS, Sums, message_runs, message_sums
 from spherex_des.comms.trains import fifo_departures_and_work, first_index_by_id
 
@@ -129,22 +129,7 @@ class _Part:
     first_s: dict[int, float]
 
 
-@dataclass(frozen=True)
-class _Record:
-    """A message whose last packet crosses a link (``kind`` 0) or that is complete (``kind`` 1) at ``t_s``."""
-
-    t_s: float
-    key: tuple[float, int]
-    kind: int
-    msg_id: int
-    node: Node
-    nxt: Node
-    airtime_s: float
-    retx: int
-    extra: dict[Node, tuple[float, int, Node]] | None = None
-
-
-class BurstEngine:
+class BurstEngine(PlannedEngine):
     """Advances the mesh train by train (see the module docstring).
 
     Parameters
@@ -154,58 +139,14 @@ class BurstEngine:
     """
 
     def __init__(self, mesh: Mesh) -> None:
-        self.mesh = mesh
-        self.env = mesh.env
-        self.plans = 0
-        self._t0 = 0.0
         self._trains: list[_Train] = []
-        self._records: list[_Record] = []
-        self._next_record = 0
-        self._dooms: list[tuple[float, int, Node, str]] = []
-        self._horizon = math.inf
         self._lookahead_end = math.inf
         self._behind: set[Node] = set()   # nodes whose train is their own queue's front only
         self._window_s = FIRST_WINDOW_S
-        self._dirty = True
-        self._force = True
-        self._plan_links: list[tuple[Node, Node]] | None = None
         self._last_seq_now: IntArray = np.empty(0, np.int64)
-        self._wake = self.env.event()
-        self.proc = self.env.process(self.transmit())
-
-    # -- the process ------------------------------------------------------------------------------
-    def transmit(self) -> Any:
-        """Sleep until the next record or the horizon, then let the mesh catch up (the engine's process)."""
-        while True:
-            wake = self._wake
-            t_next = self._horizon
-            if self._next_record < len(self._records):
-                t_next = min(t_next, self._records[self._next_record].t_s)
-            if math.isinf(t_next):
-                yield wake
-            else:
-                yield self.env.timeout(max(0.0, t_next - self.env.now)) | wake
-            self.mesh.run_guarded(lambda: None, full_sync=False)
+        super().__init__(mesh)
 
     # -- engine interface -------------------------------------------------------------------------
-    def sync(self, full: bool = True) -> None:
-        """Emit the records due by now; commit the state at now if asked or at the horizon."""
-        self._force = self._force or full
-        if self._dirty:
-            return
-        now = self.env.now
-        self._emit_due(now)
-        if now >= self._horizon or (full and now > self._t0):
-            self._adapt_window(now)
-            self._commit(now)
-            for t_s, msg_id, node, reason in self._dooms:
-                msg = self.mesh.in_flight.get(msg_id)
-                if t_s <= now and msg is not None:
-                    self.mesh.drop_message(msg, node, reason)
-            self._dirty = True
-        elif full:
-            self._dirty = True
-
     def absorbs(self, node: Node) -> bool:
         """Whether a message queued now at the back of ``node`` leaves the current plan valid.
 
@@ -215,15 +156,8 @@ class BurstEngine:
         """
         return not self._dirty and self.env.now < self._horizon and node in self._behind
 
-    def changed(self) -> None:
-        """Re-plan if the state was committed (or changed) since the last plan."""
-        if not self._dirty:
-            return
-        self._plan()
-        self._dirty = False
-        wake, self._wake = self._wake, self.env.event()
-        if not wake.triggered:
-            wake.succeed()
+    def _before_commit(self, now: float) -> None:
+        self._adapt_window(now)
 
     def _adapt_window(self, now: float) -> None:
         """Plan further ahead when plans ran out, less far when changes cut them short."""
@@ -237,70 +171,15 @@ class BurstEngine:
         want = self._window_s * rate_bps / max(bits, 1.0)
         return int(min(MAX_LOOKAHEAD_PACKETS, max(MIN_LOOKAHEAD_PACKETS, math.ceil(want))))
 
-    # -- records ----------------------------------------------------------------------------------
-    def _emit_due(self, now: float) -> None:
-        while self._next_record < len(self._records) and self._records[self._next_record].t_s <= now:
-            rec = self._records[self._next_record]
-            self._next_record += 1
-            msg = self.mesh.in_flight.get(rec.msg_id)
-            if msg is None:
-                continue
-            if rec.kind == 0:
-                self.mesh.forwarded(msg, rec.node, rec.nxt, rec.airtime_s, rec.retx)
-            else:
-                self.mesh.delivered(msg, rec.extra)
-
     # -- planning ---------------------------------------------------------------------------------
-    def _present_sets(self) -> dict[Node, set[int]]:
-        present: dict[Node, set[int]] = {}
-        for msg in self.mesh.in_flight.values():
-            for node in msg.present:
-                present.setdefault(node, set()).add(msg.msg_id)
-        return present
-
-    def _links_of(self, present: dict[Node, set[int]]) -> list[tuple[Node, Node]]:
-        mesh = self.mesh
-        links = [(n, mesh.next_hop[n]) for n, ms in present.items()
-                 if ms and n in mesh.next_hop and n in mesh.positions]
-        return sorted(links, key=lambda link: mesh.rank[link[0]])
-
-    def _guess_shares(self, present: dict[Node, set[int]]) -> dict[Node, float] | None:
-        """Shares for the set of nodes the traffic will reach, if they hold for the nodes active now."""
-        mesh, cfg = self.mesh, self.mesh.config
-        if cfg.scheduler != "equal":
-            return None
-        reach: set[Node] = set()
-        for node, ms in present.items():
-            hop: Node | None = node
-            while ms and hop is not None and hop not in reach and hop != mesh.sink and hop in mesh.next_hop:
-                reach.add(hop)
-                hop = mesh.next_hop.get(hop)
-        links = sorted(((n, mesh.next_hop[n]) for n in reach), key=lambda link: mesh.rank[link[0]])
-        guess = allocate_shares(links, {}, cfg)
-        now_links = self._links_of(present)
-        now = allocate_shares(now_links, {}, cfg)
-        if any(guess.get(u) != share for u, share in now.items()):
-            return None
-        return guess
-
     def _plan(self) -> None:
-        mesh = self.mesh
-        self.plans += 1
-        self._t0 = self.env.now
-        self._trains, self._records, self._next_record, self._dooms = [], [], 0, []
-        self._horizon = self._lookahead_end = math.inf
+        self._trains = []
+        self._lookahead_end = math.inf
         self._behind = set()
-        links = mesh.active_links()
-        if self._force or links != self._plan_links:   # as the packet engine: only on a change
-            mesh.shares = mesh.allocate()
-        self._force = False
-        self._plan_links = links
-        actual = mesh.shares
-        if not mesh.in_flight:
+        planned = self._plan_shares()
+        if planned is None:
             return
-        present = self._present_sets()
-        guess = self._guess_shares(present)
-        shares = guess if guess is not None else actual
+        shares, present = planned
         self._last_seq_now = self._last_seq()
         self._build_trains(shares)
         self._find_horizon(shares, present)
@@ -390,8 +269,8 @@ class BurstEngine:
 
     def _find_horizon(self, shares: dict[Node, float], present: dict[Node, set[int]]) -> None:
         mesh, cfg = self.mesh, self.mesh.config
-        events: list[tuple[float, int, int, Node]] = []   # (t, +1 arrive / -1 leave / 0 done, msg, node)
-        records: list[_Record] = []
+        events: list[PresenceEvent] = []
+        records: list[Record] = []
         arrivals: dict[int, list[tuple[FloatArray, tuple[float, int], Node]]] = {}
         partial: dict[int, dict[Node, tuple[float, int, Node]]] = {}
         for tr in self._trains:
@@ -423,7 +302,7 @@ class BurstEngine:
                 retx_rec = int(round(sums.retx_upto[j]))
                 t_s = float(tr.depart[i])
                 events.append((t_s, -1, m, tr.node))
-                records.append(_Record(t_s, key, 0, m, tr.node, tr.nxt, air_rec, retx_rec))
+                records.append(Record(t_s, key, 0, m, tr.node, tr.nxt, air_rec, retx_rec))
                 if sums.n_after[j] > 0:   # overtaken packets of the message leave after its last one
                     partial.setdefault(m, {})[tr.node] = (sums.airtime_after_s[j],
                                                           int(round(sums.retx_after[j])), tr.nxt)
@@ -442,52 +321,9 @@ class BurstEngine:
             order = np.argsort(times, kind="stable")
             at = int(order[needed - 1])
             part = parts[int(owner[at])]
-            records.append(_Record(float(times[at]), part[1], 1, m, part[2], mesh.sink, 0.0, 0, partial.get(m)))
+            records.append(Record(float(times[at]), part[1], 1, m, part[2], mesh.sink, 0.0, 0, partial.get(m)))
             events.append((float(times[at]), 0, m, part[2]))   # delivered: present nowhere any more
-        events.sort(key=lambda e: e[0])
-        live = {node: set(ms) for node, ms in present.items()}
-        current = self._links_of(live)
-        active = {n for n, ms in live.items() if ms}
-        i = 0
-        while i < len(events) and events[i][0] < self._horizon:
-            t_s = events[i][0]
-            touched: set[Node] = set()
-            while i < len(events) and events[i][0] == t_s:
-                _, kind, m, node = events[i]
-                if kind > 0:
-                    live.setdefault(node, set()).add(m)
-                    touched.add(node)
-                elif kind < 0:
-                    live.get(node, set()).discard(m)
-                    touched.add(node)
-                else:
-                    for n, ms in live.items():
-                        if m in ms:
-                            ms.discard(m)
-                            touched.add(n)
-                i += 1
-            now_active = set(active)
-            for n in touched:
-                if live.get(n):
-                    now_active.add(n)
-                else:
-                    now_active.discard(n)
-            if now_active == active:   # no node started or stopped transmitting
-                continue
-            active = now_active
-            links = self._links_of(live)
-            if links == current:
-                continue
-            current = links
-            if cfg.scheduler != "equal":
-                self._horizon = t_s
-                break
-            true = allocate_shares(links, {}, cfg)
-            if any(shares.get(u) != s for u, s in true.items()):
-                self._horizon = t_s
-                break
-        records.sort(key=lambda r: (r.t_s, r.key, r.kind))
-        self._records = [r for r in records if r.t_s <= self._horizon]
+        self._cut_at_horizon(events, records, shares, present)
 
     def _last_seq(self) -> IntArray:
         """``out[m]``: sequence number of message ``m``'s last packet (-1 for messages not in flight)."""

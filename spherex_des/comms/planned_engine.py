@@ -1,0 +1,253 @@
+"""What the planning transports share: plan ahead, sleep to the next record, commit, re-plan (SimPy).
+
+While the channel allocation does not change, every node is a constant-rate FIFO server, so the
+future of the queues follows in closed form.  A planning engine computes that future for all nodes
+at once (:meth:`PlannedEngine._build`), finds the *horizon* -- the first moment the allocation of a
+transmitting node would change (a message appears at or leaves a node and the scheduler's shares
+change), or a packet exhausts its retries -- and its process sleeps until the next message-level
+record (a message has crossed a link) or the horizon.  At the horizon, or when the topology changes
+or a message is created, the state is *committed* at the current time (:meth:`PlannedEngine._commit`)
+and re-planned.  Two engines plan this way: per packet
+(:class:`~spherex_des.comms.burst_engine.BurstEngine`) and as a fluid
+(:class:`~spherex_des.comms.fluid_engine.FluidEngine`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Hashable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+from spherex_des.comms.scheduler import allocate_shares
+
+if TYPE_CHECKING:
+    from spherex_des.comms.transport import Mesh
+
+Node = Hashable
+
+
+@dataclass(frozen=True)
+class Record:
+    """A message whose last packet crosses a link (``kind`` 0) or that is complete (``kind`` 1) at ``t_s``."""
+
+    t_s: float
+    key: tuple[float, int]
+    kind: int
+    msg_id: int
+    node: Node
+    nxt: Node
+    airtime_s: float
+    retx: int
+    extra: dict[Node, tuple[float, int, Node]] | None = None
+
+
+#: A change of presence in a plan: ``(t_s, +1 arrives / -1 leaves / 0 delivered, msg, node)``.
+PresenceEvent = tuple[float, int, int, Node]
+
+
+class PlannedEngine:
+    """The process, the records and the horizon of a planning engine (see the module docstring).
+
+    Subclasses implement :meth:`_plan` (calling :meth:`_plan_shares` and, with the records and
+    presence events they computed, :meth:`_cut_at_horizon`) and :meth:`_commit`.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The state it advances.
+    """
+
+    def __init__(self, mesh: Mesh) -> None:
+        self.mesh = mesh
+        self.env = mesh.env
+        self.plans = 0
+        self._t0 = 0.0
+        self._records: list[Record] = []
+        self._next_record = 0
+        self._dooms: list[tuple[float, int, Node, str]] = []
+        self._horizon = math.inf
+        self._dirty = True
+        self._force = True
+        self._plan_links: list[tuple[Node, Node]] | None = None
+        self._wake = self.env.event()
+        self.proc = self.env.process(self.transmit())
+
+    # -- the process ------------------------------------------------------------------------------
+    def transmit(self) -> Any:
+        """Sleep until the next record or the horizon, then let the mesh catch up (the engine's process)."""
+        while True:
+            wake = self._wake
+            t_next = self._horizon
+            if self._next_record < len(self._records):
+                t_next = min(t_next, self._records[self._next_record].t_s)
+            if math.isinf(t_next):
+                yield wake
+            else:
+                yield self.env.timeout(max(0.0, t_next - self.env.now)) | wake
+            self.mesh.run_guarded(lambda: None, full_sync=False)
+
+    # -- engine interface -------------------------------------------------------------------------
+    def sync(self, full: bool = True) -> None:
+        """Emit the records due by now; commit the state at now if asked or at the horizon."""
+        self._force = self._force or full
+        if self._dirty:
+            return
+        now = self.env.now
+        self._emit_due(now)
+        if now >= self._horizon or (full and now > self._t0):
+            self._before_commit(now)
+            self._commit(now)
+            for t_s, msg_id, node, reason in self._dooms:
+                msg = self.mesh.in_flight.get(msg_id)
+                if t_s <= now and msg is not None:
+                    self.mesh.drop_message(msg, node, reason)
+            self._dirty = True
+        elif full:
+            self._dirty = True
+
+    def absorbs(self, node: Node) -> bool:
+        """Whether a message queued now at the back of ``node`` leaves the current plan valid (never, here)."""
+        return False
+
+    def changed(self) -> None:
+        """Re-plan if the state was committed (or changed) since the last plan."""
+        if not self._dirty:
+            return
+        self._plan()
+        self._dirty = False
+        wake, self._wake = self._wake, self.env.event()
+        if not wake.triggered:
+            wake.succeed()
+
+    # -- what subclasses provide ------------------------------------------------------------------
+    def _plan(self) -> None:
+        raise NotImplementedError
+
+    def _commit(self, t_s: float) -> None:
+        raise NotImplementedError
+
+    def _before_commit(self, now: float) -> None:
+        """Called when a plan ends at ``now``, before it is committed."""
+
+    # -- records ----------------------------------------------------------------------------------
+    def _emit_due(self, now: float) -> None:
+        while self._next_record < len(self._records) and self._records[self._next_record].t_s <= now:
+            rec = self._records[self._next_record]
+            self._next_record += 1
+            msg = self.mesh.in_flight.get(rec.msg_id)
+            if msg is None:
+                continue
+            if rec.kind == 0:
+                self.mesh.forwarded(msg, rec.node, rec.nxt, rec.airtime_s, rec.retx)
+            else:
+                self.mesh.delivered(msg, rec.extra)
+
+    # -- shares -----------------------------------------------------------------------------------
+    def _plan_shares(self) -> tuple[dict[Node, float], dict[Node, set[int]]] | None:
+        """Start a plan at now: the shares to plan with and the messages present per node.
+
+        The channel is reallocated (as the packet engine does) only when the set of active links
+        changed or after an outside change.  ``None`` when no message is in flight.
+        """
+        mesh = self.mesh
+        self.plans += 1
+        self._t0 = self.env.now
+        self._records, self._next_record, self._dooms = [], 0, []
+        self._horizon = math.inf
+        links = mesh.active_links()
+        if self._force or links != self._plan_links:
+            mesh.shares = mesh.allocate()
+        self._force = False
+        self._plan_links = links
+        if not mesh.in_flight:
+            return None
+        present = self._present_sets()
+        guess = self._guess_shares(present)
+        return (guess if guess is not None else mesh.shares), present
+
+    def _present_sets(self) -> dict[Node, set[int]]:
+        present: dict[Node, set[int]] = {}
+        for msg in self.mesh.in_flight.values():
+            for node in msg.present:
+                present.setdefault(node, set()).add(msg.msg_id)
+        return present
+
+    def _links_of(self, present: dict[Node, set[int]]) -> list[tuple[Node, Node]]:
+        mesh = self.mesh
+        links = [(n, mesh.next_hop[n]) for n, ms in present.items()
+                 if ms and n in mesh.next_hop and n in mesh.positions]
+        return sorted(links, key=lambda link: mesh.rank[link[0]])
+
+    def _guess_shares(self, present: dict[Node, set[int]]) -> dict[Node, float] | None:
+        """Shares for the set of nodes the traffic will reach, if they hold for the nodes active now."""
+        mesh, cfg = self.mesh, self.mesh.config
+        if cfg.scheduler != "equal":
+            return None
+        reach: set[Node] = set()
+        for node, ms in present.items():
+            hop: Node | None = node
+            while ms and hop is not None and hop not in reach and hop != mesh.sink and hop in mesh.next_hop:
+                reach.add(hop)
+                hop = mesh.next_hop.get(hop)
+        links = sorted(((n, mesh.next_hop[n]) for n in reach), key=lambda link: mesh.rank[link[0]])
+        guess = allocate_shares(links, {}, cfg)
+        now_links = self._links_of(present)
+        now = allocate_shares(now_links, {}, cfg)
+        if any(guess.get(u) != share for u, share in now.items()):
+            return None
+        return guess
+
+    # -- the horizon ------------------------------------------------------------------------------
+    def _cut_at_horizon(self, events: list[PresenceEvent], records: list[Record], shares: dict[Node, float],
+                        present: dict[Node, set[int]]) -> None:
+        """Move the horizon to the first change of presence that changes a share; keep the records before it.
+
+        ``events`` are the plan's changes of presence; the allocation is recomputed only when the set
+        of transmitting nodes changes, and the plan holds while every share it was made with stays.
+        """
+        cfg = self.mesh.config
+        events.sort(key=lambda e: e[0])
+        live = {node: set(ms) for node, ms in present.items()}
+        current = self._links_of(live)
+        active = {n for n, ms in live.items() if ms}
+        i = 0
+        while i < len(events) and events[i][0] < self._horizon:
+            t_s = events[i][0]
+            touched: set[Node] = set()
+            while i < len(events) and events[i][0] == t_s:
+                _, kind, m, node = events[i]
+                if kind > 0:
+                    live.setdefault(node, set()).add(m)
+                    touched.add(node)
+                elif kind < 0:
+                    live.get(node, set()).discard(m)
+                    touched.add(node)
+                else:
+                    for n, ms in live.items():
+                        if m in ms:
+                            ms.discard(m)
+                            touched.add(n)
+                i += 1
+            now_active = set(active)
+            for n in touched:
+                if live.get(n):
+                    now_active.add(n)
+                else:
+                    now_active.discard(n)
+            if now_active == active:   # no node started or stopped transmitting
+                continue
+            active = now_active
+            links = self._links_of(live)
+            if links == current:
+                continue
+            current = links
+            if cfg.scheduler != "equal":
+                self._horizon = t_s
+                break
+            true = allocate_shares(links, {}, cfg)
+            if any(shares.get(u) != s for u, s in true.items()):
+                self._horizon = t_s
+                break
+        records.sort(key=lambda r: (r.t_s, r.key, r.kind))
+        self._records = [r for r in records if r.t_s <= self._horizon]
