@@ -31,7 +31,8 @@ import numpy as np
 import numpy.typing as npt
 
 from spherex_des.comms.attempts import retried_packets
-from spherex_des.comms.planned_engine import PlannedEngine, PresenceEvent, Record
+from spherex_des.comms.packets import packet_queues
+from spherex_des.comms.planned_engine import FIRST_WINDOW_S, PlannedEngine, PresenceEvent, Record
 from spherex_des.comms.train_sums import FEW_RUNS, Sums, message_runs, message_sums
 from spherex_des.comms.trains import fifo_departures_and_work, first_index_by_id
 
@@ -43,8 +44,6 @@ Node = Hashable
 #: Bounds of the packets planned per node and plan; beyond them the plan ends and is renewed.
 MIN_LOOKAHEAD_PACKETS = 1024
 MAX_LOOKAHEAD_PACKETS = 1 << 18
-#: Planned time span of the first plan, s (then adapted to the time plans actually last).
-FIRST_WINDOW_S = 600.0
 
 IntArray = npt.NDArray[np.int64]
 FloatArray = npt.NDArray[np.float64]
@@ -140,11 +139,9 @@ class BurstEngine(PlannedEngine):
 
     def __init__(self, mesh: Mesh) -> None:
         self._trains: list[_Train] = []
-        self._lookahead_end = math.inf
         self._behind: set[Node] = set()   # nodes whose train is their own queue's front only
-        self._window_s = FIRST_WINDOW_S
         self._last_seq_now: IntArray = np.empty(0, np.int64)
-        super().__init__(mesh)
+        super().__init__(mesh, FIRST_WINDOW_S)
 
     # -- engine interface -------------------------------------------------------------------------
     def absorbs(self, node: Node) -> bool:
@@ -156,16 +153,6 @@ class BurstEngine(PlannedEngine):
         """
         return not self._dirty and self.env.now < self._horizon and node in self._behind
 
-    def _before_commit(self, now: float) -> None:
-        self._adapt_window(now)
-
-    def _adapt_window(self, now: float) -> None:
-        """Plan further ahead when plans ran out, less far when changes cut them short."""
-        if now >= self._lookahead_end:
-            self._window_s = min(self._window_s * 2.0, 1e9)
-        else:
-            self._window_s = max(2.0 * (now - self._t0), 0.5 * self._window_s, 1e-6)
-
     def _lookahead(self, rate_bps: float, bits: float) -> int:
         """Packets to plan at a node sending ``bits``-bit packets at ``rate_bps``."""
         want = self._window_s * rate_bps / max(bits, 1.0)
@@ -174,7 +161,6 @@ class BurstEngine(PlannedEngine):
     # -- planning ---------------------------------------------------------------------------------
     def _plan(self) -> None:
         self._trains = []
-        self._lookahead_end = math.inf
         self._behind = set()
         planned = self._plan_shares()
         if planned is None:
@@ -191,7 +177,7 @@ class BurstEngine(PlannedEngine):
         incoming: dict[Node, list[_Part]] = {}
         empty_i, empty_f = np.empty(0, np.int64), np.empty(0, np.float64)
         for node in nodes:
-            queue = mesh.queues[node]
+            queue = packet_queues(mesh.queues)[node]
             n_queued = len(queue)
             parts = incoming.pop(node, [])
             if n_queued == 0 and not parts:
@@ -340,7 +326,7 @@ class BurstEngine(PlannedEngine):
         last_seq = self._last_seq()
         alive_ids = last_seq >= 0
         for tr in self._trains:
-            queue = mesh.queues.get(tr.node)
+            queue = packet_queues(mesh.queues).get(tr.node)
             if queue is None:
                 continue
             n_gone = int(np.searchsorted(tr.depart, t_s, side="right"))   # FIFO: departures never decrease
@@ -479,3 +465,4 @@ def _merge_parts(parts: list[_Part]) -> tuple[IntArray, IntArray, FloatArray, Fl
     else:
         return msg, seq, bits, ready
     return msg[order], seq[order], bits[order], ready[order]
+

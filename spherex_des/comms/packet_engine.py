@@ -15,6 +15,8 @@ from typing import TYPE_CHECKING, Any
 
 import simpy
 
+from spherex_des.comms.packets import NodeQueue, packet_queues
+
 if TYPE_CHECKING:
     from spherex_des.comms.transport import Mesh
 
@@ -40,6 +42,10 @@ class PacketEngine:
         self.attempts = 0
 
     # -- engine interface -------------------------------------------------------------------------
+    def new_queue(self) -> NodeQueue:
+        """An empty queue for a node."""
+        return NodeQueue()
+
     def sync(self, full: bool = True) -> None:
         """Settle the completions of the current instant (if any are pending).
 
@@ -67,7 +73,7 @@ class PacketEngine:
         self._links = links
         shares = mesh.shares
         for node in sorted(mesh.queues, key=mesh.rank.__getitem__):
-            queue = mesh.queues[node]
+            queue = packet_queues(mesh.queues)[node]
             link = mesh.link(node)
             rate = 0.0
             if link is not None and len(queue) and node in shares:
@@ -94,7 +100,7 @@ class PacketEngine:
 
     # -- events -----------------------------------------------------------------------------------
     def _schedule(self, node: Node) -> None:
-        queue = self.mesh.queues[node]
+        queue = packet_queues(self.mesh.queues)[node]
         assert queue.work_left is not None
         delay = queue.work_left / queue.rate_bps
         queue.finish_s = self.env.now + delay
@@ -103,7 +109,7 @@ class PacketEngine:
         ev.callbacks.append(partial(self._complete, node, queue.token))
 
     def _complete(self, node: Node, token: int, _event: Any) -> None:
-        queue = self.mesh.queues.get(node)
+        queue = packet_queues(self.mesh.queues).get(node)
         if queue is None or queue.token != token:
             return
         self._batch.append((node, token))
@@ -117,7 +123,7 @@ class PacketEngine:
         self.mesh.run_guarded(lambda: None, full_sync=False)
 
     def _add_airtime(self, node: Node, elapsed_s: float) -> None:
-        queue = self.mesh.queues[node]
+        queue = packet_queues(self.mesh.queues)[node]
         msg = self.mesh.messages.get(queue.head()[0]) if queue else None
         if msg is not None:
             msg.airtime_s[node] = msg.airtime_s.get(node, 0.0) + elapsed_s
@@ -128,7 +134,7 @@ class PacketEngine:
         batch = sorted(set(self._batch), key=lambda item: mesh.order_key(item[0]))
         self._batch.clear()
         for node, token in batch:
-            queue = mesh.queues.get(node)
+            queue = packet_queues(mesh.queues).get(node)
             link = mesh.link(node)
             if queue is None or queue.token != token or queue.work_left is None or link is None:
                 continue
@@ -153,7 +159,7 @@ class PacketEngine:
             if nxt == msg.dst:
                 msg.delivered_packets += 1
             else:
-                mesh.queues[nxt].append(msg_id, seq, bits, now)
+                packet_queues(mesh.queues)[nxt].append(msg_id, seq, bits, now)
                 if nxt not in msg.passed:
                     msg.present.add(nxt)
             if seq == msg.packets - 1:
@@ -162,3 +168,4 @@ class PacketEngine:
                 mesh.forwarded(msg, node, nxt)
             if msg.delivered_packets == msg.packets:
                 mesh.delivered(msg)
+

@@ -10,6 +10,7 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Hashable, Mapping
 from dataclasses import dataclass, field
+from typing import Protocol, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -86,6 +87,33 @@ def split_packets(size_bytes: int, packet_bits: int) -> tuple[int, int]:
     bits = 8 * size_bytes
     count = -(-bits // packet_bits)
     return count, bits - (count - 1) * packet_bits
+
+
+class Queue(Protocol):
+    """What the mesh needs of a node's queue, whatever the engine keeps in it."""
+
+    @property
+    def work_left(self) -> float | None: ...
+
+    @property
+    def mark_s(self) -> float: ...
+
+    @property
+    def counts(self) -> Mapping[int, int]: ...
+
+    def __bool__(self) -> bool: ...
+
+    def head(self) -> tuple[int, int, float]: ...
+
+    def extend(self, msg: int, bits: FloatArray, ready: float) -> None: ...
+
+    def remove_message(self, msg_id: int) -> int: ...
+
+    def reset_head(self) -> None: ...
+
+    def total_bits(self) -> float: ...
+
+    def bits_queued(self, now_s: float) -> float: ...
 
 
 class NodeQueue:
@@ -299,3 +327,8 @@ class NodeQueue:
             left = max(0.0, self.work_left - (now_s - self.mark_s) * self.rate_bps)
             total += left - self.head()[2]
         return total
+
+
+def packet_queues(queues: dict[Node, Queue]) -> dict[Node, NodeQueue]:
+    """A mesh's queues as the packet queues the packet and burst engines make (and only they use)."""
+    return cast(dict[Node, NodeQueue], queues)

@@ -19,12 +19,16 @@ from collections.abc import Hashable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
+from spherex_des.comms.packets import NodeQueue, Queue
 from spherex_des.comms.scheduler import allocate_shares
 
 if TYPE_CHECKING:
     from spherex_des.comms.transport import Mesh
 
 Node = Hashable
+
+#: Planned time span of the first plan, s (then adapted to the time plans actually last).
+FIRST_WINDOW_S = 600.0
 
 
 @dataclass(frozen=True)
@@ -56,9 +60,12 @@ class PlannedEngine:
     ----------
     mesh : Mesh
         The state it advances.
+    first_window_s : float
+        How far ahead the first plan looks, s; then twice as far after a plan that ran to its end,
+        and twice as far as the last plan lasted after one that was cut short.
     """
 
-    def __init__(self, mesh: Mesh) -> None:
+    def __init__(self, mesh: Mesh, first_window_s: float = FIRST_WINDOW_S) -> None:
         self.mesh = mesh
         self.env = mesh.env
         self.plans = 0
@@ -67,6 +74,8 @@ class PlannedEngine:
         self._next_record = 0
         self._dooms: list[tuple[float, int, Node, str]] = []
         self._horizon = math.inf
+        self._lookahead_end = math.inf
+        self._window_s = first_window_s
         self._dirty = True
         self._force = True
         self._plan_links: list[tuple[Node, Node]] | None = None
@@ -120,6 +129,10 @@ class PlannedEngine:
         if not wake.triggered:
             wake.succeed()
 
+    def new_queue(self) -> Queue:
+        """An empty queue for a node."""
+        return NodeQueue()
+
     # -- what subclasses provide ------------------------------------------------------------------
     def _plan(self) -> None:
         raise NotImplementedError
@@ -128,7 +141,11 @@ class PlannedEngine:
         raise NotImplementedError
 
     def _before_commit(self, now: float) -> None:
-        """Called when a plan ends at ``now``, before it is committed."""
+        """A plan ends at ``now``: plan further ahead when plans ran out, less far when changes cut them short."""
+        if now >= self._lookahead_end:
+            self._window_s = min(self._window_s * 2.0, 1e9)
+        else:
+            self._window_s = max(2.0 * (now - self._t0), 0.5 * self._window_s, 1e-6)
 
     # -- records ----------------------------------------------------------------------------------
     def _emit_due(self, now: float) -> None:
@@ -154,7 +171,7 @@ class PlannedEngine:
         self.plans += 1
         self._t0 = self.env.now
         self._records, self._next_record, self._dooms = [], 0, []
-        self._horizon = math.inf
+        self._horizon = self._lookahead_end = math.inf
         links = mesh.active_links()
         if self._force or links != self._plan_links:
             mesh.shares = mesh.allocate()

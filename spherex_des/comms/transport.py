@@ -29,7 +29,7 @@ import numpy as np
 import simpy
 
 from spherex_des.cave.grid import CaveMap
-from spherex_des.comms.packets import Message, NodeQueue, split_packets
+from spherex_des.comms.packets import Message, Queue, split_packets
 from spherex_des.comms.radio_graph import RadioGraph
 from spherex_des.comms.routing import OpticalEdge, add_optical_edges, is_optical, next_hops
 from spherex_des.comms.scheduler import allocate_shares
@@ -80,6 +80,7 @@ class Mesh:
                  optical: Callable[[Mapping[Node, tuple[float, float, float]]], Sequence[OpticalEdge]] | None = None,
                  ) -> None:
         from spherex_des.comms.burst_engine import BurstEngine
+        from spherex_des.comms.fluid_engine import FluidEngine
         from spherex_des.comms.packet_engine import PacketEngine
 
         self.env = env
@@ -96,7 +97,7 @@ class Mesh:
         self.graph: nx.Graph = nx.Graph()
         self.in_flight: dict[int, Message] = {}
         self.messages: dict[int, Message] = {}
-        self.queues: dict[Node, NodeQueue] = {}
+        self.queues: dict[Node, Queue] = {}
         self.rank: dict[Node, int] = {}
         self.sink: Node | None = None
         self.next_hop: dict[Node, Node] = {}
@@ -112,8 +113,9 @@ class Mesh:
         self._drained = env.event()
         self.silent: set[Node] = set()
         self.radio_state: dict[Node, tuple[bool, bool]] = {}
-        self.engine: PacketEngine | BurstEngine = (
-            PacketEngine(self) if config.fidelity == "packet" else BurstEngine(self))
+        self.engine: PacketEngine | BurstEngine | FluidEngine = (
+            PacketEngine(self) if config.fidelity == "packet"
+            else FluidEngine(self) if config.fidelity == "fluid" else BurstEngine(self))
 
     # -- the guarded entry point ------------------------------------------------------------------
     def run_guarded(self, action: Callable[[], None], full_sync: bool = True) -> None:
@@ -181,7 +183,7 @@ class Mesh:
         """Bring a radio online at a position (m)."""
         def action() -> None:
             self.positions[node] = xyz
-            self.queues.setdefault(node, NodeQueue())
+            self.queues.setdefault(node, self.engine.new_queue())
             self.rank.setdefault(node, len(self.rank))
             self._topology_changed()
         self.run_guarded(action)
@@ -452,7 +454,7 @@ class Mesh:
         return msg
 
     # -- what the engines report ------------------------------------------------------------------
-    def _charge_partial(self, node: Node, queue: NodeQueue) -> None:
+    def _charge_partial(self, node: Node, queue: Queue) -> None:
         """Book the airtime of an attempt that is abandoned (reroute), s."""
         if queue and queue.work_left is not None:
             msg = self.messages.get(queue.head()[0])

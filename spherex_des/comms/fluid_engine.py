@@ -1,0 +1,354 @@
+"""``fidelity: fluid`` -- message-level transport: each node a fluid FIFO server (SimPy via the base).
+
+The engine plans like :class:`~spherex_des.comms.burst_engine.BurstEngine` (see
+:mod:`~spherex_des.comms.planned_engine`), but a node's future is computed on the segments of
+:mod:`~spherex_des.comms.fluid` instead of packet by packet: a plan costs the order of the segments
+(a few per message and node), not of the packets.  Records are the same: a message's last bit
+crosses a link, a message is complete at the destination.
+
+Packet errors: at the first plan that sees message ``m`` at node ``u``, the attempts of its packets
+there are drawn as the packet engines draw them (geometric per packet, truncated at the retry limit,
+:func:`~spherex_des.comms.attempts.retried_packets`); ``m``'s bits at ``u`` then take
+``attempts / packets`` times their plain airtime, its record carries the failed attempts, and a packet
+that exhausts the retries drops the message when ``u`` has sent the bits before it.
+
+A fluid has no packet boundaries: at a commit each node keeps the bits of each message that have
+arrived and not left, and the mesh's accounting holds to rounding (bits are floats).  Amounts below
+:data:`EPS_BITS` are taken as gone.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Hashable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, cast
+
+from spherex_des.comms.attempts import retried_packets
+from spherex_des.comms.fluid import Comp, Segment, coalesce, receive, serve
+from spherex_des.comms.fluid_queue import FluidQueue
+from spherex_des.comms.planned_engine import PlannedEngine, PresenceEvent, Record
+
+if TYPE_CHECKING:
+    from spherex_des.comms.transport import Mesh
+
+Node = Hashable
+
+#: Bits of a message at a node below which they count as gone (float rounding of the slices), bit.
+EPS_BITS = 1e-6
+
+
+@dataclass
+class _Flow:
+    """One node in a plan: what it holds and receives (in FIFO order) and how fast it sends."""
+
+    node: Node
+    nxt: Node | None
+    rate_bps: float
+    segments: list[Segment]
+    #: how many of ``segments`` were queued at the node when the plan was made
+    n_own: int
+    #: how many of ``segments`` are served in the plan (the others start beyond its window)
+    served: int
+    #: the queue's version when the plan was made
+    version: int
+
+
+@dataclass
+class _Attempts:
+    """The attempts of a message's packets at one sender: time per bit factor, failed attempts, loss."""
+
+    factor: float
+    retx: int
+    #: bits sent before the packet that exhausts its retries (``None``: none does)
+    doom_bits: float | None
+    doom_packet: int
+    #: bits of the message the node has sent so far
+    sent_bits: float = 0.0
+
+
+class FluidEngine(PlannedEngine):
+    """Advances the mesh as fluid FIFO servers (see the module docstring).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The state it advances.
+    """
+
+    def __init__(self, mesh: Mesh) -> None:
+        self._flows: list[_Flow] = []
+        self._attempts: dict[Node, dict[int, _Attempts]] = {}   # per sender, per message
+        self._delivered: dict[int, float] = {}
+        self._packet_bits = float(mesh.config.packet_bits)
+        super().__init__(mesh)
+
+    def new_queue(self) -> FluidQueue:
+        """An empty queue for a node."""
+        return FluidQueue(self.mesh.config.packet_bits)
+
+    # -- attempts ---------------------------------------------------------------------------------
+    def _attempts_of(self, m: int, node: Node, per: float) -> _Attempts:
+        mine = self._attempts.setdefault(node, {})
+        got = mine.get(m)
+        if got is None:
+            msg = self.mesh.in_flight[m]
+            n = msg.packets
+            a_max = 1 + self.mesh.config.arq_max_retries
+            index, draws = retried_packets(self.mesh.rng, per, n)
+            doom_bits: float | None = None
+            doom_packet = -1
+            if index.size:
+                over = draws > a_max
+                if bool(over.any()):
+                    k = int(over.argmax())
+                    doom_packet = int(index[k])
+                    doom_bits = min(doom_packet * self._packet_bits, 8.0 * msg.size_bytes)
+                    index, draws = index[:k], draws[:k]
+                extra = int((draws - 1).sum())
+            else:
+                extra = 0
+            got = mine[m] = _Attempts((n + extra) / n, extra, doom_bits, doom_packet)
+        return got
+
+    def _work_of(self, node: Node, per: float, rate_bps: float) -> Callable[[Segment], float]:
+        """``work_of(segment)``: the time ``node`` spends sending a segment at ``rate_bps``, s."""
+        factors: dict[int, float] = {}
+        in_flight = self.mesh.in_flight
+
+        def work_of(seg: Segment) -> float:
+            work = 0.0
+            for c in seg.comps:
+                f = factors.get(c.msg)
+                if f is None:
+                    f = factors[c.msg] = (self._attempts_of(c.msg, node, per).factor if c.msg in in_flight
+                                          else 0.0)
+                work += c.bits * f
+            return work / rate_bps
+        return work_of
+
+    # -- planning ---------------------------------------------------------------------------------
+    def _plan(self) -> None:
+        self._flows = []
+        planned = self._plan_shares()
+        if planned is None:
+            return
+        shares, present = planned
+        mesh, t0 = self.mesh, self._t0
+        nodes = sorted((n for n in mesh.queues if n in mesh.positions and n != mesh.sink), key=mesh.order_key)
+        incoming: dict[Node, list[list[Segment]]] = {}
+        for node in nodes:
+            queue = cast(FluidQueue, mesh.queues[node])
+            outs = incoming.pop(node, [])
+            own = queue.segments
+            if not own and not outs:
+                continue
+            segments = own + receive(outs) if outs else list(own)
+            link = mesh.link(node)
+            rate = shares.get(node, 0.0) * float(link[1]["rate_bps"]) if link is not None else 0.0
+            if link is None or rate <= 0.0:   # paused: nothing leaves; arrivals join the back of the queue
+                self._flows.append(_Flow(node, None if link is None else link[0], 0.0, segments, len(own), 0,
+                                         queue.version))
+                continue
+            nxt, edge = link
+            served = serve(segments, t0, t0 + self._window_s, self._work_of(node, float(edge["per"]), rate))
+            if served < len(segments):   # beyond the window this node's future is not planned
+                self._lookahead_end = min(self._lookahead_end, segments[served - 1].d_s)
+                self._horizon = min(self._horizon, self._lookahead_end)
+            self._flows.append(_Flow(node, nxt, rate, segments, len(own), served, queue.version))
+            if nxt != mesh.sink:
+                incoming.setdefault(nxt, []).append(segments[:served])
+        self._find_horizon(shares, present)
+
+    def _find_horizon(self, shares: dict[Node, float], present: dict[Node, set[int]]) -> None:
+        mesh = self.mesh
+        cfg = mesh.config
+        in_flight = mesh.in_flight
+        events: list[PresenceEvent] = []
+        records: list[Record] = []
+        partial: dict[int, dict[Node, tuple[float, int, Node]]] = {}
+        into_sink: dict[int, tuple[float, float, tuple[float, int], Node]] = {}   # bits, last arrival, key, sender
+        for fl in self._flows:
+            seen: set[int] = set()
+            for seg in fl.segments[fl.n_own:]:
+                for c in seg.comps:
+                    m = c.msg
+                    if m not in seen:
+                        seen.add(m)
+                        msg = in_flight.get(m)
+                        if msg is not None and fl.node not in msg.present and fl.node not in msg.passed:
+                            events.append((seg.a_s, 1, m, fl.node))
+            if fl.rate_bps <= 0.0 or fl.nxt is None:
+                continue
+            key = mesh.order_key(fl.node)
+            rate = fl.rate_bps
+            air: dict[int, float] = {}
+            sent: dict[int, float] = {}
+            last_t: dict[int, float] = {}
+            upto: dict[int, float] = {}
+            to_sink = fl.nxt == mesh.sink
+            mine = self._attempts.get(fl.node, {})
+            for seg in fl.segments[:fl.served]:
+                finals: list[int] = []
+                for c in seg.comps:
+                    m = c.msg
+                    if m not in in_flight:
+                        continue
+                    at = mine[m]
+                    air[m] = air.get(m, 0.0) + c.bits * at.factor / rate
+                    before = sent.get(m, at.sent_bits)
+                    sent[m] = before + c.bits
+                    if at.doom_bits is not None and before <= at.doom_bits < before + c.bits:
+                        t_doom = seg.s_s + (seg.d_s - seg.s_s) * (at.doom_bits - before) / c.bits
+                        self._dooms.append((t_doom, m, fl.node, f"packet {at.doom_packet} lost after "
+                                            f"{1 + cfg.arq_max_retries} attempts (ARQ)"))
+                        self._horizon = min(self._horizon, t_doom)
+                    if c.final:
+                        finals.append(m)
+                    if to_sink:
+                        got = into_sink.get(m)
+                        bits = (got[0] if got is not None else 0.0) + c.bits
+                        t_in = seg.d_s if got is None or seg.d_s > got[1] else got[1]
+                        into_sink[m] = (bits, t_in, key, fl.node)
+                for m in finals:
+                    last_t[m] = seg.d_s
+                    upto[m] = air[m]
+            for m in sorted(air):
+                retx = mine[m].retx
+                if m in last_t:
+                    events.append((last_t[m], -1, m, fl.node))
+                    records.append(Record(last_t[m], key, 0, m, fl.node, fl.nxt, upto[m], retx))
+                    after = air[m] - upto[m]
+                    if after > 0.0:
+                        partial.setdefault(m, {})[fl.node] = (after, 0, fl.nxt)
+                else:
+                    partial.setdefault(m, {})[fl.node] = (air[m], 0, fl.nxt)
+        for m in sorted(into_sink):
+            msg = in_flight.get(m)
+            if msg is None:
+                continue
+            bits, t_in, key, sender = into_sink[m]
+            need = 8.0 * msg.size_bytes - self._delivered.get(m, 0.0)
+            if bits < need - EPS_BITS * max(1.0, need):
+                continue
+            records.append(Record(t_in, key, 1, m, sender, mesh.sink, 0.0, 0, partial.get(m)))
+            events.append((t_in, 0, m, sender))
+        self._cut_at_horizon(events, records, shares, present)
+
+    # -- committing -------------------------------------------------------------------------------
+    def _commit(self, t_s: float) -> None:
+        """Write the planned state at ``t_s`` back into the queues and the messages.
+
+        Only what the plan served or received changes: segments queued beyond the window stay as they are.
+        """
+        mesh = self.mesh
+        sink = mesh.sink
+        for fl in self._flows:
+            queue = cast(FluidQueue, mesh.queues.get(fl.node))
+            before: dict[int, float] = {}   # bits that left, per message, up to its final ones
+            after: dict[int, float] = {}    # and after them
+            final_gone: set[int] = set()
+            segs, n_own, served = fl.segments, fl.n_own, fl.served
+            head = self._settle(segs[:served], t_s, before, after, final_gone)
+            if served < n_own:
+                mid, tail = segs[served:n_own], self._settle(segs[n_own:], t_s, before, after, final_gone)
+            else:
+                mid, tail = [], self._settle(segs[served:], t_s, before, after, final_gone)
+            for seg in segs[n_own:]:
+                if seg.a_s <= t_s:
+                    for c in seg.comps:
+                        msg = mesh.in_flight.get(c.msg)
+                        if msg is not None and fl.node not in msg.passed:
+                            msg.present.add(fl.node)
+            if queue is not None:
+                head = coalesce(head) if len(head) > 1 else head   # (one segment: nothing to join)
+                tail = coalesce(tail) if len(tail) > 1 else tail
+                removed = segs[:min(served, n_own)]
+                front = mid if mid else head
+                if tail and front and not any(c.final for c in front[-1].comps):
+                    # the queue ended in bits that are nobody's last: they join the group that came in
+                    last = front.pop()
+                    tail = coalesce([last, *tail])
+                    if front is mid:
+                        removed = [*removed, last]
+                if queue.version == fl.version:
+                    queue.replace(removed, head, mid, tail)
+                else:   # a message ended since the plan (delivered): recount what is left
+                    queue.set_segments(head + mid + tail, mesh.in_flight)
+            if before or after:
+                self._book(fl, before, after, final_gone, fl.nxt == sink)
+        self._flows, self._records, self._next_record = [], [], 0
+        self._horizon = float("inf")
+        self._t0 = t_s
+        if len(self._delivered) > 2 * len(mesh.in_flight) + 16:
+            for m in [m for m in self._delivered if m not in mesh.in_flight]:
+                del self._delivered[m]
+            for mine in self._attempts.values():
+                for m in [m for m in mine if m not in mesh.in_flight]:
+                    del mine[m]
+
+    def _settle(self, segments: list[Segment], t_s: float, before: dict[int, float], after: dict[int, float],
+                final_gone: set[int]) -> list[Segment]:
+        """What of ``segments`` is at the node at ``t_s`` (arrived, not left).
+
+        The bits that left are added up per message in ``before`` (up to and with the segment of its
+        final bits) or ``after`` (later: they overtook it on another route); messages whose final bits
+        left go into ``final_gone``.
+        """
+        in_flight = self.mesh.in_flight
+        kept: list[Segment] = []
+        for seg in segments:
+            x = seg.departed(t_s)
+            whole = x >= 1.0
+            comps: list[Comp] = []
+            gone: list[int] = []
+            for c in seg.comps:
+                m = c.msg
+                if m not in in_flight:
+                    c.dep = c.bits
+                    continue
+                bits = c.bits
+                p = c.parent
+                arr = bits if p is None else min(bits, max(0.0, p.dep - c.off))
+                dep = arr if whole else min(x * bits, arr)
+                if arr - dep < EPS_BITS and (whole or not c.final):   # a last bit leaves at its record
+                    dep = arr
+                elif dep < EPS_BITS:
+                    dep = 0.0
+                c.dep = dep
+                if dep > 0.0:
+                    tally = after if m in final_gone else before
+                    tally[m] = tally.get(m, 0.0) + dep
+                if arr > dep:
+                    comps.append(Comp(m, arr - dep, c.final and arr >= bits))
+                elif c.final and dep >= bits:
+                    gone.append(m)
+            if gone:
+                final_gone.update(gone)
+            if comps:
+                kept.append(Segment(t_s, t_s, comps))
+        return kept
+
+    def _book(self, fl: _Flow, before: dict[int, float], after: dict[int, float], final_gone: set[int],
+              to_sink: bool) -> None:
+        """Charge the airtime of what left a node and move the messages on (as the burst engine's commit)."""
+        mesh = self.mesh
+        for m in sorted(before.keys() | after.keys()):
+            msg = mesh.in_flight.get(m)
+            if msg is None:
+                continue
+            b, a = before.get(m, 0.0), after.get(m, 0.0)
+            at = self._attempts[fl.node][m]
+            at.sent_bits += b + a
+            if fl.nxt is not None:
+                msg.next_of[fl.node] = fl.nxt
+            if to_sink:
+                got = self._delivered[m] = self._delivered.get(m, 0.0) + b + a
+                msg.delivered_packets = min(msg.packets, int(got / self._packet_bits + 1e-9))
+            if m in final_gone:   # its record carried the airtime up to the last bit
+                msg.present.discard(fl.node)
+                msg.passed.add(fl.node)
+                add = a
+            else:
+                add = b + a
+            if add > 0.0 and fl.rate_bps > 0.0:
+                msg.airtime_s[fl.node] = msg.airtime_s.get(fl.node, 0.0) + add * at.factor / fl.rate_bps
