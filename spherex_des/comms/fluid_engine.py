@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING, cast
 from spherex_des.comms.attempts import retried_packets
 from spherex_des.comms.fluid import Comp, Segment, coalesce, receive, serve
 from spherex_des.comms.fluid_queue import FluidQueue
-from spherex_des.comms.planned_engine import PlannedEngine, PresenceEvent, Record
+from spherex_des.comms.planned_engine import FIRST_WINDOW_S, PlannedEngine, PresenceEvent, Record
 
 if TYPE_CHECKING:
     from spherex_des.comms.transport import Mesh
@@ -80,7 +80,7 @@ class FluidEngine(PlannedEngine):
         self._attempts: dict[Node, dict[int, _Attempts]] = {}   # per sender, per message
         self._delivered: dict[int, float] = {}
         self._packet_bits = float(mesh.config.packet_bits)
-        super().__init__(mesh)
+        super().__init__(mesh, FIRST_WINDOW_S)
 
     def new_queue(self) -> FluidQueue:
         """An empty queue for a node."""

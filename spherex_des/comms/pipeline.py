@@ -35,3 +35,12 @@ def all_send_time_s(hops: int, size_bytes: int, rate_bps: float) -> float:
     if hops < 1:
         raise ValueError("a transfer needs at least one link")
     return hops * 8 * size_bytes / rate_bps
+
+
+def fluid_pipeline_time_s(size_bytes: int, rate_bps: float) -> float:
+    """Time for one message to cross any number of identical links as a fluid (``fidelity: fluid``), s.
+
+    Bits are forwarded as they arrive, so there is no pipeline to fill: the store-and-forward time
+    less its ``K - 1`` packet times.
+    """
+    return 8 * size_bytes / rate_bps

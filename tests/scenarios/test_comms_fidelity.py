@@ -41,3 +41,21 @@ def test_paper_case2_swarm_same_trace_with_packet_and_burst() -> None:
                {k: v for k, v in y.fields.items() if not isinstance(v, float)}
     kinds = {e.kind for e in a}
     assert "msg_delivered" in kinds
+
+
+def test_paper_case1_fluid_explores_the_same_and_delivers_everything() -> None:
+    """Case I's planner does not wait for messages: the fluid transport changes no hop, only message times."""
+    common = ["mission.max_iterations=2", "robots.count=6"]
+    burst = simulate(load_scenario("paper_case1", [*common, "comms.fidelity=burst"]))
+    fluid = simulate(load_scenario("paper_case1", [*common, "comms.fidelity=fluid"]))
+    again = simulate(load_scenario("paper_case1", [*common, "comms.fidelity=fluid"]))
+    assert fluid.metrics["event_log_sha256"] == again.metrics["event_log_sha256"]
+
+    def hops(events: list) -> list:  # type: ignore[type-arg]
+        return [(e.t, e.robot, e.kind) for e in events if e.kind.startswith("hop")]
+
+    assert hops(fluid.events) == hops(burst.events)
+    assert fluid.metrics["coverage_fraction"] == burst.metrics["coverage_fraction"]
+    m = fluid.metrics
+    assert m["messages_delivered"] == burst.metrics["messages_delivered"] == m["messages_sent"]
+    assert m["bytes_in_flight"] == 0 and m["bytes_generated"] == m["bytes_delivered"]
