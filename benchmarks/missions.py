@@ -46,6 +46,26 @@ def lunar_pit() -> list[Row]:
     return [_mission("lunar_pit", default_rounds=2)]
 
 
+@case("missions.fidelity")
+def fidelity() -> list[Row]:
+    """``paper_case1`` and ``lunar_pit`` with ``comms.fidelity`` burst and fluid, alternating, and the ratio."""
+    rows: list[Row] = []
+    for name in ("paper_case1", "lunar_pit"):
+        walls: dict[str, list[float]] = {"burst": [], "fluid": []}
+        latency: dict[str, object] = {}
+        for _ in range(rounds(2)):
+            for fid in ("burst", "fluid"):
+                t0 = time.perf_counter()
+                metrics = Simulation(load_scenario(name, [f"comms.fidelity={fid}"])).run().metrics
+                walls[fid].append(time.perf_counter() - t0)
+                latency[fid] = metrics.get("latency_s")
+        burst, fluid = statistics.median(walls["burst"]), statistics.median(walls["fluid"])
+        rows.append({"scenario": name, "rounds": len(walls["burst"]), "burst_wall_s": burst, "fluid_wall_s": fluid,
+                     "burst_over_fluid": burst / fluid, "burst_latency_s": latency["burst"],
+                     "fluid_latency_s": latency["fluid"]})
+    return rows
+
+
 def _start_s(args: list[str]) -> float:
     t0 = time.perf_counter()
     subprocess.run(args, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
