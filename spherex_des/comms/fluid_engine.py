@@ -298,6 +298,14 @@ class FluidEngine(PlannedEngine):
         kept: list[Segment] = []
         for seg in segments:
             x = seg.departed(t_s)
+            if x <= 0.0 and t_s >= seg.e_s and self._arrived_whole(seg):
+                # all here, nothing left: the segment stays as it is, queued (its components are their own now)
+                for c in seg.comps:
+                    c.parent = None
+                    c.off = c.dep = 0.0
+                seg.a_s = seg.e_s = t_s
+                kept.append(seg)
+                continue
             whole = x >= 1.0
             comps: list[Comp] = []
             gone: list[int] = []
@@ -327,6 +335,15 @@ class FluidEngine(PlannedEngine):
             if comps:
                 kept.append(Segment(t_s, t_s, comps))
         return kept
+
+    def _arrived_whole(self, seg: Segment) -> bool:
+        """Whether every component of a segment has wholly arrived (its sender has sent all of it)."""
+        in_flight = self.mesh.in_flight
+        for c in seg.comps:
+            p = c.parent
+            if c.msg not in in_flight or (p is not None and p.dep - c.off < c.bits):
+                return False
+        return True
 
     def _book(self, fl: _Flow, before: dict[int, float], after: dict[int, float], final_gone: set[int],
               to_sink: bool) -> None:
