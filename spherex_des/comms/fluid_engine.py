@@ -248,6 +248,9 @@ class FluidEngine(PlannedEngine):
             after: dict[int, float] = {}    # and after them
             final_gone: set[int] = set()
             segs, n_own, served = fl.segments, fl.n_own, fl.served
+            exact = queue is not None and queue.version == fl.version
+            if exact:
+                queue.forget(segs[:min(served, n_own)])   # (before their components change)
             head = self._settle(segs[:served], t_s, before, after, final_gone)
             if served < n_own:
                 mid, tail = segs[served:n_own], self._settle(segs[n_own:], t_s, before, after, final_gone)
@@ -262,16 +265,15 @@ class FluidEngine(PlannedEngine):
             if queue is not None:
                 head = coalesce(head) if len(head) > 1 else head   # (one segment: nothing to join)
                 tail = coalesce(tail) if len(tail) > 1 else tail
-                removed = segs[:min(served, n_own)]
                 front = mid if mid else head
                 if tail and front and not any(c.final for c in front[-1].comps):
                     # the queue ended in bits that are nobody's last: they join the group that came in
                     last = front.pop()
+                    if front is mid and exact:
+                        queue.forget([last])
                     tail = coalesce([last, *tail])
-                    if front is mid:
-                        removed = [*removed, last]
-                if queue.version == fl.version:
-                    queue.replace(removed, head, mid, tail)
+                if exact:
+                    queue.replace(head, mid, tail)
                 else:   # a message ended since the plan (delivered): recount what is left
                     queue.set_segments(head + mid + tail, mesh.in_flight)
             if before or after:
@@ -297,6 +299,8 @@ class FluidEngine(PlannedEngine):
         in_flight = self.mesh.in_flight
         kept: list[Segment] = []
         for seg in segments:
+            if seg.a_s >= t_s and seg.e_s > seg.a_s:
+                break   # received later (and so is every segment after it): nothing of it is here yet
             x = seg.departed(t_s)
             if x <= 0.0 and t_s >= seg.e_s and self._arrived_whole(seg):
                 # all here, nothing left: the segment stays as it is, queued (its components are their own now)
@@ -326,8 +330,11 @@ class FluidEngine(PlannedEngine):
                 if dep > 0.0:
                     tally = after if m in final_gone else before
                     tally[m] = tally.get(m, 0.0) + dep
-                if arr > dep:
-                    comps.append(Comp(m, arr - dep, c.final and arr >= bits))
+                if arr >= bits > dep:   # all of it arrived: what is left stays in the same component
+                    c.bits, c.parent, c.off = bits - dep, None, 0.0   # (``dep`` stays for the next hop's reading)
+                    comps.append(c)
+                elif arr > dep:
+                    comps.append(Comp(m, arr - dep, False))
                 elif c.final and dep >= bits:
                     gone.append(m)
             if gone:

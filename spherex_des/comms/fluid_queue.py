@@ -68,12 +68,8 @@ class FluidQueue:
             kept.append(seg)
         self.segments, self.counts, self._bits = kept, counts, bits
 
-    def replace(self, removed: list[Segment], head: list[Segment], mid: list[Segment], tail: list[Segment]) -> None:
-        """After a commit: the content is ``head + mid + tail``; ``removed`` (the old front) is gone.
-
-        ``mid`` (segments the plan did not reach) is kept as it was; ``counts`` and the bits are
-        updated from what changed only.
-        """
+    def forget(self, removed: list[Segment]) -> None:
+        """Take the bits and components of ``removed`` (segments of this queue) off the books."""
         counts = self.counts
         for seg in removed:
             for c in seg.comps:
@@ -83,6 +79,14 @@ class FluidQueue:
                     counts[c.msg] = left
                 else:
                     del counts[c.msg]
+
+    def replace(self, head: list[Segment], mid: list[Segment], tail: list[Segment]) -> None:
+        """After a commit: the content is ``head + mid + tail``.
+
+        ``mid`` (segments the plan did not reach) is kept as it was and stays on the books; what the
+        old content had besides must have been taken off them (:meth:`forget`) before its components changed.
+        """
+        counts = self.counts
         for part in (head, tail):
             for seg in part:
                 for c in seg.comps:

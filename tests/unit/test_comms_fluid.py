@@ -102,8 +102,8 @@ def test_fluid_queue_counts_and_bits() -> None:
     assert q.head() == (1, 0, 1024.0)
     assert q.remove_message(1) == 1 and dict(q.counts) == {2: 1} and q.total_bits() == 1124.0
     assert q.remove_message(7) == 0
-    old = q.segments
-    q.replace(old, [Segment(1.0, 1.0, [Comp(2, 124.0, True)])], [], [Segment(1.0, 1.0, [Comp(3, 50.0, False)])])
+    q.forget(q.segments)
+    q.replace([Segment(1.0, 1.0, [Comp(2, 124.0, True)])], [], [Segment(1.0, 1.0, [Comp(3, 50.0, False)])])
     assert dict(q.counts) == {2: 1, 3: 1} and q.total_bits() == pytest.approx(174.0)
     q.set_segments(q.segments, {3})
     assert dict(q.counts) == {3: 1} and q.total_bits() == 50.0
