@@ -79,6 +79,7 @@ class FluidEngine(PlannedEngine):
         self._flows: list[_Flow] = []
         self._attempts: dict[Node, dict[int, _Attempts]] = {}   # per sender, per message
         self._delivered: dict[int, float] = {}
+        self._doomed: set[Node] = set()   # senders where some message has a packet that exhausts its retries
         self._packet_bits = float(mesh.config.packet_bits)
         super().__init__(mesh, FIRST_WINDOW_S)
 
@@ -108,6 +109,8 @@ class FluidEngine(PlannedEngine):
             else:
                 extra = 0
             got = mine[m] = _Attempts((n + extra) / n, extra, doom_bits, doom_packet)
+            if doom_bits is not None:
+                self._doomed.add(node)
         return got
 
     def _work_of(self, node: Node, per: float, rate_bps: float) -> Callable[[Segment], float]:
@@ -161,7 +164,6 @@ class FluidEngine(PlannedEngine):
 
     def _find_horizon(self, shares: dict[Node, float], present: dict[Node, set[int]]) -> None:
         mesh = self.mesh
-        cfg = mesh.config
         in_flight = mesh.in_flight
         events: list[PresenceEvent] = []
         records: list[Record] = []
@@ -180,28 +182,25 @@ class FluidEngine(PlannedEngine):
             if fl.rate_bps <= 0.0 or fl.nxt is None:
                 continue
             key = mesh.order_key(fl.node)
-            rate = fl.rate_bps
-            air: dict[int, float] = {}
-            sent: dict[int, float] = {}
+            per_bit = 1.0 / fl.rate_bps
+            sent: dict[int, float] = {}    # bits of each message this node sends in the plan
             last_t: dict[int, float] = {}
-            upto: dict[int, float] = {}
+            upto: dict[int, float] = {}    # ... up to and with the segment of its final bits
             to_sink = fl.nxt == mesh.sink
             mine = self._attempts.get(fl.node, {})
+            doomed = fl.node in self._doomed
             for seg in fl.segments[:fl.served]:
                 finals: list[int] = []
                 for c in seg.comps:
                     m = c.msg
-                    if m not in in_flight:
-                        continue
-                    at = mine[m]
-                    air[m] = air.get(m, 0.0) + c.bits * at.factor / rate
-                    before = sent.get(m, at.sent_bits)
+                    before = sent.get(m)
+                    if before is None:
+                        if m not in in_flight:
+                            continue
+                        before = 0.0
                     sent[m] = before + c.bits
-                    if at.doom_bits is not None and before <= at.doom_bits < before + c.bits:
-                        t_doom = seg.s_s + (seg.d_s - seg.s_s) * (at.doom_bits - before) / c.bits
-                        self._dooms.append((t_doom, m, fl.node, f"packet {at.doom_packet} lost after "
-                                            f"{1 + cfg.arq_max_retries} attempts (ARQ)"))
-                        self._horizon = min(self._horizon, t_doom)
+                    if doomed:
+                        self._doom_in(mine[m], before, c, seg, m, fl.node)
                     if c.final:
                         finals.append(m)
                     if to_sink:
@@ -211,17 +210,18 @@ class FluidEngine(PlannedEngine):
                         into_sink[m] = (bits, t_in, key, fl.node)
                 for m in finals:
                     last_t[m] = seg.d_s
-                    upto[m] = air[m]
-            for m in sorted(air):
-                retx = mine[m].retx
+                    upto[m] = sent[m]
+            for m in sorted(sent):
+                at = mine[m]
+                air_s = sent[m] * at.factor * per_bit
                 if m in last_t:
+                    upto_s = upto[m] * at.factor * per_bit
                     events.append((last_t[m], -1, m, fl.node))
-                    records.append(Record(last_t[m], key, 0, m, fl.node, fl.nxt, upto[m], retx))
-                    after = air[m] - upto[m]
-                    if after > 0.0:
-                        partial.setdefault(m, {})[fl.node] = (after, 0, fl.nxt)
+                    records.append(Record(last_t[m], key, 0, m, fl.node, fl.nxt, upto_s, at.retx))
+                    if air_s > upto_s:
+                        partial.setdefault(m, {})[fl.node] = (air_s - upto_s, 0, fl.nxt)
                 else:
-                    partial.setdefault(m, {})[fl.node] = (air[m], 0, fl.nxt)
+                    partial.setdefault(m, {})[fl.node] = (air_s, 0, fl.nxt)
         for m in sorted(into_sink):
             msg = in_flight.get(m)
             if msg is None:
@@ -233,6 +233,17 @@ class FluidEngine(PlannedEngine):
             records.append(Record(t_in, key, 1, m, sender, mesh.sink, 0.0, 0, partial.get(m)))
             events.append((t_in, 0, m, sender))
         self._cut_at_horizon(events, records, shares, present)
+
+    def _doom_in(self, at: _Attempts, before_bits: float, c: Comp, seg: Segment, m: int, node: Node) -> None:
+        """If the packet that exhausts its retries is among ``c``'s bits, the message is lost when it is sent."""
+        if at.doom_bits is None:
+            return
+        start = at.sent_bits + before_bits
+        if start <= at.doom_bits < start + c.bits:
+            t_doom = seg.s_s + (seg.d_s - seg.s_s) * (at.doom_bits - start) / c.bits
+            self._dooms.append((t_doom, m, node, f"packet {at.doom_packet} lost after "
+                                f"{1 + self.mesh.config.arq_max_retries} attempts (ARQ)"))
+            self._horizon = min(self._horizon, t_doom)
 
     # -- committing -------------------------------------------------------------------------------
     def _commit(self, t_s: float) -> None:
