@@ -24,10 +24,13 @@ import tempfile
 from collections.abc import Callable
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import IO, Any
+from typing import IO, TYPE_CHECKING, Any
 
 from spherex_des.events import JsonlBatch
 from spherex_des.metrics import TIMESERIES_COLUMNS
+
+if TYPE_CHECKING:
+    from concurrent.futures import Future, ThreadPoolExecutor
 
 PARTIAL_MARKER = "PARTIAL"
 
@@ -73,10 +76,9 @@ def default_run_dir(root: Path, scenario: str, seed: int, now: datetime | None =
 def timeseries_csv(rows: list[dict[str, float]]) -> str:
     """Render time-series rows as CSV text with the standard columns."""
     buf = io.StringIO()
-    writer = csv.DictWriter(buf, fieldnames=list(TIMESERIES_COLUMNS), lineterminator="\n")
-    writer.writeheader()
-    for row in rows:
-        writer.writerow({k: row.get(k, "") for k in TIMESERIES_COLUMNS})
+    writer = csv.writer(buf, lineterminator="\n")  # what ``csv.DictWriter`` writes, without a dict per row
+    writer.writerow(TIMESERIES_COLUMNS)
+    writer.writerows([row.get(k, "") for k in TIMESERIES_COLUMNS] for row in rows)
     return buf.getvalue()
 
 
@@ -102,6 +104,8 @@ class RunWriter(JsonlBatch):
         self._fh: IO[bytes] | None = None
         self._series: Any = None
         self._series_fh: IO[str] | None = None
+        self._snapshot_pool: ThreadPoolExecutor | None = None
+        self._snapshot_jobs: list[Future[Path]] = []
         atomic_write_text(path / PARTIAL_MARKER, "run in progress (or killed before it finished)\n")
 
     def write_scenario(self, yaml_text: str) -> None:
@@ -117,6 +121,34 @@ class RunWriter(JsonlBatch):
         target = folder / f"k{int(arrays['k']):04d}.npz"
         atomic_write_bytes(target, lambda fh: np.savez_compressed(fh, **arrays))
         return target
+
+    def write_snapshot_soon(self, arrays: dict[str, Any]) -> None:
+        """Queue one map snapshot for :meth:`write_snapshot` on a background thread.
+
+        Compressing a snapshot (zlib, about 50 ms for the 800 x 5000 cells of ``paper_case1``) releases the
+        interpreter lock, so snapshots handed over while the run goes on are written alongside it.  The
+        arrays must not change afterwards (:class:`~spherex_des.simulation.Simulation` hands over the
+        copies the team keeps).  :meth:`wait_snapshots` (and :meth:`finish`) wait for the queue.
+        """
+        if self._snapshot_pool is None:
+            from concurrent.futures import ThreadPoolExecutor
+
+            self._snapshot_pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="snapshots")
+        self._snapshot_jobs.append(self._snapshot_pool.submit(self.write_snapshot, arrays))
+
+    def wait_snapshots(self) -> list[Path]:
+        """Wait until every queued snapshot is on disk; return their paths in queue order.
+
+        Raises
+        ------
+        OSError
+            The first error a queued write raised (the later ones are still waited for).
+        """
+        jobs, self._snapshot_jobs = self._snapshot_jobs, []
+        if self._snapshot_pool is not None:
+            self._snapshot_pool.shutdown(wait=True)
+            self._snapshot_pool = None
+        return [job.result() for job in jobs]
 
     def take(self, data: bytes) -> None:
         """Append a batch of ``events.jsonl`` lines to the temporary file."""
@@ -136,8 +168,10 @@ class RunWriter(JsonlBatch):
         """Move the event log into place and write metrics and time series.
 
         Rows streamed with :meth:`timeseries_row` come first, then ``rows``.  A partial run keeps (and
-        rewrites) the ``PARTIAL`` marker; a complete one removes it.
+        rewrites) the ``PARTIAL`` marker; a complete one removes it.  Snapshots queued with
+        :meth:`write_snapshot_soon` are on disk first.
         """
+        self.wait_snapshots()
         self.flush()
         if self._fh is None:
             self._fh = open(self._events_tmp, "wb")  # noqa: SIM115

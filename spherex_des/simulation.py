@@ -56,10 +56,16 @@ class Simulation:
         Keep the event log in memory (``RunResult.events``); metrics do not need it.
     timeseries_sink : callable, optional
         Receives time-series rows as they are final instead of keeping them in memory.
+    snapshot_sink : callable, optional
+        Receives each map snapshot (the arrays of one ``RunResult.snapshots`` entry, not to be changed)
+        at the first event after the team took it, and the ones still held when the run ends, in the
+        order they were taken (a run directory writes them while the run goes on).
+        ``RunResult.snapshots`` lists them all as well.
     """
 
     def __init__(self, scenario: Scenario, seed: int | None = None, keep_events: bool = True,
-                 timeseries_sink: Callable[[dict[str, float]], None] | None = None) -> None:
+                 timeseries_sink: Callable[[dict[str, float]], None] | None = None,
+                 snapshot_sink: Callable[[dict[str, Any]], None] | None = None) -> None:
         self.seed = scenario.seed if seed is None else int(seed)
         if self.seed < 0:
             raise ValueError("seed must be non-negative")
@@ -72,6 +78,8 @@ class Simulation:
         self.tally = MetricsObserver(timeseries_sink)
         self.log.subscribe(self.tally)
         self.world: World | None = None
+        self._snapshot_sink = snapshot_sink
+        self._snapshots_passed = 0
 
     def subscribe(self, observer: Observer) -> None:
         """Call ``observer(event)`` for every event of the run."""
@@ -82,6 +90,8 @@ class Simulation:
         t0 = time.perf_counter()
         partial = False
         self.world = world = build_world(self.scenario, self.seed, self.log)
+        if self._snapshot_sink is not None:
+            self.log.subscribe(self._pass_snapshots)
         try:
             world.env.run(until=world.mission.finished)
         except KeyboardInterrupt:
@@ -89,6 +99,8 @@ class Simulation:
                 raise
             partial = True
         wall = time.perf_counter() - t0
+        if self._snapshot_sink is not None:
+            self._pass_snapshots(None)
         info = {
             "scenario": self.scenario.name,
             "seed": self.seed,
@@ -105,6 +117,15 @@ class Simulation:
             metrics["stop_reason"] = "interrupted"
         return RunResult(self.scenario, metrics, self.log.records, self.tally.finish(), partial,
                          list(world.team.snapshots))
+
+    def _pass_snapshots(self, event: Event | None) -> None:
+        """Hand the snapshots taken since the last call to the sink (an observer: called for every event)."""
+        assert self.world is not None and self._snapshot_sink is not None
+        taken = self.world.team.snapshots
+        while self._snapshots_passed < len(taken):
+            snapshot = taken[self._snapshots_passed]
+            self._snapshots_passed += 1
+            self._snapshot_sink(snapshot)
 
 
 def simulate(scenario: Scenario, seed: int | None = None) -> RunResult:

@@ -64,8 +64,10 @@ def handle(args: argparse.Namespace, ctx: Context) -> int:
         writer = RunWriter(run_dir)
     except OSError as exc:
         raise bad_input("--out", f"cannot create run directory {run_dir}: {exc.strerror}") from None
+    # snapshots are compressed on a background thread while the run goes on (zlib releases the lock)
     sim = Simulation(scenario, seed, keep_events=not args.stream,
-                     timeseries_sink=writer.timeseries_row if args.stream else None)
+                     timeseries_sink=writer.timeseries_row if args.stream else None,
+                     snapshot_sink=writer.write_snapshot_soon)
     writer.write_scenario(dump_scenario(sim.scenario))
     sim.subscribe(writer)
     printer: TimelinePrinter | LivePanel | None = None
@@ -86,8 +88,6 @@ def handle(args: argparse.Namespace, ctx: Context) -> int:
     finally:
         if printer is not None:
             printer.close()
-    for snap in result.snapshots:
-        writer.write_snapshot(snap)
     writer.finish(result.metrics, result.timeseries, result.partial)
     ctx.out.print(summary_table(result.metrics, None))
     ctx.out.print(f"run directory: {run_dir}", soft_wrap=True, markup=False)
