@@ -74,11 +74,39 @@ def default_run_dir(root: Path, scenario: str, seed: int, now: datetime | None =
 
 
 def timeseries_csv(rows: list[dict[str, float]]) -> str:
-    """Render time-series rows as CSV text with the standard columns."""
+    """Render time-series rows as CSV text with the standard columns.
+
+    The text ``csv.DictWriter`` writes (a missing column is empty).  Rows of plain floats and ints are
+    joined directly: a float is written as its ``repr`` and an int as its ``str``, as the ``csv`` module
+    writes them, and neither needs quoting; a column whose value is the very object of the row before
+    reuses that row's text (most figures change at few events).  Any other row goes through ``csv.writer``.
+    """
     buf = io.StringIO()
-    writer = csv.writer(buf, lineterminator="\n")  # what ``csv.DictWriter`` writes, without a dict per row
+    writer = csv.writer(buf, lineterminator="\n")
     writer.writerow(TIMESERIES_COLUMNS)
-    writer.writerows([row.get(k, "") for k in TIMESERIES_COLUMNS] for row in rows)
+    columns = TIMESERIES_COLUMNS
+    last: list[object] = [None] * len(columns)
+    last_text = [""] * len(columns)
+    for row in rows:
+        texts = []
+        for i, name in enumerate(columns):
+            value = row.get(name, "")
+            if value is last[i]:
+                texts.append(last_text[i])
+                continue
+            cls = value.__class__
+            if cls is float:
+                text = repr(value)
+            elif cls is int:
+                text = str(value)
+            else:
+                writer.writerow([row.get(k, "") for k in columns])
+                break
+            last[i], last_text[i] = value, text
+            texts.append(text)
+        else:
+            buf.write(",".join(texts))
+            buf.write("\n")
     return buf.getvalue()
 
 

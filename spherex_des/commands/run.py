@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from spherex_des.commands.context import EXIT_INTERRUPTED, EXIT_OK, Context, bad_input
-from spherex_des.terminal.timeline import FILTERS
+from spherex_des.terminal.filters import FILTERS
 
 if TYPE_CHECKING:
     from spherex_des.terminal.live import LivePanel

@@ -10,6 +10,7 @@ from rich.console import Console
 from rich.text import Text
 
 from spherex_des.events import Event
+from spherex_des.terminal.filters import FILTERS
 from spherex_des.units import format_mission_clock
 
 if TYPE_CHECKING:
@@ -30,17 +31,6 @@ QUIET_KINDS: dict[str, str | None] = {
     "msg_forwarded": "comms", "localized": "hops", "plan": None, "radio_rx": "comms", "survival_power": None,
     "localization_reset": "relays", "recharge_start": "relays",
 }
-
-#: Which categories each ``--timeline`` choice shows.
-FILTERS: dict[str, frozenset[str]] = {
-    "all": frozenset(STYLE),
-    "hops": frozenset({"mission", "hops", "faults"}),
-    "comms": frozenset({"mission", "comms", "faults"}),
-    "faults": frozenset({"mission", "faults"}),
-    "relays": frozenset({"mission", "relays", "faults"}),
-    "none": frozenset(),
-}
-
 
 def _xy(p: list[float]) -> str:
     return f"({p[0]:.1f}, {p[1]:.1f})"

@@ -101,3 +101,29 @@ def test_timeseries_csv_round_trips_floats_exactly() -> None:
     back = list(csv.DictReader(io.StringIO(timeseries_csv(rows))))
     assert [float(r["t_s"]) for r in back] == [r["t_s"] for r in rows]
     assert [int(r["hops"]) for r in back] == [0, 1, 2]
+
+
+def test_timeline_filters_cover_the_event_categories() -> None:
+    from typing import get_args
+
+    from spherex_des.events import EVENT_KINDS, Category
+    from spherex_des.terminal.filters import CATEGORIES, FILTERS
+    from spherex_des.terminal.timeline import STYLE
+
+    assert FILTERS["all"] == frozenset(CATEGORIES) == frozenset(STYLE) == frozenset(get_args(Category))
+    assert {spec.category for spec in EVENT_KINDS.values()} <= FILTERS["all"]
+    assert all(f <= FILTERS["all"] for f in FILTERS.values()) and FILTERS["none"] == frozenset()
+
+
+def test_timeseries_csv_reuses_a_text_only_for_the_same_object() -> None:
+    zero, one = 0.0, 1
+    rows: list[dict[str, Any]] = [
+        {"t_s": zero, "hops": one}, {"t_s": zero, "hops": one},      # the same objects: the same text
+        {"t_s": -0.0, "hops": 1.0}, {"t_s": 0.0, "hops": True},       # equal values of another look
+        {"t_s": np.float64(0.1), "hops": np.int64(2)}, {"t_s": float("nan"), "hops": "a,b"},
+        {"t_s": float("nan"), "hops": one},
+    ]
+    text = timeseries_csv(rows)
+    assert text == _dictwriter_csv(rows)
+    assert [line.split(",")[:5] for line in text.splitlines()[3:5]] == [["-0.0", "", "", "", "1.0"],
+                                                                         ["0.0", "", "", "", "True"]]

@@ -12,8 +12,9 @@ from rich.console import Console
 from spherex_des import load_scenario
 from spherex_des.events import Event
 from spherex_des.simulation import Simulation
+from spherex_des.terminal.filters import FILTERS
 from spherex_des.terminal.live import LivePanel, PanelState
-from spherex_des.terminal.timeline import FILTERS, format_event, shows
+from spherex_des.terminal.timeline import format_event, shows
 
 SMALL = ["cave.resolution_m=0.05", "robots.count=3", "mission.max_iterations=3"]
 
