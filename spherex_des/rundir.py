@@ -36,16 +36,26 @@ PARTIAL_MARKER = "PARTIAL"
 
 
 def _umask() -> int:
+    """The process umask (set to 0 and back for a moment: not to be called while other threads create files)."""
     mask = os.umask(0)
     os.umask(mask)
     return mask
 
 
-def atomic_write_bytes(path: Path, write: Callable[[IO[bytes]], object]) -> None:
-    """Write a file atomically: ``write(fh)`` fills a temp file in the same folder, then ``os.replace``."""
+def file_mode() -> int:
+    """The permission bits ``open()`` would give a new file: ``0o666`` less the umask."""
+    return 0o666 & ~_umask()
+
+
+def atomic_write_bytes(path: Path, write: Callable[[IO[bytes]], object], mode: int | None = None) -> None:
+    """Write a file atomically: ``write(fh)`` fills a temp file in the same folder, then ``os.replace``.
+
+    ``mode`` is the file's permission bits (default :func:`file_mode`, read now; a writer on another thread
+    passes the bits read beforehand, since reading the umask changes it for a moment).
+    """
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
-        os.chmod(tmp, 0o666 & ~_umask())
+        os.chmod(tmp, file_mode() if mode is None else mode)
         with os.fdopen(fd, "wb") as fh:
             write(fh)
             fh.flush()
@@ -134,6 +144,7 @@ class RunWriter(JsonlBatch):
         self._series_fh: IO[str] | None = None
         self._snapshot_pool: ThreadPoolExecutor | None = None
         self._snapshot_jobs: list[Future[Path]] = []
+        self._mode = file_mode()  # read once, here: snapshots are written on another thread
         atomic_write_text(path / PARTIAL_MARKER, "run in progress (or killed before it finished)\n")
 
     def write_scenario(self, yaml_text: str) -> None:
@@ -147,7 +158,7 @@ class RunWriter(JsonlBatch):
         folder = self.path / "snapshots"
         folder.mkdir(exist_ok=True)
         target = folder / f"k{int(arrays['k']):04d}.npz"
-        atomic_write_bytes(target, lambda fh: np.savez_compressed(fh, **arrays))
+        atomic_write_bytes(target, lambda fh: np.savez_compressed(fh, **arrays), self._mode)
         return target
 
     def write_snapshot_soon(self, arrays: dict[str, Any]) -> None:
@@ -156,7 +167,9 @@ class RunWriter(JsonlBatch):
         Compressing a snapshot (zlib, about 50 ms for the 800 x 5000 cells of ``paper_case1``) releases the
         interpreter lock, so snapshots handed over while the run goes on are written alongside it.  The
         arrays must not change afterwards (:class:`~spherex_des.simulation.Simulation` hands over the
-        copies the team keeps).  :meth:`wait_snapshots` (and :meth:`finish`) wait for the queue.
+        copies the team keeps).  :meth:`wait_snapshots` (and :meth:`finish`) wait for the queue.  The
+        thread does not touch the process umask: the files get the permission bits read when the writer
+        was made.
         """
         if self._snapshot_pool is None:
             from concurrent.futures import ThreadPoolExecutor

@@ -127,3 +127,16 @@ def test_timeseries_csv_reuses_a_text_only_for_the_same_object() -> None:
     assert text == _dictwriter_csv(rows)
     assert [line.split(",")[:5] for line in text.splitlines()[3:5]] == [["-0.0", "", "", "", "1.0"],
                                                                          ["0.0", "", "", "", "True"]]
+
+
+def test_background_snapshots_get_the_umask_read_when_the_writer_was_made(tmp_path: Path) -> None:
+    import os
+
+    old = os.umask(0o027)
+    try:
+        writer = RunWriter(tmp_path / "run")
+        writer.write_snapshot_soon({"k": np.asarray(1, dtype=np.int64), "state": np.zeros((2, 2), dtype=np.uint8)})
+        (path,) = writer.wait_snapshots()
+    finally:
+        os.umask(old)
+    assert path.stat().st_mode & 0o777 == 0o640 == (tmp_path / "run" / "PARTIAL").stat().st_mode & 0o777
