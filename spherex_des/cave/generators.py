@@ -7,7 +7,6 @@ from pathlib import Path
 import numpy as np
 
 from spherex_des.cave.grid import CaveMap, GridGeometry, paint_circles
-from spherex_des.cave.map_import import load_ros_map
 from spherex_des.scenario.cave import Cave
 
 
@@ -113,6 +112,8 @@ def build_cave(cave: Cave, rng: np.random.Generator) -> CaveMap:
         For ``map_file`` when the map files are bad.
     """
     if cave.generator == "map_file":
+        from spherex_des.cave.map_import import load_ros_map  # a map file only: not imported for the others
+
         ex, ey = cave.entrance_xy_m
         return load_ros_map(Path(cave.map_yaml), cave.ceiling_height_m, (ex, ey), cave.skylight_depth_m)
     if cave.generator == "lava_tube":

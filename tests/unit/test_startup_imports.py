@@ -44,6 +44,7 @@ def test_a_quiet_run_loads_no_pictures_sweeps_or_panel(tmp_path: Path) -> None:
     assert _offenders(modules, NOT_FOR_A_RUN) == []
     assert _offenders(modules, ("scipy",)) == []   # a team of a few robots: no large graph, erfc from math
     assert "spherex_des.terminal.timeline" not in modules  # no timeline printed: its choices come from filters
+    assert "spherex_des.cave.map_import" not in modules  # the paper's grid: no map file to read
 
 
 def test_a_piped_run_loads_no_panel(tmp_path: Path) -> None:
