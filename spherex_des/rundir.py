@@ -24,25 +24,38 @@ import tempfile
 from collections.abc import Callable
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import IO, Any
+from typing import IO, TYPE_CHECKING, Any
 
 from spherex_des.events import JsonlBatch
 from spherex_des.metrics import TIMESERIES_COLUMNS
+
+if TYPE_CHECKING:
+    from concurrent.futures import Future, ThreadPoolExecutor
 
 PARTIAL_MARKER = "PARTIAL"
 
 
 def _umask() -> int:
+    """The process umask (set to 0 and back for a moment: not to be called while other threads create files)."""
     mask = os.umask(0)
     os.umask(mask)
     return mask
 
 
-def atomic_write_bytes(path: Path, write: Callable[[IO[bytes]], object]) -> None:
-    """Write a file atomically: ``write(fh)`` fills a temp file in the same folder, then ``os.replace``."""
+def file_mode() -> int:
+    """The permission bits ``open()`` would give a new file: ``0o666`` less the umask."""
+    return 0o666 & ~_umask()
+
+
+def atomic_write_bytes(path: Path, write: Callable[[IO[bytes]], object], mode: int | None = None) -> None:
+    """Write a file atomically: ``write(fh)`` fills a temp file in the same folder, then ``os.replace``.
+
+    ``mode`` is the file's permission bits (default :func:`file_mode`, read now; a writer on another thread
+    passes the bits read beforehand, since reading the umask changes it for a moment).
+    """
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
-        os.chmod(tmp, 0o666 & ~_umask())
+        os.chmod(tmp, file_mode() if mode is None else mode)
         with os.fdopen(fd, "wb") as fh:
             write(fh)
             fh.flush()
@@ -71,12 +84,39 @@ def default_run_dir(root: Path, scenario: str, seed: int, now: datetime | None =
 
 
 def timeseries_csv(rows: list[dict[str, float]]) -> str:
-    """Render time-series rows as CSV text with the standard columns."""
+    """Render time-series rows as CSV text with the standard columns.
+
+    The text ``csv.DictWriter`` writes (a missing column is empty).  Rows of plain floats and ints are
+    joined directly: a float is written as its ``repr`` and an int as its ``str``, as the ``csv`` module
+    writes them, and neither needs quoting; a column whose value is the very object of the row before
+    reuses that row's text (most figures change at few events).  Any other row goes through ``csv.writer``.
+    """
     buf = io.StringIO()
-    writer = csv.DictWriter(buf, fieldnames=list(TIMESERIES_COLUMNS), lineterminator="\n")
-    writer.writeheader()
+    writer = csv.writer(buf, lineterminator="\n")
+    writer.writerow(TIMESERIES_COLUMNS)
+    columns = TIMESERIES_COLUMNS
+    last: list[object] = [None] * len(columns)
+    last_text = [""] * len(columns)
     for row in rows:
-        writer.writerow({k: row.get(k, "") for k in TIMESERIES_COLUMNS})
+        texts = []
+        for i, name in enumerate(columns):
+            value = row.get(name, "")
+            if value is last[i]:
+                texts.append(last_text[i])
+                continue
+            cls = value.__class__
+            if cls is float:
+                text = repr(value)
+            elif cls is int:
+                text = str(value)
+            else:
+                writer.writerow([row.get(k, "") for k in columns])
+                break
+            last[i], last_text[i] = value, text
+            texts.append(text)
+        else:
+            buf.write(",".join(texts))
+            buf.write("\n")
     return buf.getvalue()
 
 
@@ -102,6 +142,9 @@ class RunWriter(JsonlBatch):
         self._fh: IO[bytes] | None = None
         self._series: Any = None
         self._series_fh: IO[str] | None = None
+        self._snapshot_pool: ThreadPoolExecutor | None = None
+        self._snapshot_jobs: list[Future[Path]] = []
+        self._mode = file_mode()  # read once, here: snapshots are written on another thread
         atomic_write_text(path / PARTIAL_MARKER, "run in progress (or killed before it finished)\n")
 
     def write_scenario(self, yaml_text: str) -> None:
@@ -115,8 +158,38 @@ class RunWriter(JsonlBatch):
         folder = self.path / "snapshots"
         folder.mkdir(exist_ok=True)
         target = folder / f"k{int(arrays['k']):04d}.npz"
-        atomic_write_bytes(target, lambda fh: np.savez_compressed(fh, **arrays))
+        atomic_write_bytes(target, lambda fh: np.savez_compressed(fh, **arrays), self._mode)
         return target
+
+    def write_snapshot_soon(self, arrays: dict[str, Any]) -> None:
+        """Queue one map snapshot for :meth:`write_snapshot` on a background thread.
+
+        Compressing a snapshot (zlib, about 50 ms for the 800 x 5000 cells of ``paper_case1``) releases the
+        interpreter lock, so snapshots handed over while the run goes on are written alongside it.  The
+        arrays must not change afterwards (:class:`~spherex_des.simulation.Simulation` hands over the
+        copies the team keeps).  :meth:`wait_snapshots` (and :meth:`finish`) wait for the queue.  The
+        thread does not touch the process umask: the files get the permission bits read when the writer
+        was made.
+        """
+        if self._snapshot_pool is None:
+            from concurrent.futures import ThreadPoolExecutor
+
+            self._snapshot_pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="snapshots")
+        self._snapshot_jobs.append(self._snapshot_pool.submit(self.write_snapshot, arrays))
+
+    def wait_snapshots(self) -> list[Path]:
+        """Wait until every queued snapshot is on disk; return their paths in queue order.
+
+        Raises
+        ------
+        OSError
+            The first error a queued write raised (the later ones are still waited for).
+        """
+        jobs, self._snapshot_jobs = self._snapshot_jobs, []
+        if self._snapshot_pool is not None:
+            self._snapshot_pool.shutdown(wait=True)
+            self._snapshot_pool = None
+        return [job.result() for job in jobs]
 
     def take(self, data: bytes) -> None:
         """Append a batch of ``events.jsonl`` lines to the temporary file."""
@@ -136,8 +209,10 @@ class RunWriter(JsonlBatch):
         """Move the event log into place and write metrics and time series.
 
         Rows streamed with :meth:`timeseries_row` come first, then ``rows``.  A partial run keeps (and
-        rewrites) the ``PARTIAL`` marker; a complete one removes it.
+        rewrites) the ``PARTIAL`` marker; a complete one removes it.  Snapshots queued with
+        :meth:`write_snapshot_soon` are on disk first.
         """
+        self.wait_snapshots()
         self.flush()
         if self._fh is None:
             self._fh = open(self._events_tmp, "wb")  # noqa: SIM115
