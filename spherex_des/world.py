@@ -4,12 +4,12 @@ from __future__ import annotations
 
 from collections.abc import Hashable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import numpy.typing as npt
 
 from spherex_des.agents.faults import FaultInjector
-from spherex_des.agents.mirrors import MirrorTrail, trail_from_scenario
 from spherex_des.agents.mission import Mission
 from spherex_des.agents.robot import Robot
 from spherex_des.agents.team import Team
@@ -23,6 +23,9 @@ from spherex_des.planning.connectivity import Adjacency, BudgetModel, OpticalAdj
 from spherex_des.planning.localization import RelativeLocalizer
 from spherex_des.rng import RandomStreams
 from spherex_des.scenario.schema import Scenario
+
+if TYPE_CHECKING:
+    from spherex_des.agents.mirrors import MirrorTrail
 
 
 @dataclass
@@ -130,6 +133,8 @@ def build_world(scenario: Scenario, seed: int, log: EventLog) -> World:
     mission = Mission(env, scenario, team, seed)
     mirrors = None
     if scenario.relays.enabled:
+        from spherex_des.agents.mirrors import trail_from_scenario  # (a run without relays does without)
+
         mirrors = trail_from_scenario(env, log, cave, scenario.relays, scenario.body.name, r.count,
                                       r.battery_capacity_wh, streams["relays"], scenario.mission.duration_s)
         team.mirrors = mirrors

@@ -8,7 +8,6 @@ import numpy as np
 import simpy
 
 from spherex_des.agents.brigade import Brigade
-from spherex_des.agents.mirrors import MirrorTrail
 from spherex_des.agents.robot import Robot
 from spherex_des.cave.grid import CaveMap
 from spherex_des.cave.known import KnownMap
@@ -21,6 +20,7 @@ from spherex_des.scenario.schema import Scenario
 
 if TYPE_CHECKING:
     from spherex_des.agents.faults import FaultInjector
+    from spherex_des.agents.mirrors import MirrorTrail
 
 #: End reasons that leave the robots able to fly home first (swarm ``final_return``).
 _DEFERRABLE = frozenset({"iteration limit", "no safe hop left", "no frontier left", "coverage target reached"})

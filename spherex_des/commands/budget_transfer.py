@@ -23,7 +23,8 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--rate-bps", type=float, default=None,
                    help="link rate, bit/s (default: the minimum rate of the Table II link budget)")
     p.add_argument("--simulate", action="store_true", help="also run the DES transport on a static chain")
-    p.add_argument("--fidelity", choices=["packet", "burst"], default="burst", help="transport fidelity (burst)")
+    p.add_argument("--fidelity", choices=["packet", "burst", "fluid"], default="burst",
+                   help="transport fidelity (burst; fluid: message bits as a fluid, no pipeline fill)")
     p.add_argument("--channel", choices=["per_link", "ofdma"], default="per_link",
                    help="per_link: a channel per link (the closed form's assumption); ofdma: one shared band")
     p.add_argument("--half-duplex", action="store_true", help="relays do not transmit and receive at once")
