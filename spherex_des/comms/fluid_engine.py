@@ -80,6 +80,7 @@ class FluidEngine(PlannedEngine):
         self._attempts: dict[Node, dict[int, _Attempts]] = {}   # per sender, per message
         self._delivered: dict[int, float] = {}
         self._doomed: set[Node] = set()   # senders where some message has a packet that exhausts its retries
+        self._behind: set[Node] = set()   # senders that receive nothing and do not reach their queue's end
         self._packet_bits = float(mesh.config.packet_bits)
         super().__init__(mesh, FIRST_WINDOW_S)
 
@@ -130,8 +131,19 @@ class FluidEngine(PlannedEngine):
         return work_of
 
     # -- planning ---------------------------------------------------------------------------------
+    def absorbs(self, node: Node) -> bool:
+        """Whether a message queued now at the back of ``node`` leaves the current plan valid.
+
+        True when a plan is live, before its horizon, and ``node`` receives nothing in it and does not
+        reach the end of its queue within the plan: the new bits queue behind what it will not send before
+        the plan ends, and the node is sending already (the allocation stays).  They are added to the
+        queue at the next commit.
+        """
+        return not self._dirty and self.env.now < self._horizon and node in self._behind
+
     def _plan(self) -> None:
         self._flows = []
+        self._behind = set()
         planned = self._plan_shares()
         if planned is None:
             return
@@ -143,6 +155,7 @@ class FluidEngine(PlannedEngine):
             queue = cast(FluidQueue, mesh.queues[node])
             outs = incoming.pop(node, [])
             own = queue.segments
+            queue.appended = []   # this plan reads them
             if not own and not outs:
                 continue
             segments = own + receive(outs) if outs else list(own)
@@ -158,6 +171,8 @@ class FluidEngine(PlannedEngine):
                 self._lookahead_end = min(self._lookahead_end, segments[served - 1].d_s)
                 self._horizon = min(self._horizon, self._lookahead_end)
             self._flows.append(_Flow(node, nxt, rate, segments, len(own), served, queue.version))
+            if not outs and served < len(segments):
+                self._behind.add(node)
             if nxt != mesh.sink:
                 incoming.setdefault(nxt, []).append(segments[:served])
         self._find_horizon(shares, present)
@@ -283,10 +298,12 @@ class FluidEngine(PlannedEngine):
                     if front is mid and exact:
                         queue.forget([last])
                     tail = coalesce([last, *tail])
+                appended, queue.appended = queue.appended, []   # queued since the plan (absorbed)
                 if exact:
-                    queue.replace(head, mid, tail)
+                    queue.forget(appended)
+                    queue.replace(head, mid, tail + appended)
                 else:   # a message ended since the plan (delivered): recount what is left
-                    queue.set_segments(head + mid + tail, mesh.in_flight)
+                    queue.set_segments(head + mid + tail + appended, mesh.in_flight)
             if before or after:
                 self._book(fl, before, after, final_gone, fl.nxt == sink)
         self._flows, self._records, self._next_record = [], [], 0

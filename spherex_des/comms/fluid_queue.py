@@ -37,8 +37,10 @@ class FluidQueue:
         self.segments: list[Segment] = []
         self.counts: dict[int, int] = {}
         self._bits = 0.0
-        #: changes whenever a message is queued or removed outside a commit
+        #: changes whenever a message is removed outside a commit
         self.version = 0
+        #: segments queued at the back since the last plan read the queue (the plan does not know them)
+        self.appended: list[Segment] = []
         self.work_left: float | None = None
         self.attempts = 0
         self.mark_s = 0.0
@@ -100,8 +102,9 @@ class FluidQueue:
         """Queue a whole message at the back (``bits``: its packets' sizes, bit; ``ready``: now, s)."""
         total = float(bits.sum())
         comp = Comp(msg, total, True)
-        self.version += 1
-        self.segments.append(Segment(ready, ready, [comp]))
+        seg = Segment(ready, ready, [comp])
+        self.segments.append(seg)
+        self.appended.append(seg)
         self.counts[msg] = self.counts.get(msg, 0) + 1
         self._bits += total
 
@@ -121,6 +124,7 @@ class FluidQueue:
                 seg = Segment(seg.a_s, seg.e_s, comps)
             kept.append(seg)
         self.segments = kept
+        self.appended = [seg for seg in self.appended if seg.comps[0].msg != msg_id]
         return removed
 
     def head(self) -> tuple[int, int, float]:

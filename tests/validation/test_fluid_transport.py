@@ -184,3 +184,41 @@ def test_fluid_arq_exhaustion_drops_the_message() -> None:
     dropped = [e for e in res.log if e.kind == "msg_dropped"]
     assert len(dropped) == 1 and "ARQ" in dropped[0]["reason"]
     assert res.mesh is not None and not res.mesh.in_flight
+
+
+def sends_from_a_leaf(monkeypatch: pytest.MonkeyPatch, absorb: bool) -> tuple[list[Event], int]:
+    """A leaf with a backlog queues more messages while its plan ends before its queue does."""
+    import spherex_des.comms.fluid_engine as fluid
+
+    monkeypatch.setattr(fluid, "FIRST_WINDOW_S", 0.05)
+    if not absorb:
+        monkeypatch.setattr(fluid.FluidEngine, "absorbs", lambda self, node: False)
+    env = simpy.Environment()
+    log = EventLog()
+    mesh = Mesh(env, log, chain_config(RATE, fidelity="fluid", channel="ofdma"), (), lambda n, d: 0.0)
+    mesh.add_node("base", (0.0, 0.0, 0.0))
+    mesh.add_node(1, (1.0, 0.0, 0.0))
+    mesh.add_node(2, (2.0, 0.0, 0.0))
+    plans: list[int] = []
+
+    def send() -> Generator[simpy.Event, Any, None]:
+        for k in range(4):
+            mesh.send(2, "base", 20_000 + 1000 * k)
+            yield env.timeout(0.3)
+        plans.append(mesh.engine.plans)
+
+    env.process(send())
+    env.run()
+    assert not mesh.in_flight
+    return list(log), plans[0]
+
+
+def test_fluid_message_queued_behind_the_plan_needs_no_re_plan(monkeypatch: pytest.MonkeyPatch) -> None:
+    with monkeypatch.context() as mp:
+        absorbed, plans_absorbed = sends_from_a_leaf(mp, True)
+    with monkeypatch.context() as mp:
+        replanned, plans_replanned = sends_from_a_leaf(mp, False)
+    a, b = trace(absorbed), trace(replanned)
+    assert [x[1:] for x in a] == [x[1:] for x in b]
+    assert np.allclose([x[0] for x in a], [x[0] for x in b], rtol=1e-12, atol=1e-9)
+    assert plans_absorbed < plans_replanned
