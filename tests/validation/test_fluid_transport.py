@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import random
 from collections.abc import Generator
 from typing import Any
 
@@ -222,3 +223,58 @@ def test_fluid_message_queued_behind_the_plan_needs_no_re_plan(monkeypatch: pyte
     assert [x[1:] for x in a] == [x[1:] for x in b]
     assert np.allclose([x[0] for x in a], [x[0] for x in b], rtol=1e-12, atol=1e-9)
     assert plans_absorbed < plans_replanned
+
+
+def chaos_run(seed: int) -> tuple[list[Event], Mesh, list[dict[str, int]]]:
+    """Random sends, moves, radio faults and losses on a small mesh, then everyone back near the base."""
+    rnd = random.Random(seed)
+    env = simpy.Environment()
+    log = EventLog()
+    cfg = Comms.model_validate({
+        "link_model": "disk", "range_m": 1.5, "rate_bps": 50_000.0, "channel": rnd.choice(["ofdma", "per_link"]),
+        "half_duplex": rnd.random() < 0.5, "fidelity": "fluid", "routing_weight": rnd.choice(["hops", "distance"]),
+        "packet_error_rate": rnd.choice([0.0, 0.02, 0.2]), "arq_max_retries": rnd.choice([1, 3, 7]),
+        "unreachable_policy": rnd.choice(["hold", "drop"])})
+    mesh = Mesh(env, log, cfg, (), lambda n, d: 0.0, None, np.random.default_rng(seed))
+    mesh.add_node("base", (0.0, 0.0, 0.0))
+    alive = set(range(1, rnd.randint(2, 8) + 1))
+    for i in sorted(alive):
+        mesh.add_node(i, (rnd.uniform(0.5, 5.0), rnd.uniform(-1.5, 1.5), 0.0))
+    samples: list[dict[str, int]] = []
+
+    def chaos() -> Generator[simpy.Event, Any, None]:
+        for _ in range(30):
+            yield env.timeout(rnd.expovariate(2.0))
+            i, r = rnd.choice(sorted(alive)), rnd.random()
+            if r < 0.4:
+                mesh.send(i, "base", rnd.randint(100, 20_000))
+            elif r < 0.75:
+                mesh.move_node(i, (rnd.uniform(0.5, 5.0), rnd.uniform(-1.5, 1.5), 0.0))
+            elif r < 0.85:
+                mesh.set_radio(i, rnd.random() < 0.5, True)
+            elif r < 0.9 and len(alive) > 1:
+                mesh.remove_node(i, "lost")
+                alive.discard(i)
+            else:
+                samples.append({**mesh.accounting(), "messages": len(mesh.in_flight)})
+        for i in sorted(alive):
+            mesh.set_radio(i, True, True)
+            mesh.move_node(i, (1.0, 0.0, 0.0))
+
+    env.process(chaos())
+    env.run(until=5000)
+    samples.append({**mesh.accounting(), "messages": len(mesh.in_flight)})
+    return list(log), mesh, samples
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_fluid_under_moves_faults_and_losses_every_message_ends_once(seed: int) -> None:
+    events, mesh, samples = chaos_run(seed)
+    for acc in samples:
+        assert acc["generated_bytes"] == acc["delivered_bytes"] + acc["dropped_bytes"] + acc["in_flight_bytes"]
+        # whole packets delivered are counted; a fluid may have delivered part of one more per message
+        assert abs(acc["queued_bits"] + acc["delivered_bits_in_flight"] - 8 * acc["in_flight_bytes"]) <= \
+            1024 * acc["messages"] + 1e-6
+    created = [e["msg"] for e in events if e.kind == "msg_created"]
+    ended = [e["msg"] for e in events if e.kind in ("msg_delivered", "msg_dropped")]
+    assert sorted(ended) == sorted(created) and not mesh.in_flight
