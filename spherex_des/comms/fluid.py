@@ -59,14 +59,6 @@ class Segment:
     #: time the transmitter spends on the segment, s
     work_s: float = 0.0
 
-    def arrived(self, t_s: float) -> float:
-        """Fraction of the segment that has arrived by ``t_s``."""
-        if t_s >= self.e_s:
-            return 1.0
-        if t_s <= self.a_s:
-            return 0.0
-        return (t_s - self.a_s) / (self.e_s - self.a_s)
-
     def departed(self, t_s: float) -> float:
         """Fraction of the segment that has left by ``t_s``."""
         if t_s >= self.d_s:

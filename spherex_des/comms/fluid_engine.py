@@ -13,8 +13,8 @@ there are drawn as the packet engines draw them (geometric per packet, truncated
 that exhausts the retries drops the message when ``u`` has sent the bits before it.
 
 A fluid has no packet boundaries: at a commit each node keeps the bits of each message that have
-arrived and not left, and the mesh's accounting holds to rounding (bits are floats).  Amounts below
-:data:`EPS_BITS` are taken as gone.
+arrived and not left (floats), and a message counts the whole packets delivered of it, so the mesh's
+books balance to within a packet per message in flight.  Amounts below :data:`EPS_BITS` are taken as gone.
 """
 
 from __future__ import annotations
