@@ -277,17 +277,12 @@ class FluidEngine(PlannedEngine):
             exact = queue is not None and queue.version == fl.version
             if exact:
                 queue.forget(segs[:min(served, n_own)])   # (before their components change)
-            head = self._settle(segs[:served], t_s, before, after, final_gone)
+            node = fl.node
+            head = self._settle(segs[:served], t_s, before, after, final_gone, node)
             if served < n_own:
-                mid, tail = segs[served:n_own], self._settle(segs[n_own:], t_s, before, after, final_gone)
+                mid, tail = segs[served:n_own], self._settle(segs[n_own:], t_s, before, after, final_gone, node)
             else:
-                mid, tail = [], self._settle(segs[served:], t_s, before, after, final_gone)
-            for seg in segs[n_own:]:
-                if seg.a_s <= t_s:
-                    for c in seg.comps:
-                        msg = mesh.in_flight.get(c.msg)
-                        if msg is not None and fl.node not in msg.passed:
-                            msg.present.add(fl.node)
+                mid, tail = [], self._settle(segs[served:], t_s, before, after, final_gone, node)
             if queue is not None:
                 head = coalesce(head) if len(head) > 1 else head   # (one segment: nothing to join)
                 tail = coalesce(tail) if len(tail) > 1 else tail
@@ -317,17 +312,18 @@ class FluidEngine(PlannedEngine):
                     del mine[m]
 
     def _settle(self, segments: list[Segment], t_s: float, before: dict[int, float], after: dict[int, float],
-                final_gone: set[int]) -> list[Segment]:
-        """What of ``segments`` is at the node at ``t_s`` (arrived, not left).
+                final_gone: set[int], node: Node) -> list[Segment]:
+        """What of ``segments`` is at ``node`` at ``t_s`` (arrived, not left).
 
         The bits that left are added up per message in ``before`` (up to and with the segment of its
         final bits) or ``after`` (later: they overtook it on another route); messages whose final bits
-        left go into ``final_gone``.
+        left go into ``final_gone``.  A message whose bits have started to arrive is present at the node
+        (unless its final bits have passed it already).
         """
         in_flight = self.mesh.in_flight
         kept: list[Segment] = []
         for seg in segments:
-            if seg.a_s >= t_s and seg.e_s > seg.a_s:
+            if seg.a_s > t_s:
                 break   # received later (and so is every segment after it): nothing of it is here yet
             x = seg.departed(t_s)
             if x <= 0.0 and t_s >= seg.e_s and self._arrived_whole(seg):
@@ -335,6 +331,9 @@ class FluidEngine(PlannedEngine):
                 for c in seg.comps:
                     c.parent = None
                     c.off = c.dep = 0.0
+                    here = in_flight[c.msg]   # (_arrived_whole: every message is in flight)
+                    if node not in here.passed:
+                        here.present.add(node)
                 seg.a_s = seg.e_s = t_s
                 kept.append(seg)
                 continue
@@ -343,9 +342,12 @@ class FluidEngine(PlannedEngine):
             gone: list[int] = []
             for c in seg.comps:
                 m = c.msg
-                if m not in in_flight:
+                msg = in_flight.get(m)
+                if msg is None:
                     c.dep = c.bits
                     continue
+                if node not in msg.passed:
+                    msg.present.add(node)
                 bits = c.bits
                 p = c.parent
                 arr = bits if p is None else min(bits, max(0.0, p.dep - c.off))
