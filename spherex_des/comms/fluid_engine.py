@@ -90,6 +90,12 @@ class FluidEngine(PlannedEngine):
 
     # -- attempts ---------------------------------------------------------------------------------
     def _attempts_of(self, m: int, node: Node, per: float) -> _Attempts:
+        """The attempts of message ``m``'s packets at ``node`` (drawn the first time, at packet error rate ``per``).
+
+        Each packet needs a geometric number of attempts; the first packet that needs more than
+        ``1 + arq_max_retries`` is where the message is lost, and the attempts of the packets before it
+        make the time per bit (``factor``) and the failed attempts (``retx``).
+        """
         mine = self._attempts.setdefault(node, {})
         got = mine.get(m)
         if got is None:
@@ -178,6 +184,13 @@ class FluidEngine(PlannedEngine):
         self._find_horizon(shares, present)
 
     def _find_horizon(self, shares: dict[Node, float], present: dict[Node, set[int]]) -> None:
+        """The plan's records, presence changes and losses, then the horizon (the first share that changes).
+
+        Per sender: each message's final bits leaving are a ``msg_forwarded`` record (with the airtime of
+        its bits up to them), bits of it that leave later (overtaken on another route) and bits of
+        messages whose final bits are elsewhere are partial airtime; into the destination, a message
+        is complete when all the bits it still lacks have arrived.
+        """
         mesh = self.mesh
         in_flight = mesh.in_flight
         events: list[PresenceEvent] = []
