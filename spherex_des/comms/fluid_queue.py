@@ -42,10 +42,7 @@ class FluidQueue:
         #: segments queued at the back since the last plan read the queue (the plan does not know them)
         self.appended: list[Segment] = []
         self.work_left: float | None = None
-        self.attempts = 0
         self.mark_s = 0.0
-        self.rate_bps = 0.0
-        self.token = 0
 
     def __len__(self) -> int:
         return sum(self.counts.values())
@@ -135,9 +132,6 @@ class FluidQueue:
     def reset_head(self) -> None:
         """Nothing to forget: no packet is half sent between plans."""
         self.work_left = None
-        self.attempts = 0
-        self.rate_bps = 0.0
-        self.token += 1
 
     def total_bits(self) -> float:
         """Bits queued, bit."""

@@ -15,7 +15,7 @@ from spherex_des.comms.pipeline import all_send_time_s, fluid_pipeline_time_s, p
 from spherex_des.comms.transport import Mesh
 from spherex_des.events import Event, EventLog
 from spherex_des.scenario.comms import Comms
-from tests.validation.test_transport import RATE, lossy_run, relay_moves, trace, two_flows
+from tests.validation.test_transport import RATE, lossy_run, relay_death_run, relay_moves, trace, two_flows
 
 PACKET_S = 1024 / RATE
 
@@ -90,35 +90,11 @@ def test_fluid_relay_death_loses_nothing_it_had_passed_on_and_keeps_the_books() 
     bits, so nothing is lost: what r1 had passed on is at the base, the rest is rerouted, and s sends
     without a pause at the full rate (per-link channels), a closed form for both deliveries.
     """
-    env = simpy.Environment()
-    log = EventLog()
-    cfg = Comms.model_validate({"link_model": "disk", "range_m": 1.3, "rate_bps": RATE, "channel": "per_link",
-                                "half_duplex": False, "fidelity": "fluid", "routing_weight": "distance"})
-    mesh = Mesh(env, log, cfg, (), lambda n, d: 0.0)
-    for node, xyz in [("base", (0.0, 0.0, 0.0)), ("r1", (1.0, 0.1, 0.0)), ("r2", (1.0, -0.6, 0.0)),
-                      ("s", (2.0, 0.0, 0.0))]:
-        mesh.add_node(node, xyz)
-    mesh.send("s", "base", 20_000)
-    mesh.send("s", "base", 20_000)
-    samples: list[dict[str, int]] = []
-
-    def watch() -> Generator[simpy.Event, Any, None]:
-        for _ in range(40):
-            yield env.timeout(0.05)
-            samples.append(mesh.accounting())
-
-    def kill() -> Generator[simpy.Event, Any, None]:
-        yield env.timeout(0.3)
-        mesh.remove_node("r1", "relay lost")
-
-    env.process(watch())
-    env.process(kill())
-    env.run()
+    events, mesh, samples = relay_death_run("fluid")
     for acc in samples:   # a fluid's bits are floats: the books balance to rounding
         assert acc["generated_bytes"] == acc["delivered_bytes"] + acc["dropped_bytes"] + acc["in_flight_bytes"]
         assert acc["queued_bits"] + acc["delivered_bits_in_flight"] == pytest.approx(8 * acc["in_flight_bytes"],
                                                                                       abs=1024)
-    events = list(log)
     assert not any(e.kind == "msg_dropped" for e in events)
     assert [(e["msg"], e["node"], e["new_next"]) for e in events if e.kind == "msg_rerouted"] == [
         (1, "s", "r2"), (2, "s", "r2")]

@@ -107,8 +107,11 @@ def test_burst_equals_packet_two_flows() -> None:
         assert_same_trace(list(a), list(b))
 
 
-def relay_death(fidelity: str) -> tuple[list[Event], Mesh]:
-    """s reaches the base through r1 (preferred, shorter) or r2; r1 dies while message 1 crosses it."""
+def relay_death_run(fidelity: str) -> tuple[list[Event], Mesh, list[dict[str, int]]]:
+    """s reaches the base through r1 (preferred, shorter) or r2; r1 dies at 0.3 s, during the transfer.
+
+    Returns the log, the mesh and the books sampled every 0.05 s.
+    """
     env = simpy.Environment()
     log = EventLog()
     cfg = Comms.model_validate({"link_model": "disk", "range_m": 1.3, "rate_bps": RATE, "channel": "per_link",
@@ -133,10 +136,16 @@ def relay_death(fidelity: str) -> tuple[list[Event], Mesh]:
     env.process(watch())
     env.process(kill())
     env.run()
+    return list(log), mesh, samples
+
+
+def relay_death(fidelity: str) -> tuple[list[Event], Mesh]:
+    """:func:`relay_death_run` with the packet engines' exact books checked at every sample."""
+    events, mesh, samples = relay_death_run(fidelity)
     for acc in samples:
         assert acc["generated_bytes"] == acc["delivered_bytes"] + acc["dropped_bytes"] + acc["in_flight_bytes"]
         assert acc["queued_bits"] + acc["delivered_bits_in_flight"] == 8 * acc["in_flight_bytes"]
-    return list(log), mesh
+    return events, mesh
 
 
 def test_relay_death_drops_what_it_held_and_reroutes_the_rest() -> None:
