@@ -23,8 +23,9 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--rate-bps", type=float, default=None,
                    help="link rate, bit/s (default: the minimum rate of the Table II link budget)")
     p.add_argument("--simulate", action="store_true", help="also run the DES transport on a static chain")
-    p.add_argument("--fidelity", choices=["packet", "burst", "fluid"], default="burst",
-                   help="transport fidelity (burst; fluid: message bits as a fluid, no pipeline fill)")
+    p.add_argument("--fidelity", choices=["packet", "burst", "fluid", "message"], default="burst",
+                   help="transport fidelity (burst; fluid: message bits as a fluid, no pipeline fill; "
+                        "message: relays pass whole messages, the paper's hops times the message time)")
     p.add_argument("--channel", choices=["per_link", "ofdma"], default="per_link",
                    help="per_link: a channel per link (the closed form's assumption); ofdma: one shared band")
     p.add_argument("--half-duplex", action="store_true", help="relays do not transmit and receive at once")
@@ -50,13 +51,15 @@ def _parse_hops(text: str) -> list[int]:
 def _row(hops: int, args: argparse.Namespace, rate: float) -> dict[str, Any]:
     from spherex_des.comms.chain import chain_config, simulate_chain  # simpy and networkx: on use
     from spherex_des.comms.packets import split_packets  # numpy: on use, not at the command line's start
-    from spherex_des.comms.pipeline import all_send_time_s, packet_time_s, pipeline_time_s
+    from spherex_des.comms.pipeline import all_send_time_s, message_pipeline_time_s, packet_time_s, pipeline_time_s
 
     packets, _ = split_packets(args.size_bytes, args.packet_bits)
     analytic = pipeline_time_s(hops, args.size_bytes, args.packet_bits, rate)
     analytic_all = all_send_time_s(hops, args.size_bytes, rate)
     row: dict[str, Any] = {"hops": hops, "time_s": analytic_all if args.all_send else analytic,
-                           "analytic_time_s": analytic, "all_send_analytic_time_s": analytic_all, "rate_bps": rate,
+                           "analytic_time_s": analytic, "all_send_analytic_time_s": analytic_all,
+                           "whole_messages_analytic_time_s": message_pipeline_time_s(hops, args.size_bytes, rate),
+                           "rate_bps": rate,
                            "packets": packets, "packet_time_s": packet_time_s(args.packet_bits, rate)}
     if args.simulate:
         cfg = chain_config(rate, args.packet_bits, args.fidelity, args.channel, args.half_duplex)
@@ -88,14 +91,15 @@ def handle(args: argparse.Namespace, ctx: Context) -> int:
         return EXIT_OK
     table = Table(title=f"Time to move {args.size_bytes} B over K hops at {rate:.1f} bit/s "
                         f"({args.packet_bits}-bit packets)")
-    for col in ("hops", "one sender (s)", "every robot sends (s)"):
+    for col in ("hops", "one sender (s)", "every robot sends (s)", "whole messages (s)"):
         table.add_column(col, justify="right")
     if args.simulate:
         table.add_column(f"simulated, {args.fidelity} (s)", justify="right")
         table.add_column("events", justify="right")
         table.add_column("wall (s)", justify="right")
     for r in rows:
-        cells = [str(r["hops"]), f"{r['analytic_time_s']:.3f}", f"{r['all_send_analytic_time_s']:.3f}"]
+        cells = [str(r["hops"]), f"{r['analytic_time_s']:.3f}", f"{r['all_send_analytic_time_s']:.3f}",
+                 f"{r['whole_messages_analytic_time_s']:.3f}"]
         if args.simulate:
             cells += [f"{r['time_s']:.3f}", str(r["events"]), f"{r['wall_time_s']:.3f}"]
         table.add_row(*cells)

@@ -44,3 +44,13 @@ def fluid_pipeline_time_s(size_bytes: int, rate_bps: float) -> float:
     less its ``K - 1`` packet times.
     """
     return 8 * size_bytes / rate_bps
+
+
+def message_pipeline_time_s(hops: int, size_bytes: int, rate_bps: float) -> float:
+    """Time for one message to cross ``hops`` identical links, relays storing whole messages (``fidelity: message``), s.
+
+    The paper's transfer time (§V, step vi): the number of hops times the time to send the message.
+    """
+    if hops < 1:
+        raise ValueError("a transfer needs at least one link")
+    return hops * 8 * size_bytes / rate_bps

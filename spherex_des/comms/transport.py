@@ -81,6 +81,7 @@ class Mesh:
                  ) -> None:
         from spherex_des.comms.burst_engine import BurstEngine
         from spherex_des.comms.fluid_engine import FluidEngine
+        from spherex_des.comms.message_engine import MessageEngine
         from spherex_des.comms.packet_engine import PacketEngine
 
         self.env = env
@@ -113,9 +114,10 @@ class Mesh:
         self._drained = env.event()
         self.silent: set[Node] = set()
         self.radio_state: dict[Node, tuple[bool, bool]] = {}
-        self.engine: PacketEngine | BurstEngine | FluidEngine = (
+        self.engine: PacketEngine | BurstEngine | FluidEngine | MessageEngine = (
             PacketEngine(self) if config.fidelity == "packet"
-            else FluidEngine(self) if config.fidelity == "fluid" else BurstEngine(self))
+            else FluidEngine(self) if config.fidelity == "fluid"
+            else MessageEngine(self) if config.fidelity == "message" else BurstEngine(self))
 
     # -- the guarded entry point ------------------------------------------------------------------
     def run_guarded(self, action: Callable[[], None], full_sync: bool = True) -> None:

@@ -62,10 +62,11 @@ class Comms(StrictModel):
     half_duplex: bool = field(
         True, "A relay does not transmit and receive at once (per_link channel; OFDMA shares are disjoint "
         "resource units, so it holds there by construction)")
-    fidelity: Literal["burst", "packet", "fluid"] = field(
+    fidelity: Literal["burst", "packet", "fluid", "message"] = field(
         "burst", "packet: one event per packet transmission (reference); burst: trains of packets on an "
         "unchanged allocation in one step (exact, faster); fluid: each node a fluid FIFO of message bits "
-        "(a message's last bit leaves each hop up to one packet time early; fastest)")
+        "(a message's last bit leaves each hop up to one packet time early); message: the paper's store "
+        "and forward of whole messages (a relay sends a message once all of it has arrived; fastest)")
     # -- routing ----------------------------------------------------------------------------------
     routing_weight: Literal["signal", "ett", "hops", "distance"] = field(
         "signal", "Dijkstra edge cost: path loss in dB (the paper's signal-strength cost), expected "

@@ -29,10 +29,10 @@ comms:
   link_model: disk       # the paper's planner: 5 m links
   range_m: 5.0
   rate_model: shannon    # Table II: B log2(1 + SNR), capped so that Eb/N0 >= 10 dB
-  # The paper times a transfer per message (Table II, Fig. 4) and Case I's planner never waits for one:
-  # message-level transport, a message's last bit up to a packet time per hop early against store and
-  # forward. --set comms.fidelity=burst moves every 1024-bit packet instead (same hops and coverage).
-  fidelity: fluid
+  # The paper's bucket brigade (§V, step vi): a relay passes a message on once it has all of it, and a
+  # transfer takes the hops times the message time. --set comms.fidelity=burst moves the 1024-bit packets
+  # through the relays as they arrive instead (same hops and coverage: Case I's planner never waits).
+  fidelity: message
 planner:
   mode: connected
 mission:

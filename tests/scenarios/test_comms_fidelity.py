@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pytest
+
 from spherex_des import load_scenario, simulate
 
 
@@ -43,12 +45,13 @@ def test_paper_case2_swarm_same_trace_with_packet_and_burst() -> None:
     assert "msg_delivered" in kinds
 
 
-def test_paper_case1_fluid_explores_the_same_and_delivers_everything() -> None:
-    """Case I's planner does not wait for messages: the fluid transport changes no hop, only message times."""
+@pytest.mark.parametrize("fidelity", ["fluid", "message"])
+def test_paper_case1_message_level_explores_the_same_and_delivers_everything(fidelity: str) -> None:
+    """Case I's planner does not wait for messages: a message-level transport changes no hop, only message times."""
     common = ["mission.max_iterations=2", "robots.count=6"]
     burst = simulate(load_scenario("paper_case1", [*common, "comms.fidelity=burst"]))
-    fluid = simulate(load_scenario("paper_case1", [*common, "comms.fidelity=fluid"]))
-    again = simulate(load_scenario("paper_case1", [*common, "comms.fidelity=fluid"]))
+    fluid = simulate(load_scenario("paper_case1", [*common, f"comms.fidelity={fidelity}"]))
+    again = simulate(load_scenario("paper_case1", [*common, f"comms.fidelity={fidelity}"]))
     assert fluid.metrics["event_log_sha256"] == again.metrics["event_log_sha256"]
 
     def hops(events: list) -> list:  # type: ignore[type-arg]

@@ -36,12 +36,13 @@ def test_fluid_every_robot_sends_closed_form(hops: int) -> None:
     assert len(res.delivered_s) == hops
 
 
-def tree(fidelity: str, channel: str) -> list[Event]:
+def tree(fidelity: str, channel: str, extra: dict[str, Any] | None = None) -> list[Event]:
     """Two sources and a relay's own messages merge at q and r on the way to the base, sent at different times."""
     env = simpy.Environment()
     log = EventLog()
     cfg = Comms.model_validate({"link_model": "disk", "range_m": 1.2, "rate_bps": RATE, "channel": channel,
-                                "half_duplex": False, "fidelity": fidelity, "routing_weight": "hops"})
+                                "half_duplex": False, "fidelity": fidelity, "routing_weight": "hops",
+                                **(extra or {})})
     mesh = Mesh(env, log, cfg, (), lambda n, d: 0.0)
     for node, xyz in [("base", (0.0, 0.0, 0.0)), ("r", (1.0, 0.0, 0.0)), ("q", (2.0, 0.0, 0.0)),
                       ("a", (2.7, 0.7, 0.0)), ("b", (2.7, -0.7, 0.0))]:
@@ -201,14 +202,14 @@ def test_fluid_message_queued_behind_the_plan_needs_no_re_plan(monkeypatch: pyte
     assert plans_absorbed < plans_replanned
 
 
-def chaos_run(seed: int) -> tuple[list[Event], Mesh, list[dict[str, int]]]:
+def chaos_run(seed: int, fidelity: str = "fluid") -> tuple[list[Event], Mesh, list[dict[str, int]]]:
     """Random sends, moves, radio faults and losses on a small mesh, then everyone back near the base."""
     rnd = random.Random(seed)
     env = simpy.Environment()
     log = EventLog()
     cfg = Comms.model_validate({
         "link_model": "disk", "range_m": 1.5, "rate_bps": 50_000.0, "channel": rnd.choice(["ofdma", "per_link"]),
-        "half_duplex": rnd.random() < 0.5, "fidelity": "fluid", "routing_weight": rnd.choice(["hops", "distance"]),
+        "half_duplex": rnd.random() < 0.5, "fidelity": fidelity, "routing_weight": rnd.choice(["hops", "distance"]),
         "packet_error_rate": rnd.choice([0.0, 0.02, 0.2]), "arq_max_retries": rnd.choice([1, 3, 7]),
         "unreachable_policy": rnd.choice(["hold", "drop"])})
     mesh = Mesh(env, log, cfg, (), lambda n, d: 0.0, None, np.random.default_rng(seed))

@@ -67,12 +67,13 @@ def test_burst_equals_packet_lossless(extra: dict[str, Any], all_send: bool) -> 
     assert runs[1].events < runs[0].events
 
 
-def two_flows(fidelity: str, channel: str, kill_at: float | None = None) -> tuple[EventLog, Mesh]:
+def two_flows(fidelity: str, channel: str, kill_at: float | None = None,
+              extra: dict[str, Any] | None = None) -> tuple[EventLog, Mesh]:
     """Sources a and b, 1 m from relay r; r 1 m from the base; a and b 1.7 m from the base (no link)."""
     env = simpy.Environment()
     log = EventLog()
     cfg = Comms.model_validate({"link_model": "disk", "range_m": 1.2, "rate_bps": RATE, "channel": channel,
-                                "half_duplex": False, "fidelity": fidelity, "routing_weight": "hops"})
+                                "half_duplex": False, "fidelity": fidelity, "routing_weight": "hops", **(extra or {})})
     mesh = Mesh(env, log, cfg, (), lambda n, d: 0.0)
     mesh.add_node("base", (0.0, 0.0, 0.0))
     mesh.add_node("r", (1.0, 0.0, 0.0))
@@ -107,15 +108,17 @@ def test_burst_equals_packet_two_flows() -> None:
         assert_same_trace(list(a), list(b))
 
 
-def relay_death_run(fidelity: str) -> tuple[list[Event], Mesh, list[dict[str, int]]]:
-    """s reaches the base through r1 (preferred, shorter) or r2; r1 dies at 0.3 s, during the transfer.
+def relay_death_run(fidelity: str, extra: dict[str, Any] | None = None,
+                    kill_at_s: float = 0.3) -> tuple[list[Event], Mesh, list[dict[str, int]]]:
+    """s reaches the base through r1 (preferred, shorter) or r2; r1 dies at ``kill_at_s``, during the transfer.
 
     Returns the log, the mesh and the books sampled every 0.05 s.
     """
     env = simpy.Environment()
     log = EventLog()
     cfg = Comms.model_validate({"link_model": "disk", "range_m": 1.3, "rate_bps": RATE, "channel": "per_link",
-                                "half_duplex": False, "fidelity": fidelity, "routing_weight": "distance"})
+                                "half_duplex": False, "fidelity": fidelity, "routing_weight": "distance",
+                                **(extra or {})})
     mesh = Mesh(env, log, cfg, (), lambda n, d: 0.0)
     for node, xyz in [("base", (0.0, 0.0, 0.0)), ("r1", (1.0, 0.1, 0.0)), ("r2", (1.0, -0.6, 0.0)),
                       ("s", (2.0, 0.0, 0.0))]:
@@ -130,7 +133,7 @@ def relay_death_run(fidelity: str) -> tuple[list[Event], Mesh, list[dict[str, in
             samples.append(mesh.accounting())
 
     def kill() -> Generator[simpy.Event, Any, None]:
-        yield env.timeout(0.3)
+        yield env.timeout(kill_at_s)
         mesh.remove_node("r1", "relay lost")
 
     env.process(watch())
@@ -217,12 +220,12 @@ def test_arq_exhaustion_drops_the_message() -> None:
         assert res.mesh is not None and not res.mesh.in_flight
 
 
-def relay_moves(fidelity: str) -> list[Event]:
+def relay_moves(fidelity: str, extra: dict[str, Any] | None = None) -> list[Event]:
     """r1 carries the transfer, then moves out of s's reach (still next to the base): s reroutes via r2."""
     env = simpy.Environment()
     log = EventLog()
     cfg = Comms.model_validate({"link_model": "disk", "range_m": 1.3, "rate_bps": RATE, "channel": "ofdma",
-                                "fidelity": fidelity, "routing_weight": "distance"})
+                                "fidelity": fidelity, "routing_weight": "distance", **(extra or {})})
     mesh = Mesh(env, log, cfg, (), lambda n, d: 0.0)
     for node, xyz in [("base", (0.0, 0.0, 0.0)), ("r1", (1.0, 0.1, 0.0)), ("r2", (1.0, -0.6, 0.0)),
                       ("s", (2.0, 0.0, 0.0))]:
