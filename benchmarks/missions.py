@@ -48,21 +48,24 @@ def lunar_pit() -> list[Row]:
 
 @case("missions.fidelity")
 def fidelity() -> list[Row]:
-    """``paper_case1`` and ``lunar_pit`` with ``comms.fidelity`` burst and fluid, alternating, and the ratio."""
+    """``paper_case1`` and ``lunar_pit`` with each ``comms.fidelity`` but packet, alternating, and the ratios."""
     rows: list[Row] = []
+    fids = ("burst", "fluid", "message")
     for name in ("paper_case1", "lunar_pit"):
-        walls: dict[str, list[float]] = {"burst": [], "fluid": []}
+        walls: dict[str, list[float]] = {fid: [] for fid in fids}
         latency: dict[str, object] = {}
         for _ in range(rounds(2)):
-            for fid in ("burst", "fluid"):
+            for fid in fids:
                 t0 = time.perf_counter()
                 metrics = Simulation(load_scenario(name, [f"comms.fidelity={fid}"])).run().metrics
                 walls[fid].append(time.perf_counter() - t0)
                 latency[fid] = metrics.get("latency_s")
-        burst, fluid = statistics.median(walls["burst"]), statistics.median(walls["fluid"])
-        rows.append({"scenario": name, "rounds": len(walls["burst"]), "burst_wall_s": burst, "fluid_wall_s": fluid,
-                     "burst_over_fluid": burst / fluid, "burst_latency_s": latency["burst"],
-                     "fluid_latency_s": latency["fluid"]})
+        med = {fid: statistics.median(walls[fid]) for fid in fids}
+        rows.append({"scenario": name, "rounds": len(walls["burst"]),
+                     **{f"{fid}_wall_s": med[fid] for fid in fids},
+                     "burst_over_fluid": med["burst"] / med["fluid"],
+                     "burst_over_message": med["burst"] / med["message"],
+                     **{f"{fid}_latency_s": latency[fid] for fid in fids}})
     return rows
 
 

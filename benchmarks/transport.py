@@ -1,11 +1,11 @@
-"""Transport fidelities side by side on a static chain: ``burst`` against the ``packet`` reference, and ``fluid``."""
+"""Transport fidelities side by side on a static chain: ``burst`` against the ``packet`` reference, and the rest."""
 
 from __future__ import annotations
 
 from benchmarks import Row, case
 from spherex_des.comms.budget import link_budget
 from spherex_des.comms.chain import chain_config, simulate_chain
-from spherex_des.comms.pipeline import all_send_time_s, fluid_pipeline_time_s, pipeline_time_s
+from spherex_des.comms.pipeline import all_send_time_s, fluid_pipeline_time_s, message_pipeline_time_s, pipeline_time_s
 
 MIB = 1_048_576
 
@@ -13,10 +13,10 @@ MIB = 1_048_576
 def _pair(hops: int, size_bytes: int, channel: str, half_duplex: bool, all_send: bool = False) -> Row:
     rate = link_budget().edge_rate_bps
     res = {}
-    for fidelity in ("packet", "burst", "fluid"):
+    for fidelity in ("packet", "burst", "fluid", "message"):
         cfg = chain_config(rate, fidelity=fidelity, channel=channel, half_duplex=half_duplex)
         res[fidelity] = simulate_chain(hops, size_bytes, cfg, all_send=all_send)
-    p, b, f = res["packet"], res["burst"], res["fluid"]
+    p, b, f, w = res["packet"], res["burst"], res["fluid"], res["message"]
     worst = max(abs(p.delivered_s[k] - b.delivered_s[k]) for k in p.delivered_s)
     return {"hops": hops, "size_bytes": size_bytes, "channel": channel, "half_duplex": half_duplex,
             "all_send": all_send, "rate_bps": rate,
@@ -29,7 +29,11 @@ def _pair(hops: int, size_bytes: int, channel: str, half_duplex: bool, all_send:
             "fluid_analytic_time_s": (all_send_time_s(hops, size_bytes, rate) if all_send
                                       else fluid_pipeline_time_s(size_bytes, rate)),
             "fluid_time_s": f.time_s, "fluid_events": f.events, "fluid_wall_s": f.wall_time_s,
-            "burst_over_fluid_wall": b.wall_time_s / f.wall_time_s}
+            "burst_over_fluid_wall": b.wall_time_s / f.wall_time_s,
+            "message_analytic_time_s": (all_send_time_s(hops, size_bytes, rate) if all_send
+                                        else message_pipeline_time_s(hops, size_bytes, rate)),
+            "message_time_s": w.time_s, "message_events": w.events, "message_wall_s": w.wall_time_s,
+            "burst_over_message_wall": b.wall_time_s / w.wall_time_s}
 
 
 @case("transport.chain20")

@@ -133,6 +133,10 @@ class MessageEngine(PlannedEngine):
         The state it advances.
     """
 
+    #: A message is present exactly where it is queued (whole): after a topology change there is nothing
+    #: to prune (:meth:`Mesh._prune_presence <spherex_des.comms.transport.Mesh._prune_presence>`).
+    presence_is_holder = True
+
     def __init__(self, mesh: Mesh) -> None:
         self._flows: list[_Flow] = []
         self._attempts: dict[Node, dict[int, MessageAttempts]] = {}   # per sender, per message
@@ -154,6 +158,12 @@ class MessageEngine(PlannedEngine):
                                              float(self.mesh.config.packet_bits), float(msg.last_bits),
                                              1 + self.mesh.config.arq_max_retries)
         return got
+
+    def _present_sets(self) -> dict[Node, set[int]]:
+        """The messages present per node: those queued there (whole), in the queue's order."""
+        positions = self.mesh.positions
+        return {n: set(cast(MessageQueue, q).entries) for n, q in self.mesh.queues.items()
+                if q and n in positions}
 
     def absorbs(self, node: Node) -> bool:
         """Whether a message queued now at the back of ``node`` leaves the current plan valid.
@@ -256,6 +266,10 @@ class MessageEngine(PlannedEngine):
             if queue is None:
                 continue
             node = fl.node
+            if (not queue.appended and queue.version == fl.version and queue.work_left is None
+                    and not any(it.start_s < t_s for it in fl.items)
+                    and not (fl.arrivals and fl.arrivals[0].arrive_s <= t_s)):
+                continue   # nothing left, started or arrived: the queue is as the plan found it
             entries: list[int] = []
             bits: dict[int, float] = {}
             work_left: float | None = None

@@ -319,7 +319,8 @@ class Mesh:
                     msg.held = True
                     self.log.emit(self.env.now, "msg_held", robot_of(node), msg=msg_id, node=str(node),
                                   reason="no route to destination")
-        self._prune_presence()
+        if not getattr(self.engine, "presence_is_holder", False):
+            self._prune_presence()
 
     def _update_routes(self) -> None:
         self.next_hop, self.route_cost = self._routes_of(self.graph)
