@@ -80,6 +80,7 @@ class PlannedEngine:
         self._force = True
         self._plan_links: list[tuple[Node, Node]] | None = None
         self._wake = self.env.event()
+        self._equal_memo: dict[tuple[tuple[Node, Node], ...], dict[Node, float]] = {}
         self.proc = self.env.process(self.transmit())
 
     # -- the process ------------------------------------------------------------------------------
@@ -208,12 +209,25 @@ class PlannedEngine:
                 reach.add(hop)
                 hop = mesh.next_hop.get(hop)
         links = sorted(((n, mesh.next_hop[n]) for n in reach), key=lambda link: mesh.rank[link[0]])
-        guess = allocate_shares(links, {}, cfg)
-        now_links = self._links_of(present)
-        now = allocate_shares(now_links, {}, cfg)
+        guess = self._equal_shares(links)
+        now = self._equal_shares(self._links_of(present))
         if any(guess.get(u) != share for u, share in now.items()):
             return None
         return guess
+
+    def _equal_shares(self, links: list[tuple[Node, Node]]) -> dict[Node, float]:
+        """The equal scheduler's shares of ``links`` (:func:`~spherex_des.comms.scheduler.allocate_shares`, kept).
+
+        The shares depend on the links and the (fixed) channel settings only; the dict returned is shared
+        and must not be changed.
+        """
+        key = tuple(links)
+        got = self._equal_memo.get(key)
+        if got is None:
+            if len(self._equal_memo) >= 4096:
+                self._equal_memo.clear()
+            got = self._equal_memo[key] = allocate_shares(links, {}, self.mesh.config)
+        return got
 
     # -- the horizon ------------------------------------------------------------------------------
     def _cut_at_horizon(self, events: list[PresenceEvent], records: list[Record], shares: dict[Node, float],
@@ -262,7 +276,7 @@ class PlannedEngine:
             if cfg.scheduler != "equal":
                 self._horizon = t_s
                 break
-            true = allocate_shares(links, {}, cfg)
+            true = self._equal_shares(links)
             if any(shares.get(u) != s for u, s in true.items()):
                 self._horizon = t_s
                 break
