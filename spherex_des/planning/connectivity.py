@@ -244,6 +244,74 @@ class LinkCheck:
         self.pieces_now = self.n_comp - int(now.sum()) + 1
         self.free_to_roam = anchor is not None and not bool(now[labels[anchor]])
         self.must = now
+        # the disk model's range, for the distance bound of may_allow_many (None: no bound is used)
+        self.disk_range_m: float | None = None
+        if type(adjacency) is DiskModel and self.optical is None and n and not self.free_to_roam:
+            self.disk_range_m = float(adjacency.range_m)
+
+    def may_allow(self, start_xy: npt.NDArray[np.float64], direction_xy: npt.NDArray[np.float64], z_m: float,
+                  lo_m: float, hi_m: float) -> bool:
+        """Whether any candidate ``start + d * direction`` (at height ``z_m``) with ``lo_m <= d <= hi_m`` may pass.
+
+        One direction of :meth:`may_allow_many`.
+        """
+        many = self.may_allow_many(start_xy, np.asarray(direction_xy, dtype=float).reshape(1, 2), z_m, lo_m,
+                                   np.asarray([hi_m], dtype=float))
+        return bool(many[0])
+
+    def may_allow_many(self, start_xy: npt.NDArray[np.float64], directions_xy: npt.NDArray[np.float64], z_m: float,
+                       lo_m: float, hi_m: npt.NDArray[np.float64]) -> npt.NDArray[np.bool_]:
+        """For each direction, whether a candidate ``start + d * direction`` with ``lo_m <= d <= hi_m`` may pass.
+
+        ``False`` only when :meth:`allows` rejects every candidate on that stretch (at height ``z_m``):
+        with the disk link model a candidate links a fixed node only within ``range_m`` of it, so a
+        component none of whose nodes comes within range of the stretch cannot be touched from anywhere
+        on it.  In connected mode the move fails when that component is one the mover must keep
+        touching; in swarm mode when too few components can be touched to keep the pieces together.
+        The bound keeps a margin of a micrometre (and takes the stretch a micrometre longer at its near
+        end), far above the rounding of positions and distances, so it never rejects a candidate that
+        :meth:`allows` accepts.  With any other link model, with optical links, or when every candidate
+        passes anyway, the answer is ``True`` throughout.
+
+        Parameters
+        ----------
+        start_xy : ndarray, shape (2,)
+            Where the stretches start, m.
+        directions_xy : ndarray, shape (m, 2)
+            Unit direction of each stretch.
+        z_m : float
+            Height of the candidates, m.
+        lo_m : float
+            Distance of the nearest candidate along each stretch, m.
+        hi_m : ndarray, shape (m,)
+            Distance of the farthest candidate along each stretch, m.
+
+        Returns
+        -------
+        ndarray of bool, shape (m,)
+        """
+        m = len(directions_xy)
+        range_m = self.disk_range_m
+        if range_m is None:
+            return np.ones(m, dtype=bool)
+        fixed = self.fixed
+        wx = fixed[None, :, 0] - float(start_xy[0])  # (1, n)
+        wy = fixed[None, :, 1] - float(start_xy[1])
+        ux, uy = directions_xy[:, 0:1], directions_xy[:, 1:2]  # (m, 1)
+        # the point of each stretch nearest to each node, and its squared distance to the node
+        t_m = wx * ux + wy * uy  # (m, n)
+        np.maximum(t_m, lo_m - 1e-6, out=t_m)
+        np.minimum(t_m, np.asarray(hi_m, dtype=float).reshape(m, 1), out=t_m)
+        d2 = (t_m * ux - wx) ** 2
+        d2 += (t_m * uy - wy) ** 2
+        d2 += (z_m - fixed[None, :, 2]) ** 2
+        near = d2 <= (range_m + 1e-6) ** 2
+        touchable = (near.astype(np.int64) @ self.onehot) > 0  # (m, n_comp)
+        if self.anchor is None:
+            result: npt.NDArray[np.bool_] = touchable.sum(axis=1) >= self.n_comp + 1 - self.pieces_now
+            return result
+        ok: npt.NDArray[np.bool_] = np.all(touchable[:, self.must], axis=1)
+        return ok
 
     def allows(self, candidates_xyz: npt.NDArray[np.float64]) -> npt.NDArray[np.bool_]:
         """For each candidate ``(m, 3)`` position, whether the move keeps the graph together."""

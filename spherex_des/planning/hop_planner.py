@@ -18,11 +18,17 @@ the robot passes its turn (the next robot in turn order tries: the paper's "sele
 robot").  The cost of a call depends on the hop range, the footprint and the number of robots,
 never on the size of the map: frontier points are drawn from an index set, and only cells along
 the candidate track are read.
+
+Most directions fail on the links: with the disk link model a lower bound on the distance from each
+node to the whole stretch of candidate landing points rules those out for all drawn points at once
+(:meth:`~spherex_des.planning.connectivity.LinkCheck.may_allow_many`) before any track is sampled;
+the plan found is the same as testing every point in full.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 import numpy.typing as npt
@@ -91,6 +97,22 @@ class PlannerLimits:
 def _sample_count(length_m: float, resolution_m: float) -> int:
     """Samples of a track of ``length_m``: one every ~0.7 cell, both ends included."""
     return max(2, int(np.ceil(length_m / (0.7 * resolution_m))) + 1)
+
+
+def _readonly_counts(n: int) -> npt.NDArray[np.float64]:
+    counts = np.arange(n, dtype=np.float64)
+    counts.flags.writeable = False
+    return counts
+
+
+_COUNTS = [_readonly_counts(4096)]
+
+
+def _counts(n: int) -> npt.NDArray[np.float64]:
+    """``0.0, 1.0, ..., n - 1``: a read-only view of a cached array, the same values as ``np.arange(n)``."""
+    if n > len(_COUNTS[0]):
+        _COUNTS[0] = _readonly_counts(max(n, 2 * len(_COUNTS[0])))
+    return _COUNTS[0][:n]
 
 
 def _axis_position(start_m: float, direction: float, s: npt.NDArray[np.float64], origin_m: float,
@@ -190,6 +212,37 @@ def track_clear(known: KnownMap, start_xy: npt.NDArray[np.float64], end_xy: npt.
     return bool(footprint_free(known, end_xy[None, :], limits.footprint_m)[0])
 
 
+def _footprint_free_at(known: KnownMap, x_m: float, y_m: float, radius_m: float) -> bool:
+    """:func:`footprint_free` of one point, read as one window of the map instead of cell by cell.
+
+    The cell of the point is worked out by the same operations as there, and the window's cells under
+    the mask are the cells ``(row + dr, col + dc)`` of :func:`~spherex_des.cave.grid.disk_offsets`.
+    """
+    g = known.geometry
+    mask, reach = _disk_mask(radius_m / g.resolution_m)
+    col = int(np.floor((x_m - g.origin_xy_m[0]) / g.resolution_m))
+    row = int(np.floor((y_m - g.origin_xy_m[1]) / g.resolution_m))
+    if not (row - reach >= 0 and row + reach < g.shape[0] and col - reach >= 0 and col + reach < g.shape[1]):
+        return False
+    window = known.state[row - reach : row + reach + 1, col - reach : col + reach + 1]
+    return bool((window == FREE).all(where=mask))
+
+
+@lru_cache(maxsize=64)
+def _disk_mask(radius_cells: float) -> tuple[npt.NDArray[np.bool_], int]:
+    """The cells of :func:`~spherex_des.cave.grid.disk_offsets` as a square mask, and its half width ``reach``.
+
+    ``reach`` is the largest offset (0 for no cells, as in :func:`footprint_free`); the mask has side
+    ``2 * reach + 1``.
+    """
+    dr, dc = disk_offsets(radius_cells)
+    reach = int(max(np.abs(dr).max(initial=0), np.abs(dc).max(initial=0)))
+    mask = np.zeros((2 * reach + 1, 2 * reach + 1), dtype=bool)
+    mask[dr + reach, dc + reach] = True
+    mask.flags.writeable = False
+    return mask, reach
+
+
 def hop_towards(known: KnownMap, mover_xyz: npt.NDArray[np.float64], point_xy: npt.NDArray[np.float64],
                 robots_xyz: npt.NDArray[np.float64], limits: PlannerLimits, links: LinkCheck | None,
                 attempt: int = 1) -> HopPlan | None:
@@ -198,7 +251,27 @@ def hop_towards(known: KnownMap, mover_xyz: npt.NDArray[np.float64], point_xy: n
     Safe: the direction does not cross known rock up to the point; the track to the landing point
     is explored free floor; the arc clears the ceiling; the landing keeps ``separation_m`` from
     ``robots_xyz`` and its footprint is explored free space; ``links`` (when given) allows it.
+
+    The tests are independent, so the cheap ones run first: when ``links`` can tell from the nodes'
+    distances to the whole stretch of candidate landing points that none of them keeps the graph
+    together (:meth:`LinkCheck.may_allow`), the track is not sampled at all; the footprints, the
+    costliest test, are read one candidate at a time, longest first, up to the first that passes.
     """
+    start = mover_xyz[:2].astype(float)
+    delta = point_xy - start
+    dist = float(np.hypot(delta[0], delta[1]))
+    if dist < limits.min_hop_m:
+        return None
+    if links is not None and not links.may_allow(start, delta / dist, float(mover_xyz[2]), limits.min_hop_m,
+                                                 min(limits.hop_range_m, dist)):
+        return None
+    return _longest_hop(known, mover_xyz, point_xy, robots_xyz, limits, links, attempt)
+
+
+def _longest_hop(known: KnownMap, mover_xyz: npt.NDArray[np.float64], point_xy: npt.NDArray[np.float64],
+                 robots_xyz: npt.NDArray[np.float64], limits: PlannerLimits, links: LinkCheck | None,
+                 attempt: int) -> HopPlan | None:
+    """:func:`hop_towards` after its distance bound on the links (which this does not repeat)."""
     g = known.geometry
     start = mover_xyz[:2].astype(float)
     z = float(mover_xyz[2])
@@ -210,13 +283,13 @@ def hop_towards(known: KnownMap, mover_xyz: npt.NDArray[np.float64], point_xy: n
     # the states of the whole track first (an obstacle anywhere rules the direction out), the
     # ceiling only up to the longest candidate hop
     n_s = _sample_count(dist, g.resolution_m)
-    s: npt.NDArray[np.float64] = np.arange(n_s, dtype=np.float64) * (dist / (n_s - 1))
+    s: npt.NDArray[np.float64] = _counts(n_s) * (dist / (n_s - 1))
     cells = _ray_cells(known, start, u, s)
     if cells is None:
         return None  # off the map counts as rock
     flat = cells[0] * g.shape[1] + cells[1]
     states = known.state.reshape(-1).take(flat)
-    if (states == OCCUPIED).any():
+    if states.max() >= OCCUPIED:  # OCCUPIED is the highest state
         return None  # the direction crosses a known obstacle
     blocked = np.flatnonzero(states != FREE)
     path_max = float(s[blocked[0]]) - 0.5 * g.resolution_m if blocked.size else dist
@@ -224,7 +297,7 @@ def hop_towards(known: KnownMap, mover_xyz: npt.NDArray[np.float64], point_xy: n
     if d_max < limits.min_hop_m:
         return None
     n = int(np.floor((d_max - limits.min_hop_m) / limits.step_m + 1e-9)) + 1
-    dists = d_max - limits.step_m * np.arange(n)
+    dists = d_max - limits.step_m * _counts(n)
     # ceiling: the lowest ceiling over the track up to each candidate distance
     k = np.minimum(np.searchsorted(s, dists, side="right") - 1, len(s) - 1)
     # dists[0] = d_max is the longest candidate: no k exceeds k[0]
@@ -239,14 +312,11 @@ def hop_towards(known: KnownMap, mover_xyz: npt.NDArray[np.float64], point_xy: n
         return None
     if links is not None:
         idx = idx[links.allows(np.column_stack([pts[idx], np.full(len(idx), z)]))]
-    # longest first; the footprint test is the costly one, so run it in small batches
-    for lo in range(0, idx.size, 8):
-        chunk = idx[lo : lo + 8]
-        good = chunk[footprint_free(known, pts[chunk], limits.footprint_m)]
-        if good.size:
-            best = int(good[0])
-            return HopPlan((float(pts[best, 0]), float(pts[best, 1])), float(dists[best]),
-                           (float(point_xy[0]), float(point_xy[1])), attempt)
+    # longest first; the footprint test is the costly one, so it stops at the first candidate that passes
+    for best in idx.tolist():
+        x_m, y_m = float(pts[best, 0]), float(pts[best, 1])
+        if _footprint_free_at(known, x_m, y_m, limits.footprint_m):
+            return HopPlan((x_m, y_m), float(dists[best]), (float(point_xy[0]), float(point_xy[1])), attempt)
     return None
 
 
@@ -283,15 +353,27 @@ def plan_hop(known: KnownMap, mover_xyz: npt.NDArray[np.float64], fixed_xyz: npt
     if n_front == 0:
         return "no frontier left"
     g = known.geometry
-    links: LinkCheck | None = None  # built on first need
     draws = rng.integers(0, n_front, size=limits.tries)
-    picks = known.frontier_set.at(draws)
-    for attempt, flat in enumerate(picks.tolist(), start=1):
-        row, col = divmod(int(flat), g.shape[1])
-        point = np.array(g.centre_of(row, col))
-        if links is None:
-            links = LinkCheck(fixed_xyz, mover_xyz, adjacency, anchor)
-        plan = hop_towards(known, mover_xyz, point, robots_xyz, limits, links, attempt)
+    rows, cols = np.divmod(known.frontier_set.at(draws), g.shape[1])
+    # the cell centres, by the operations of GridGeometry.centre_of
+    points = np.column_stack([g.origin_xy_m[0] + (cols + 0.5) * g.resolution_m,
+                              g.origin_xy_m[1] + (rows + 0.5) * g.resolution_m])
+    if not len(points):
+        return "no safe hop"
+    links = LinkCheck(fixed_xyz, mover_xyz, adjacency, anchor)
+    # the links' distance bound of hop_towards for every direction at once
+    start = mover_xyz[:2].astype(float)
+    delta = points - start[None, :]
+    dist = np.hypot(delta[:, 0], delta[:, 1])
+    far = dist > 0.0
+    unit = np.zeros_like(delta)
+    unit[far] = delta[far] / dist[far, None]
+    may = links.may_allow_many(start, unit, float(mover_xyz[2]), limits.min_hop_m,
+                               np.minimum(dist, limits.hop_range_m))
+    for attempt, (point, hopeful) in enumerate(zip(points, may.tolist(), strict=True), start=1):
+        if not hopeful:
+            continue  # hop_towards would find no candidate that keeps the links
+        plan = _longest_hop(known, mover_xyz, point, robots_xyz, limits, links, attempt)
         if plan is not None:
             return plan
     return "no safe hop"

@@ -10,7 +10,7 @@ from scipy.sparse.csgraph import connected_components
 from spherex_des.cave.grid import FREE, OCCUPIED, UNKNOWN, CaveMap, GridGeometry, paint_circles
 from spherex_des.cave.known import KnownMap
 from spherex_des.comms.links import disk_rows
-from spherex_des.planning import connectivity
+from spherex_des.planning import connectivity, hop_planner
 from spherex_des.planning.connectivity import (
     Adjacency,
     BudgetModel,
@@ -20,7 +20,7 @@ from spherex_des.planning.connectivity import (
     adjacency_to,
     disk_model,
 )
-from spherex_des.planning.hop_planner import HopPlan, PlannerLimits, _track, footprint_free, hop_towards
+from spherex_des.planning.hop_planner import HopPlan, PlannerLimits, _track, footprint_free, hop_towards, plan_hop
 from spherex_des.scenario.comms import Comms
 
 
@@ -275,3 +275,133 @@ def test_hop_towards_equals_the_reference_search() -> None:
             tried += 1
             found += want is not None
     assert found > tried // 10  # the comparison covers plans, not only refusals
+
+
+# --- the links' distance bound, the one-window footprint and the whole planning call --------------
+
+
+def test_may_allow_never_rules_out_a_stretch_with_an_allowed_candidate() -> None:
+    rng = np.random.default_rng(31)
+    ruled_out = kept_allowed = 0
+    for _ in range(300):
+        n = int(rng.integers(1, 25))
+        range_m = float(rng.uniform(2.0, 8.0))
+        # two or three clusters of relays that only the mover joins (it stands between them)
+        k = int(rng.integers(2, 4))
+        centres = np.array([[0.0, 0.0], [1.7 * range_m, 0.0], [0.85 * range_m, 1.5 * range_m]])[:k]
+        xy = centres[rng.integers(0, k, n)] + rng.normal(0.0, 0.2 * range_m, (n, 2))
+        fixed = np.column_stack([xy, rng.uniform(0.0, 1.0, n)])
+        mover = np.array([0.85 * range_m, 0.4 * range_m * (k - 2), 0.5]) + np.append(rng.normal(0, 0.1 * range_m, 2), 0)
+        anchor = None if rng.random() < 0.4 else 0
+        check = LinkCheck(fixed, mover, disk_model(range_m), anchor)
+        angles = rng.uniform(0.0, 2.0 * np.pi, 12)
+        dirs = np.column_stack([np.cos(angles), np.sin(angles)])
+        lo, hi = 0.2, rng.uniform(0.2, 9.0, 12)
+        may = check.may_allow_many(mover[:2], dirs, float(mover[2]), lo, hi)
+        for j in range(12):
+            d = np.concatenate([np.linspace(lo, hi[j], 400), [lo, hi[j]]])
+            cand = np.column_stack([mover[:2][None, :] + d[:, None] * dirs[j][None, :], np.full(len(d), mover[2])])
+            allowed = bool(check.allows(cand).any())
+            assert may[j] or not allowed
+            assert bool(check.may_allow(mover[:2], dirs[j], float(mover[2]), lo, float(hi[j]))) == bool(may[j])
+            ruled_out += not may[j]
+            kept_allowed += allowed
+    assert ruled_out > 50  # the bound does rule stretches out
+    assert kept_allowed > 50  # and the stretches with a candidate that passes are kept
+
+
+def test_may_allow_keeps_a_candidate_exactly_at_the_range() -> None:
+    base = np.array([[0.0, 0.0, 0.0]])
+    mover = np.array([1.0, 0.0, 0.0])
+    check = LinkCheck(base, mover, disk_model(5.0), 0)
+    east = np.array([1.0, 0.0])
+    # straight away from the base: the candidate at d = 4 is 5.0 m from it, still a link
+    assert check.allows(np.array([[5.0, 0.0, 0.0]])).tolist() == [True]
+    assert check.may_allow(mover[:2], east, 0.0, 4.0, 4.0)
+    assert check.may_allow(mover[:2], east, 0.0, 0.2, 7.0)
+    # every candidate beyond it is out of range; within the micrometre margin the bound still keeps it
+    assert not check.allows(np.array([[5.0 + 1e-7, 0.0, 0.0]])).any()
+    assert check.may_allow(mover[:2], east, 0.0, 4.0 + 1e-7, 7.0)
+    assert not check.may_allow(mover[:2], east, 0.0, 4.0 + 3e-6, 7.0)
+    # back towards the base everything stays in range; the height counts in the distance
+    assert check.may_allow(mover[:2], -east, 0.0, 0.2, 0.9)
+    assert not check.may_allow(mover[:2], np.array([0.0, 1.0]), 4.9, 0.2, 7.0)
+
+
+def test_may_allow_is_true_without_a_disk_bound() -> None:
+    fixed = np.array([[0.0, 0.0, 0.0], [3.0, 0.0, 0.0]])
+    mover = np.array([3.0, 1.0, 0.0])
+    budget = BudgetModel(Comms(link_model="log_distance"), None)
+    optical = OpticalAdjacency(disk_model(5.0), lambda p, m: np.zeros(len(p), dtype=bool))
+    for model in (budget, optical):
+        check = LinkCheck(fixed, mover, model, 0)
+        assert check.may_allow_many(mover[:2], np.array([[1.0, 0.0]]), 0.0, 50.0, np.array([60.0])).tolist() == [True]
+
+
+def test_one_window_footprint_equals_the_per_cell_lookup() -> None:
+    rng = np.random.default_rng(32)
+    for _ in range(40):
+        known = _random_known(rng)
+        g = known.geometry
+        radius = g.resolution_m * float(rng.choice([0.0, 0.4, 1.0, 2.5, 6.0]))
+        pts = np.array([_random_point(rng, known, 4.0) for _ in range(60)])
+        want = footprint_free(known, pts, radius)
+        got = [hop_planner._footprint_free_at(known, float(x), float(y), radius) for x, y in pts]
+        assert got == want.tolist()
+
+
+def test_cached_counts_equal_arange() -> None:
+    for n in (0, 1, 2, 7, 4096, 4097, 10_000):
+        assert np.array_equal(hop_planner._counts(n), np.arange(n, dtype=np.float64))
+
+
+def _plan_hop_reference(known: KnownMap, mover_xyz: np.ndarray, fixed_xyz: np.ndarray, anchor: int | None,
+                        robots_xyz: np.ndarray, limits: PlannerLimits, adjacency: Adjacency,
+                        rng: np.random.Generator) -> HopPlan | str:
+    """The planning call as it was: one frontier point after the other through the reference search."""
+    n_front = known.frontier_size
+    if n_front == 0:
+        return "no frontier left"
+    g = known.geometry
+    links: LinkCheck | None = None
+    draws = rng.integers(0, n_front, size=limits.tries)
+    for attempt, flat in enumerate(known.frontier_set.at(draws).tolist(), start=1):
+        row, col = divmod(int(flat), g.shape[1])
+        point = np.array(g.centre_of(row, col))
+        if links is None:
+            links = LinkCheck(fixed_xyz, mover_xyz, adjacency, anchor)
+        plan = _hop_towards_reference(known, mover_xyz, point, robots_xyz, limits, links, attempt)
+        if plan is not None:
+            return plan
+    return "no safe hop"
+
+
+@pytest.mark.parametrize("anchor", [0, None])
+def test_plan_hop_equals_the_reference_call(anchor: int | None) -> None:
+    rng = np.random.default_rng(33 if anchor is None else 34)
+    plans = refusals = 0
+    for _ in range(40):
+        known = _random_known(rng)
+        g = known.geometry
+        known._update_frontier((slice(0, g.shape[0]), slice(0, g.shape[1])))
+        if known.frontier_size == 0:
+            continue
+        scale = g.resolution_m * min(g.shape)
+        limits = PlannerLimits(hop_range_m=float(rng.uniform(0.3, 1.0)) * scale, min_hop_m=2 * g.resolution_m,
+                               step_m=g.resolution_m, footprint_m=g.resolution_m * float(rng.uniform(0.0, 2.0)),
+                               separation_m=g.resolution_m * 3, tries=int(rng.integers(0, 12)),
+                               robot_radius_m=0.05 * scale)
+        for _ in range(10):
+            robots = np.column_stack([np.array([_random_point(rng, known, 0.0) for _ in range(5)]), np.zeros(5)])
+            base = np.array([[g.origin_xy_m[0] + 0.1 * scale, g.origin_xy_m[1] + 0.1 * scale, 0.0]])
+            fixed = np.vstack([base, robots[1:]]) if anchor == 0 else robots[1:]
+            model: Adjacency = disk_model(float(rng.uniform(0.2, 0.8)) * scale)
+            seed = int(rng.integers(0, 2**31))
+            a, b = np.random.default_rng(seed), np.random.default_rng(seed)
+            want = _plan_hop_reference(known, robots[0], fixed, anchor, robots[1:], limits, model, a)
+            got = plan_hop(known, robots[0], fixed, anchor, robots[1:], limits, model, b)
+            assert got == want
+            assert a.bit_generator.state == b.bit_generator.state
+            plans += isinstance(want, HopPlan)
+            refusals += isinstance(want, str)
+    assert plans > 20 and refusals > 20
