@@ -39,6 +39,29 @@ class IndexSet:
                 pos[item] = len(arr)
                 arr.append(item)
 
+    def extend_new(self, items: list[int]) -> None:
+        """Insert ``items``, none of them present and no two alike (unchecked), in the given order.
+
+        The same as :meth:`add_many` on such items, without the membership test per item.
+        """
+        start = len(self._items)
+        self._items.extend(items)
+        self._pos.update(zip(items, range(start, start + len(items)), strict=True))
+
+    def discard_present(self, items: list[int]) -> None:
+        """Remove ``items``, all of them present and no two alike (unchecked), in the given order.
+
+        The same as :meth:`discard_many` on such items (each removal moves the last item into the hole).
+        """
+        pos, arr = self._pos, self._items
+        pop_pos, pop_arr = pos.pop, arr.pop
+        for item in items:
+            i = pop_pos(item)
+            last = pop_arr()
+            if i < len(arr):
+                arr[i] = last
+                pos[last] = i
+
     def discard_many(self, items: Iterable[int]) -> None:
         """Remove every item present (absent ones are ignored)."""
         pos, arr = self._pos, self._items

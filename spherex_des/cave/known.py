@@ -15,6 +15,9 @@ import numpy.typing as npt
 from spherex_des.cave.frontier_set import IndexSet
 from spherex_des.cave.grid import FREE, OCCUPIED, UNKNOWN, CaveMap, GridGeometry
 
+# reveal() turns a cell's state from UNKNOWN into FREE or OCCUPIED by adding 1 or 2
+assert (UNKNOWN, FREE, OCCUPIED) == (0, 1, 2)
+
 
 def frontier_of(state: npt.NDArray[np.uint8]) -> npt.NDArray[np.bool_]:
     """Reference frontier of a whole state grid: FREE cells with an UNKNOWN 4-neighbour.
@@ -71,13 +74,16 @@ class KnownMap:
             Cells of the window the sensor saw.
         """
         sub = self.state[window]
-        new = mask & (sub == UNKNOWN)
+        new = sub == UNKNOWN
+        new &= mask
         n_new = int(np.count_nonzero(new))
         if n_new == 0:
             return 0
-        rock = self.truth.occupied[window]
-        n_rock = int(np.count_nonzero(new & rock))
-        np.copyto(sub, np.where(rock, np.uint8(OCCUPIED), np.uint8(FREE)), where=new)
+        new_rock = new & self.truth.occupied[window]
+        n_rock = int(np.count_nonzero(new_rock))
+        # UNKNOWN (0) + 1 = FREE, + 1 more where rock = OCCUPIED
+        sub += new.view(np.uint8)
+        sub += new_rock.view(np.uint8)
         self.explored_cells += n_new
         self.explored_free += n_new - n_rock
         # only cells next to a changed one can enter or leave the frontier: the changed cells' box
@@ -109,10 +115,11 @@ class KnownMap:
             entering = front[w_rows, w_cols]
             removed = flat[~entering]
             added = flat[entering]
+            # the index set holds exactly the frontier cells: those leaving are in it, those entering not
             if removed.size:
-                self.frontier_set.discard_many(removed.tolist())
+                self.frontier_set.discard_present(removed.tolist())
             if added.size:
-                self.frontier_set.add_many(added.tolist())
+                self.frontier_set.extend_new(added.tolist())
         self.frontier[r0:r1, c0:c1] = front
 
     def frontier_cells(self) -> npt.NDArray[np.int64]:

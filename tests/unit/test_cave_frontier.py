@@ -70,3 +70,24 @@ def test_incremental_frontier_equals_full_recomputation() -> None:
         assert known.frontier_cells().tolist() == np.flatnonzero(known.frontier).tolist()
     assert known.explored_free == int(((known.state == FREE)).sum())
     assert known.explored_cells == int((known.state != UNKNOWN).sum())
+
+
+def test_index_set_fast_paths_equal_the_checked_ones_in_order() -> None:
+    """extend_new / discard_present leave the same dense order (the planner's draws) as add_many / discard_many."""
+    rng = np.random.default_rng(8)
+    fast, checked = IndexSet(), IndexSet()
+    for _ in range(400):
+        present = list(fast._items)
+        if present and rng.random() < 0.5:
+            k = int(rng.integers(1, len(present) + 1))
+            items = [present[i] for i in rng.permutation(len(present))[:k].tolist()]
+            fast.discard_present(items)
+            checked.discard_many(items)
+        else:
+            pool = np.setdiff1d(np.arange(200), np.asarray(present, dtype=np.int64))
+            items = rng.permutation(pool)[: int(rng.integers(0, 12))].tolist()
+            fast.extend_new(items)
+            checked.add_many(items)
+        assert fast._items == checked._items
+        assert fast._pos == checked._pos
+        assert all(fast._pos[item] == i for i, item in enumerate(fast._items))
