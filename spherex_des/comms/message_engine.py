@@ -140,7 +140,7 @@ class MessageEngine(PlannedEngine):
     def __init__(self, mesh: Mesh) -> None:
         self._flows: list[_Flow] = []
         self._attempts: dict[Node, dict[int, MessageAttempts]] = {}   # per sender, per message
-        self._behind: set[Node] = set()   # senders that receive nothing and do not reach their queue's end
+        self._behind: set[Node] = set()   # senders that receive nothing and send until the plan ends
         super().__init__(mesh, FIRST_WINDOW_S)
 
     def new_queue(self) -> MessageQueue:
@@ -168,9 +168,9 @@ class MessageEngine(PlannedEngine):
     def absorbs(self, node: Node) -> bool:
         """Whether a message queued now at the back of ``node`` leaves the current plan valid.
 
-        True when a plan is live, before its horizon, and ``node`` receives nothing in it and does not
-        reach the end of its queue within the plan (see :meth:`FluidEngine.absorbs
-        <spherex_des.comms.fluid_engine.FluidEngine.absorbs>`).
+        True when a plan is live, before its horizon, and ``node`` receives nothing in it and is still
+        sending what it holds at the end of the plan (the plan's window or its horizon): the new message
+        queues behind all it sends in the plan, and the node holds a share already.
         """
         return not self._dirty and self.env.now < self._horizon and node in self._behind
 
@@ -255,6 +255,11 @@ class MessageEngine(PlannedEngine):
                 if not arrivals:
                     self._behind.add(node)
         self._cut_at_horizon(events, records, shares, present)
+        for fl in self._flows:   # ... and those that are still sending their own messages at the horizon
+            if fl.items and not fl.arrivals and fl.node not in self._behind:
+                last = fl.items[-1]
+                if min(last.end_s, last.doom_s) >= self._horizon:
+                    self._behind.add(fl.node)
 
     # -- committing -------------------------------------------------------------------------------
     def _commit(self, t_s: float) -> None:
