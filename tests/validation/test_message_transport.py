@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import pytest
 
@@ -139,3 +141,41 @@ def test_message_under_moves_faults_and_losses_every_message_ends_once(seed: int
     created = [e["msg"] for e in events if e.kind == "msg_created"]
     ended = [e["msg"] for e in events if e.kind in ("msg_delivered", "msg_dropped")]
     assert sorted(ended) == sorted(created) and not mesh.in_flight
+
+
+def leaf_backlog(monkeypatch: pytest.MonkeyPatch, absorb: bool) -> tuple[list[Event], int]:
+    """A leaf queues messages while it is still sending the ones before (2 -> 1 -> base, one OFDMA band)."""
+    import simpy
+
+    import spherex_des.comms.message_engine as engine
+    from spherex_des.comms.transport import Mesh
+    from spherex_des.events import EventLog
+
+    if not absorb:
+        monkeypatch.setattr(engine.MessageEngine, "absorbs", lambda self, node: False)
+    env = simpy.Environment()
+    log = EventLog()
+    mesh = Mesh(env, log, chain_config(RATE, fidelity="message", channel="ofdma"), (), lambda n, d: 0.0)
+    for node, x in (("base", 0.0), (1, 1.0), (2, 2.0)):
+        mesh.add_node(node, (x, 0.0, 0.0))
+    plans: list[int] = []
+
+    def send() -> Any:
+        for k in range(6):
+            mesh.send(2, "base", 20_000 + 1000 * k)
+            yield env.timeout(0.1)
+        plans.append(mesh.engine.plans)
+
+    env.process(send())
+    env.run()
+    assert not mesh.in_flight
+    return list(log), plans[0]
+
+
+def test_message_queued_behind_what_the_node_sends_needs_no_re_plan(monkeypatch: pytest.MonkeyPatch) -> None:
+    with monkeypatch.context() as mp:
+        absorbed, plans_absorbed = leaf_backlog(mp, True)
+    with monkeypatch.context() as mp:
+        replanned, plans_replanned = leaf_backlog(mp, False)
+    same_records(absorbed, replanned)
+    assert plans_absorbed < plans_replanned
