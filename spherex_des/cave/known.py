@@ -73,12 +73,24 @@ class KnownMap:
         mask : ndarray of bool
             Cells of the window the sensor saw.
         """
-        sub = self.state[window]
-        new = sub == UNKNOWN
+        new = self.state[window] == UNKNOWN
         new &= mask
+        return self.reveal_new(window, new)
+
+    def reveal_new(self, window: tuple[slice, slice], new: npt.NDArray[np.bool_]) -> int:
+        """:meth:`reveal` of a mask that holds only unknown cells (the sensed cells not known yet); the count.
+
+        Parameters
+        ----------
+        window : tuple of slice
+            Row and column slices (with explicit, in-grid bounds) of the region the sensor covered.
+        new : ndarray of bool
+            Cells of the window that were sensed and are still ``UNKNOWN`` (unchecked).
+        """
         n_new = int(np.count_nonzero(new))
         if n_new == 0:
             return 0
+        sub = self.state[window]
         new_rock = new & self.truth.occupied[window]
         n_rock = int(np.count_nonzero(new_rock))
         # UNKNOWN (0) + 1 = FREE, + 1 more where rock = OCCUPIED

@@ -21,6 +21,7 @@ from functools import lru_cache
 import numpy as np
 import numpy.typing as npt
 
+from spherex_des.cave.grid import UNKNOWN
 from spherex_des.cave.known import KnownMap
 
 
@@ -98,6 +99,11 @@ class RayStencil:
         those a ray stopped at sample ``i`` sees (a prefix of its group).
     ray_box : ndarray of int, shape (4, n_rays)
         Lowest and highest window row, lowest and highest window column of each ray's samples.
+    samples_by_cell : ndarray of int, shape (n_rays * n_steps,)
+        The samples (``ray * n_steps + step``) grouped by the window cell they fall in, each cell's
+        ascending.
+    cell_start : ndarray of int, shape ((2 * half + 1) ** 2 + 1,)
+        Where each window cell's samples start in ``samples_by_cell`` (and the end of the last).
     """
 
     half: int
@@ -115,6 +121,8 @@ class RayStencil:
     by_ray_start: npt.NDArray[np.int64]
     seen_count: npt.NDArray[np.int64]
     ray_box: npt.NDArray[np.int64]
+    samples_by_cell: npt.NDArray[np.int64]
+    cell_start: npt.NDArray[np.int64]
 
 
 @lru_cache(maxsize=32)
@@ -137,7 +145,8 @@ def ray_stencil(radius_cells: float) -> RayStencil:
     disk_flat = ((drr + half) * size + dcc + half).astype(np.intp)
     disk_mask = np.zeros(size * size, dtype=bool)
     disk_mask[disk_flat] = True
-    order = np.lexsort((rho, ray))  # by ray, then by distance
+    # by ray, then by distance (ties in the order of the cells); 16-bit ray keys sort the same, faster
+    order = np.lexsort((rho, ray.astype(np.uint16) if n_rays <= 0xFFFF else ray))
     start = np.searchsorted(ray[order], np.arange(n_rays + 1)).astype(np.int64)
     # a cell is seen by a ray stopped at sample i when rho <= steps[i] + 0.5 (the scan's own sum):
     # from sample ``need`` on; count the cells of each ray by ``need``, then accumulate
@@ -148,8 +157,18 @@ def ray_stencil(radius_cells: float) -> RayStencil:
         ray_box = np.stack([ray_rows.min(axis=1), ray_rows.max(axis=1), ray_cols.min(axis=1), ray_cols.max(axis=1)])
     else:
         ray_box = np.zeros((4, n_rays), dtype=np.int64)
+    # the inverse of ray_flat: which samples fall in each window cell
+    sample_cells = ray_flat.reshape(-1)
+    if size <= 0xFFFF:  # by window row, then column: the order of the cells (16-bit keys sort faster)
+        by_cell = np.lexsort((ray_cols.reshape(-1).astype(np.uint16), ray_rows.reshape(-1).astype(np.uint16)))
+    else:
+        by_cell = np.argsort(sample_cells, kind="stable")
+    samples_by_cell = by_cell.astype(np.int64)
+    cell_start = np.zeros(size * size + 1, dtype=np.int64)
+    np.cumsum(np.bincount(sample_cells, minlength=size * size), out=cell_start[1:])
     return RayStencil(half, ray_rows, ray_cols, steps, drr + half, dcc + half, rho, ray, ray_flat, disk_flat,
-                      disk_mask, disk_flat[order], start, seen_count, ray_box.astype(np.int64))
+                      disk_mask, disk_flat[order], start, seen_count, ray_box.astype(np.int64), samples_by_cell,
+                      cell_start)
 
 
 def _shadow(st: RayStencil, hit: npt.NDArray[np.int64], first: npt.NDArray[np.int64]) -> npt.NDArray[np.intp]:
@@ -172,8 +191,13 @@ def seen_window(st: RayStencil, occ: npt.NDArray[np.bool_]) -> npt.NDArray[np.bo
 
     Each ray stops at its first rock sample; a disk cell is seen when it lies no farther than the stop
     of its nearest ray plus half a cell.  The seen cells of a ray are a prefix of its group (cells by
-    distance), so only the hidden tails of the rays that hit rock are worked out, and only the rays
-    that pass through the box around the window's rock are cast.
+    distance), so only the hidden tails of the rays that hit rock are worked out.
+
+    A ray's first rock sample lies in a rock cell next to (8-neighbourhood) a cell that is not rock:
+    the sample before it (or the sensor's cell, for the first) is not rock and at most one cell away
+    in each axis.  So when the sensor's cell is not rock, the first hits are found from the samples in
+    the rock cells bordering free space (the stencil lists each cell's samples), without casting the
+    rays; otherwise the rays that pass through the box around the window's rock are cast.
 
     Parameters
     ----------
@@ -189,23 +213,73 @@ def seen_window(st: RayStencil, occ: npt.NDArray[np.bool_]) -> npt.NDArray[np.bo
     """
     size = 2 * st.half + 1
     mask = st.disk_mask.copy()
+    hidden = hidden_cells(st, occ)
+    if hidden is not None:
+        mask[hidden] = False
+    return mask.reshape(size, size)
+
+
+def hidden_cells(st: RayStencil, occ: npt.NDArray[np.bool_]) -> npt.NDArray[np.intp] | None:
+    """The cells of the vision disk that rock hides (flat window indices; ``None``: none), see :func:`seen_window`."""
     if not st.steps.size:
-        return mask.reshape(size, size)
+        return None
     rock_rows = np.flatnonzero(occ.any(axis=1))
     if not rock_rows.size:
-        return mask.reshape(size, size)
-    rock_cols = np.flatnonzero(occ.any(axis=0))
+        return None
+    if occ[st.half, st.half]:
+        hit, first = _first_hits_cast(st, occ, rock_rows, np.flatnonzero(occ.any(axis=0)))
+    else:
+        hit, first = _first_hits_from_borders(st, occ, rock_rows)
+    return _shadow(st, hit, first) if hit.size else None
+
+
+def _first_hits_cast(st: RayStencil, occ: npt.NDArray[np.bool_], rock_rows: npt.NDArray[np.intp],
+                     rock_cols: npt.NDArray[np.intp]) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64]]:
+    """The rays that meet rock (ascending) and the sample where each first does, by casting the rays."""
     # only a ray with a sample in the box around the rock can hit it
     box = st.ray_box
     near = np.flatnonzero((box[1] >= rock_rows[0]) & (box[0] <= rock_rows[-1])
                           & (box[3] >= rock_cols[0]) & (box[2] <= rock_cols[-1]))
-    if near.size:
-        along = occ.reshape(-1).take(st.ray_flat[near])
-        first = along.argmax(axis=1)
-        hits = along[np.arange(len(near)), first]
-        if hits.any():
-            mask[_shadow(st, near[hits], first[hits])] = False
-    return mask.reshape(size, size)
+    if not near.size:
+        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    along = occ.reshape(-1).take(st.ray_flat[near])
+    first = along.argmax(axis=1)
+    hits = along[np.arange(len(near)), first]
+    return near[hits].astype(np.int64), first[hits].astype(np.int64)
+
+
+def _first_hits_from_borders(st: RayStencil, occ: npt.NDArray[np.bool_],
+                             rock_rows: npt.NDArray[np.intp]) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64]]:
+    """:func:`_first_hits_cast`, from the samples in the rock cells with a free 8-neighbour (see seen_window)."""
+    size = 2 * st.half + 1
+    # the rows of the rock, one more on each side: they hold every neighbour of a rock cell
+    r0, r1 = max(0, int(rock_rows[0]) - 1), min(size, int(rock_rows[-1]) + 2)
+    rock = occ[r0:r1]
+    free = ~rock
+    near_free = free.copy()  # free cells grown by one cell along the rows, then along the columns
+    near_free[1:, :] |= free[:-1, :]
+    near_free[:-1, :] |= free[1:, :]
+    grown = near_free.copy()
+    grown[:, 1:] |= near_free[:, :-1]
+    grown[:, :-1] |= near_free[:, 1:]
+    grown &= rock
+    cells = np.flatnonzero(grown)  # whole rows of the window: flat window index less the rows above
+    cells += r0 * size
+    lo = st.cell_start[cells]
+    length = st.cell_start[cells + 1] - lo
+    total = int(length.sum())
+    if total == 0:
+        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    offsets = np.cumsum(length) - length
+    samples = st.samples_by_cell[np.repeat(lo - offsets, length) + np.arange(total)]
+    samples.sort()  # by ray, then by step: each ray's first is its nearest rock sample
+    n_steps = st.steps.size
+    ray = samples // n_steps
+    lead = np.empty(total, dtype=bool)
+    lead[0] = True
+    np.not_equal(ray[1:], ray[:-1], out=lead[1:])
+    hit = ray[lead]
+    return hit, samples[lead] - hit * n_steps
 
 
 def raycast_scan(known: KnownMap, x_m: float, y_m: float, radius_m: float) -> int:
@@ -233,15 +307,24 @@ def raycast_scan(known: KnownMap, x_m: float, y_m: float, radius_m: float) -> in
     st = ray_stencil(round(radius_m / g.resolution_m, 9))
     h = st.half
     size = 2 * h + 1
-    # ground truth in the window; cells off the map are rock
-    occ = np.ones((size, size), dtype=bool)
     r_lo, r_hi = max(0, row - h), min(rows, row + h + 1)
     c_lo, c_hi = max(0, col - h), min(cols, col + h + 1)
-    occ[r_lo - (row - h) : r_hi - (row - h), c_lo - (col - h) : c_hi - (col - h)] = \
-        known.truth.occupied[r_lo:r_hi, c_lo:c_hi]
-    mask = seen_window(st, occ)
-    sub = mask[r_lo - (row - h) : r_hi - (row - h), c_lo - (col - h) : c_hi - (col - h)]
-    return known.reveal((slice(r_lo, r_hi), slice(c_lo, c_hi)), sub)
+    on_map = (slice(r_lo - (row - h), r_hi - (row - h)), slice(c_lo - (col - h), c_hi - (col - h)))
+    window = (slice(r_lo, r_hi), slice(c_lo, c_hi))
+    # what the scan can add: the unknown cells of the vision disk (none: nothing to cast)
+    unknown = known.state[window] == UNKNOWN
+    unknown &= st.disk_mask.reshape(size, size)[on_map]
+    if not unknown.any():
+        return 0
+    if r_hi - r_lo == size and c_hi - c_lo == size:  # the whole window on the map
+        hidden = hidden_cells(st, known.truth.occupied[window])
+        if hidden is not None:
+            unknown.reshape(-1)[hidden] = False
+    else:  # ground truth in the window; cells off the map are rock
+        occ = np.ones((size, size), dtype=bool)
+        occ[on_map] = known.truth.occupied[window]
+        unknown &= seen_window(st, occ)[on_map]  # the seen cells lie in the disk
+    return known.reveal_new(window, unknown)
 
 
 def scan(known: KnownMap, x_m: float, y_m: float, radius_m: float, model: str) -> int:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from spherex_des.cave import sensing
 from spherex_des.cave.grid import FREE, OCCUPIED, UNKNOWN, CaveMap, GridGeometry
 from spherex_des.cave.known import KnownMap
 from spherex_des.cave.sensing import RayStencil, disk_scan, ray_stencil, raycast_scan, seen_window
@@ -143,3 +144,47 @@ def test_stencil_groups_every_disk_cell_once(radius: float) -> None:
     for r in range(len(st.by_ray_start) - 1):
         rho = np.sort(st.disk_rho[st.disk_ray == r])
         assert st.seen_count[r].tolist() == [int(np.count_nonzero(rho <= k + 0.5)) for k in st.steps]
+
+
+def test_first_hits_from_the_rock_borders_equal_the_cast_rays() -> None:
+    """The rays that meet rock and their first rock sample, found from the border cells, as casting finds them."""
+    rng = np.random.default_rng(41)
+    for radius in (1.0, 2.0, 3.7, 12.5, 40.0):
+        st = ray_stencil(radius)
+        size = 2 * st.half + 1
+        for density in (0.001, 0.02, 0.2, 0.7):
+            for _ in range(4):
+                occ = rng.random((size, size)) < density
+                if rng.random() < 0.5:  # thick rock along one side, as off the map
+                    occ[:, : int(rng.integers(1, size // 2 + 1))] = True
+                occ[st.half, st.half] = False
+                rows = np.flatnonzero(occ.any(axis=1))
+                if not rows.size:
+                    continue
+                want = sensing._first_hits_cast(st, occ, rows, np.flatnonzero(occ.any(axis=0)))
+                got = sensing._first_hits_from_borders(st, occ, rows)
+                assert got[0].tolist() == want[0].tolist()
+                assert got[1].tolist() == want[1].tolist()
+
+
+def test_seen_window_with_the_sensor_in_rock_casts_the_rays() -> None:
+    rng = np.random.default_rng(42)
+    for radius in (1.0, 3.7, 12.5):
+        st = ray_stencil(radius)
+        size = 2 * st.half + 1
+        for density in (0.02, 0.3):
+            occ = rng.random((size, size)) < density
+            occ[st.half, st.half] = True
+            assert np.array_equal(seen_window(st, occ), _seen_window_reference(st, occ))
+
+
+@pytest.mark.parametrize("radius", [0.5, 1.0, 6.3, 20.7])
+def test_stencil_lists_each_cells_samples(radius: float) -> None:
+    st = ray_stencil(radius)
+    size = 2 * st.half + 1
+    assert np.array_equal(st.by_ray_flat, st.disk_flat[np.lexsort((st.disk_rho, st.disk_ray))])
+    cells = st.ray_flat.reshape(-1)
+    assert st.cell_start[0] == 0 and st.cell_start[-1] == cells.size and len(st.cell_start) == size * size + 1
+    for cell in np.unique(cells).tolist()[:: max(1, cells.size // 400)]:
+        listed = st.samples_by_cell[st.cell_start[cell] : st.cell_start[cell + 1]]
+        assert listed.tolist() == np.flatnonzero(cells == cell).tolist()

@@ -6,7 +6,7 @@ import numpy as np
 
 from spherex_des.cave.grid import FREE, OCCUPIED, UNKNOWN, CaveMap, GridGeometry
 from spherex_des.cave.known import KnownMap, frontier_of
-from spherex_des.cave.sensing import disk_scan, raycast_scan
+from spherex_des.cave.sensing import disk_scan, ray_stencil, raycast_scan, seen_window
 
 
 def grid(occupied: list[str]) -> CaveMap:
@@ -85,6 +85,23 @@ class _ReferenceKnownMap(KnownMap):
         return n_new
 
 
+def _raycast_scan_reference(known: KnownMap, x_m: float, y_m: float, radius_m: float) -> int:
+    """The line-of-sight scan as it was: the window's truth (off the map: rock), its seen mask, then reveal."""
+    g = known.geometry
+    row, col = g.cell_of(x_m, y_m)
+    if not g.inside(row, col):
+        return 0
+    st = ray_stencil(round(radius_m / g.resolution_m, 9))
+    h = st.half
+    size = 2 * h + 1
+    occ = np.ones((size, size), dtype=bool)
+    r_lo, r_hi = max(0, row - h), min(g.shape[0], row + h + 1)
+    c_lo, c_hi = max(0, col - h), min(g.shape[1], col + h + 1)
+    crop = (slice(r_lo - (row - h), r_hi - (row - h)), slice(c_lo - (col - h), c_hi - (col - h)))
+    occ[crop] = known.truth.occupied[r_lo:r_hi, c_lo:c_hi]
+    return known.reveal((slice(r_lo, r_hi), slice(c_lo, c_hi)), seen_window(st, occ)[crop])
+
+
 def test_reveal_equals_the_whole_window_reference_including_the_draw_order() -> None:
     """Same states, counts, frontier and frontier index order (the planner's draws) as the reference."""
     rng = np.random.default_rng(12)
@@ -96,7 +113,7 @@ def test_reveal_equals_the_whole_window_reference_including_the_draw_order() -> 
             x, y = float(rng.uniform(-0.5, 9.5)), float(rng.uniform(-0.5, 7.5))
             radius = float(rng.uniform(0.15, 2.5))
             if rng.random() < 0.5:
-                assert raycast_scan(fast, x, y, radius) == raycast_scan(ref, x, y, radius)
+                assert raycast_scan(fast, x, y, radius) == _raycast_scan_reference(ref, x, y, radius)
             else:
                 assert disk_scan(fast, x, y, radius) == disk_scan(ref, x, y, radius)
             assert np.array_equal(fast.state, ref.state)
