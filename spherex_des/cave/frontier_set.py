@@ -55,10 +55,12 @@ class IndexSet:
         """
         pos, arr = self._pos, self._items
         pop_pos, pop_arr = pos.pop, arr.pop
+        n = len(arr)
         for item in items:
             i = pop_pos(item)
             last = pop_arr()
-            if i < len(arr):
+            n -= 1
+            if i < n:
                 arr[i] = last
                 pos[last] = i
 

@@ -35,6 +35,22 @@ def frontier_of(state: npt.NDArray[np.uint8]) -> npt.NDArray[np.bool_]:
     return result
 
 
+def _frontier_inside(state: npt.NDArray[np.uint8], r0: int, r1: int, c0: int, c1: int) -> npt.NDArray[np.bool_]:
+    """``frontier_of(state)[r0:r1, c0:c1]``, value for value, as one contiguous array.
+
+    Only the part asked for is evaluated; the unknown cells are padded with a ring of known ones, which
+    is how :func:`frontier_of` treats the cells off the grid.
+    """
+    unknown = np.zeros((state.shape[0] + 2, state.shape[1] + 2), dtype=bool)
+    np.equal(state, UNKNOWN, out=unknown[1:-1, 1:-1])
+    # cell (r, c) of ``state`` is (r + 1, c + 1) of ``unknown``
+    near = unknown[r0:r1, c0 + 1 : c1 + 1] | unknown[r0 + 2 : r1 + 2, c0 + 1 : c1 + 1]
+    near |= unknown[r0 + 1 : r1 + 1, c0 : c1]
+    near |= unknown[r0 + 1 : r1 + 1, c0 + 2 : c1 + 2]
+    near &= state[r0:r1, c0:c1] == FREE
+    return near
+
+
 class KnownMap:
     """Per-team known map with an incrementally maintained frontier.
 
@@ -118,13 +134,14 @@ class KnownMap:
         c1 = min(cols, int(window[1].stop) + 1)
         # one more cell of margin so that the border cells see all their neighbours
         pr0, pr1, pc0, pc1 = max(0, r0 - 1), min(rows, r1 + 1), max(0, c0 - 1), min(cols, c1 + 1)
-        front = frontier_of(self.state[pr0:pr1, pc0:pc1])[r0 - pr0 : r1 - pr0, c0 - pc0 : c1 - pc0]
+        front = _frontier_inside(self.state[pr0:pr1, pc0:pc1], r0 - pr0, r1 - pr0, c0 - pc0, c1 - pc0)
         old = self.frontier[r0:r1, c0:c1]
         changed = np.flatnonzero(front ^ old)  # row-major in the window
         if changed.size:
+            entering = front.reshape(-1)[changed]
             w_rows, w_cols = np.divmod(changed, c1 - c0)
-            flat = (w_rows + r0) * cols + w_cols + c0
-            entering = front[w_rows, w_cols]
+            flat = w_rows * cols
+            flat += w_cols + (r0 * cols + c0)
             removed = flat[~entering]
             added = flat[entering]
             # the index set holds exactly the frontier cells: those leaving are in it, those entering not
@@ -132,7 +149,7 @@ class KnownMap:
                 self.frontier_set.discard_present(removed.tolist())
             if added.size:
                 self.frontier_set.extend_new(added.tolist())
-        self.frontier[r0:r1, c0:c1] = front
+        old[...] = front
 
     def frontier_cells(self) -> npt.NDArray[np.int64]:
         """Flat indices of the frontier cells (ascending)."""

@@ -125,6 +125,14 @@ class RayStencil:
     cell_start: npt.NDArray[np.int64]
 
 
+def _rounded_outer(a: npt.NDArray[np.float64], b: npt.NDArray[np.float64]) -> npt.NDArray[np.int64]:
+    """``rint(b[None, :] * a[:, None])`` as integers, in one buffer (the products are the same numbers)."""
+    out = np.multiply.outer(a, b)
+    np.rint(out, out=out)
+    rounded: npt.NDArray[np.int64] = out.astype(np.int64)
+    return rounded
+
+
 @lru_cache(maxsize=32)
 def ray_stencil(radius_cells: float) -> RayStencil:
     """Build (and cache) the stencil of a line-of-sight scan of ``radius_cells``."""
@@ -132,8 +140,8 @@ def ray_stencil(radius_cells: float) -> RayStencil:
     n_rays = max(8, int(np.ceil(2.0 * np.pi * max(radius_cells, 1.0))))
     angles = np.arange(n_rays) * (2.0 * np.pi / n_rays)
     steps = np.arange(1, half + 1, dtype=float)
-    ray_cols = np.rint(steps[None, :] * np.cos(angles)[:, None]).astype(np.int64) + half
-    ray_rows = np.rint(steps[None, :] * np.sin(angles)[:, None]).astype(np.int64) + half
+    ray_cols = _rounded_outer(np.cos(angles), steps) + half
+    ray_rows = _rounded_outer(np.sin(angles), steps) + half
     dr, dc = np.mgrid[-half : half + 1, -half : half + 1]
     inside = dr * dr + dc * dc <= radius_cells * radius_cells
     drr, dcc = dr[inside].astype(np.int64), dc[inside].astype(np.int64)

@@ -91,3 +91,19 @@ def test_index_set_fast_paths_equal_the_checked_ones_in_order() -> None:
         assert fast._items == checked._items
         assert fast._pos == checked._pos
         assert all(fast._pos[item] == i for i, item in enumerate(fast._items))
+
+
+def test_frontier_inside_equals_a_slice_of_the_whole_window() -> None:
+    from spherex_des.cave.known import _frontier_inside
+
+    rng = np.random.default_rng(9)
+    for _ in range(300):
+        shape = (int(rng.integers(1, 30)), int(rng.integers(1, 30)))
+        state = rng.choice(np.array([UNKNOWN, FREE, OCCUPIED], dtype=np.uint8), size=shape, p=[0.3, 0.6, 0.1])
+        r0, c0 = int(rng.integers(0, shape[0])), int(rng.integers(0, shape[1]))
+        r1, c1 = int(rng.integers(r0, shape[0] + 1)), int(rng.integers(c0, shape[1] + 1))
+        view = np.zeros((shape[0] + 4, shape[1] + 6), dtype=np.uint8)[2:-2, 3:-3]  # a strided window, as in a map
+        view[...] = state
+        got = _frontier_inside(view, r0, r1, c0, c1)
+        assert got.flags.c_contiguous
+        assert np.array_equal(got, frontier_of(state)[r0:r1, c0:c1])
