@@ -1,4 +1,4 @@
-"""A robot's battery: a SimPy ``Container`` of energy (Wh) with an always-on survival draw.
+"""A robot's battery: a store of energy (Wh) with an always-on survival draw (a SimPy process).
 
 Activities (hop, scan, radio, rolling...) draw their energy with :meth:`Battery.draw` when they
 finish: ``power * duration``.  The survival load (heaters, clock) is drawn continuously; it is
@@ -8,6 +8,14 @@ the survival energy drawn so far (through ``on_survival``).  When the battery ca
 draw, it gives what is left, stops and calls ``on_empty``.  Bookkeeping is exact: capacity drawn
 from = level + sum of :attr:`Battery.drawn_wh` - charged.  The energy maths lives in
 :mod:`spherex_des.physics.energy`.
+
+The level is a plain float.  It used to be a ``simpy.Container``, but nothing ever waits on the
+battery's energy: every get and put fits at once (a draw takes at most the level, a charge at most
+the room), so the container only added a SimPy event per draw that nothing listens to.  The level
+changes by the same subtractions and additions as the container's.  The survival process waits on
+:meth:`Battery._wake`: one SimPy event that fires, one step after them, on the first of its timer and
+the next change of the level -- the order of events a ``timer | changed`` condition gives, without
+building its value.
 """
 
 from __future__ import annotations
@@ -54,7 +62,7 @@ class Battery:
         if capacity_wh <= 0.0 or not 0.0 <= level <= capacity_wh:
             raise ValueError("battery level must lie in [0, capacity] and capacity be positive")
         self.env = env
-        self.container = simpy.Container(env, capacity=capacity_wh, init=level)
+        self._level_wh = float(level)
         self.initial_wh = level
         self.capacity_wh = capacity_wh
         self.survival_power_w = survival_power_w
@@ -76,13 +84,14 @@ class Battery:
     @property
     def level_wh(self) -> float:
         """Energy left, Wh (survival draw settled up to the last event)."""
-        return float(self.container.level)
+        return self._level_wh
 
     def _take(self, activity: str, energy_wh: float) -> float:
-        amount = min(self.level_wh, energy_wh)
+        amount = min(self._level_wh, energy_wh)
         if amount > 0.0:
-            self.container.get(amount)  # level suffices: the get succeeds at once
-        self.drawn_wh[activity] = self.drawn_wh.get(activity, 0.0) + amount
+            self._level_wh -= amount
+        drawn = self.drawn_wh
+        drawn[activity] = drawn.get(activity, 0.0) + amount
         return amount
 
     def _notify(self) -> None:
@@ -126,7 +135,7 @@ class Battery:
         room = self.capacity_wh - self.level_wh
         amount = min(room, energy_wh)
         if amount > 0.0 and self.running:
-            self.container.put(amount)
+            self._level_wh += amount
             self.charged_wh += amount
             if self.proc is not None:
                 self._notify()
@@ -178,12 +187,29 @@ class Battery:
         if self.on_empty is not None:
             self.on_empty()
 
+    def _wake(self, delay_s: float) -> simpy.Event:
+        """An event that fires after ``delay_s`` or at the next change of the level, whichever comes first.
+
+        It is triggered from the callback of the first of the two to be processed, and so processed one
+        step after it, as a ``timeout | changed`` condition would be (the same events in the same order).
+        """
+        env = self.env
+        wake = simpy.Event(env)
+
+        def first(_: simpy.Event) -> None:
+            if not wake.triggered:
+                wake.succeed()
+
+        env.timeout(delay_s).callbacks.append(first)
+        self._changed.callbacks.append(first)
+        return wake
+
     def survive(self) -> Generator[simpy.Event, Any, None]:
         """The survival power state: book it every ``log_interval_s``; catch the moment it empties the battery."""
         next_book = self.env.now + self.log_interval_s
         while self.running:
             wait = min(next_book - self.env.now, time_to_empty_s(self.level_wh, self.survival_power_w))
-            yield self.env.timeout(max(wait, 0.0)) | self._changed
+            yield self._wake(max(wait, 0.0))
             if not self.running:
                 return
             if self.env.now >= next_book - 1e-9:

@@ -42,6 +42,10 @@ class Brigade:
         """Robots whose own radio is down: moving them heals nothing."""
         return {n for n in self.team.mesh.silent if isinstance(n, int)}
 
+    def _queued_bytes(self) -> int:
+        """Bytes of the messages in flight in the mesh, B (summed only when a change is logged)."""
+        return sum(m.size_bytes for m in self.team.mesh.in_flight.values())
+
     def check(self, cause: str) -> None:
         """Recompute who is cut off from Base 0 and log the changes."""
         team = self.team
@@ -51,13 +55,13 @@ class Brigade:
         cut = frozenset(rid for rid in working if rid not in linked)
         self.abandoned &= cut
         now = team.env.now
-        queued = sum(m.size_bytes for m in mesh.in_flight.values())
         if cut and not self.cut_off:
             self.since_s = now
-            team.log.emit(now, "team_cut_off", None, robots=sorted(cut), cause=cause, queued_bytes=queued)
+            team.log.emit(now, "team_cut_off", None, robots=sorted(cut), cause=cause,
+                          queued_bytes=self._queued_bytes())
         elif not cut and self.cut_off:
             since = self.since_s if self.since_s is not None else now
-            team.log.emit(now, "team_reconnected", None, cut_off_s=now - since, queued_bytes=queued)
+            team.log.emit(now, "team_reconnected", None, cut_off_s=now - since, queued_bytes=self._queued_bytes())
             self.since_s = None
             if self.reforming:
                 self.reforming = False

@@ -162,6 +162,40 @@ def optimal_level_hop(distance_m: float, g_mps2: float) -> HopTrajectory:
     return HopTrajectory(distance_m, tau, speed, speed, g_mps2 * tau * tau / 8.0)
 
 
+def _profile_bound_s(ceiling_profile: tuple[FloatArray, FloatArray], distance_m: float, z_start_m: float,
+                     rise_m: float, g_mps2: float, clearance_m: float) -> float:
+    """Longest transfer time under a sampled ceiling profile, s (``inf`` without inner samples).
+
+    At each inner sample ``tau^2 <= 2 (c - clearance - z_start - f rise) / (g f (1 - f))``; the arrays are
+    worked in place (a hop has a few hundred samples: numpy's per-call cost dominates the arithmetic).
+
+    Raises
+    ------
+    InfeasibleHopError
+        When a sample leaves no room for the robot at all.
+    """
+    frac = np.asarray(ceiling_profile[0], dtype=float)
+    ceil_z = np.asarray(ceiling_profile[1], dtype=float)
+    allowed = ceil_z - clearance_m
+    allowed -= z_start_m
+    allowed -= frac * rise_m
+    if (allowed < -1e-12).any():
+        i = int(allowed.argmin())
+        raise InfeasibleHopError(f"ceiling too low: {ceil_z[i]:.2f} m at {frac[i] * distance_m:.2f} m along "
+                                 "the hop leaves no room for the robot")
+    inner = frac > 0.0
+    inner &= frac < 1.0
+    f = frac[inner]
+    if not len(f):
+        return math.inf
+    room = np.maximum(allowed[inner], 0.0)
+    room *= 2.0
+    denom = g_mps2 * f
+    denom *= 1.0 - f
+    room /= denom
+    return math.sqrt(float(room.min()))
+
+
 def solve_hop(distance_m: float, z_start_m: float, z_end_m: float, g_mps2: float, *,
               ceiling_z_m: float | None = None, clearance_m: float = 0.0,
               ceiling_profile: tuple[FloatArray, FloatArray] | None = None,
@@ -219,17 +253,7 @@ def solve_hop(distance_m: float, z_start_m: float, z_end_m: float, g_mps2: float
         lo = max(lo, (v_max - disc) / g_mps2)
         hi = min(hi, (v_max + disc) / g_mps2)
     if ceiling_profile is not None:
-        frac, ceil_z = (np.asarray(a, dtype=float) for a in ceiling_profile)
-        allowed = ceil_z - clearance_m - z_start_m - frac * rise
-        if np.any(allowed < -1e-12):
-            i = int(np.argmin(allowed))
-            raise InfeasibleHopError(f"ceiling too low: {ceil_z[i]:.2f} m at {frac[i] * distance_m:.2f} m along "
-                                     "the hop leaves no room for the robot")
-        inner = (frac > 0.0) & (frac < 1.0)
-        if np.any(inner):
-            f = frac[inner]
-            bound = 2.0 * np.maximum(allowed[inner], 0.0) / (g_mps2 * f * (1.0 - f))
-            hi = min(hi, math.sqrt(float(np.min(bound))))
+        hi = min(hi, _profile_bound_s(ceiling_profile, distance_m, z_start_m, rise, g_mps2, clearance_m))
     if lo > hi * (1.0 + 1e-12):
         raise InfeasibleHopError(f"ceiling too low for a {distance_m:.2f} m hop: no trajectory clears it")
     best = optimal_flight_time_s(distance_m, rise, g_mps2)

@@ -13,13 +13,13 @@ from hypothesis import strategies as st
 from spherex_des.agents.battery import Battery
 
 
-def test_container_holds_the_energy() -> None:
+def test_draws_take_the_energy_at_once() -> None:
     env = simpy.Environment()
     bat = Battery(env, 100.0)
-    assert isinstance(bat.container, simpy.Container)
     assert bat.draw("scan", 6.0, 3600.0) == pytest.approx(6.0)
     assert bat.level_wh == pytest.approx(94.0)
     assert bat.drawn_wh == {"scan": pytest.approx(6.0)}
+    assert env.peek() == simpy.core.Infinity  # no survival load: nothing scheduled, not even for the draw
 
 
 def test_survival_draw_empties_the_battery_at_the_exact_time() -> None:
