@@ -90,19 +90,19 @@ class RayStencil:
         The same window cells as flat indices (row-major, width ``2 * half + 1``).
     disk_mask : ndarray of bool, shape ((2 * half + 1) ** 2,)
         The vision disk as a flat window mask (what an unobstructed scan sees).
-    by_ray_flat : ndarray of int
+    by_ray_flat : ndarray of int32
         ``disk_flat`` grouped by ray, each ray's cells by ascending distance.
     by_ray_start : ndarray of int, shape (n_rays + 1,)
         Where each ray's group starts in ``by_ray_flat`` (and the end of the last).
-    seen_count : ndarray of int, shape (n_rays, n_steps)
+    seen_count : ndarray of int32, shape (n_rays, n_steps)
         ``seen_count[r, i]``: how many cells of ray ``r`` lie no farther than ``steps[i] + 0.5`` --
         those a ray stopped at sample ``i`` sees (a prefix of its group).
     ray_box : ndarray of int, shape (4, n_rays)
         Lowest and highest window row, lowest and highest window column of each ray's samples.
-    samples_by_cell : ndarray of int, shape (n_rays * n_steps,)
+    samples_by_cell : ndarray of int32, shape (n_rays * n_steps,)
         The samples (``ray * n_steps + step``) grouped by the window cell they fall in, each cell's
         ascending.
-    cell_start : ndarray of int, shape ((2 * half + 1) ** 2 + 1,)
+    cell_start : ndarray of int32, shape ((2 * half + 1) ** 2 + 1,)
         Where each window cell's samples start in ``samples_by_cell`` (and the end of the last).
     """
 
@@ -117,12 +117,12 @@ class RayStencil:
     ray_flat: npt.NDArray[np.intp]
     disk_flat: npt.NDArray[np.intp]
     disk_mask: npt.NDArray[np.bool_]
-    by_ray_flat: npt.NDArray[np.intp]
+    by_ray_flat: npt.NDArray[np.int32]
     by_ray_start: npt.NDArray[np.int64]
-    seen_count: npt.NDArray[np.int64]
+    seen_count: npt.NDArray[np.int32]
     ray_box: npt.NDArray[np.int64]
-    samples_by_cell: npt.NDArray[np.int64]
-    cell_start: npt.NDArray[np.int64]
+    samples_by_cell: npt.NDArray[np.int32]
+    cell_start: npt.NDArray[np.int32]
 
 
 def _rounded_outer(a: npt.NDArray[np.float64], b: npt.NDArray[np.float64]) -> npt.NDArray[np.int64]:
@@ -160,7 +160,7 @@ def ray_stencil(radius_cells: float) -> RayStencil:
     # from sample ``need`` on; count the cells of each ray by ``need``, then accumulate
     need = np.searchsorted(steps + 0.5, rho, side="left")
     per_need = np.bincount(ray * (steps.size + 1) + need, minlength=n_rays * (steps.size + 1))
-    seen_count = np.cumsum(per_need.reshape(n_rays, steps.size + 1), axis=1)[:, : steps.size].astype(np.int64)
+    seen_count = np.cumsum(per_need.reshape(n_rays, steps.size + 1), axis=1)[:, : steps.size].astype(np.int32)
     if steps.size:
         ray_box = np.stack([ray_rows.min(axis=1), ray_rows.max(axis=1), ray_cols.min(axis=1), ray_cols.max(axis=1)])
     else:
@@ -171,26 +171,27 @@ def ray_stencil(radius_cells: float) -> RayStencil:
         by_cell = np.lexsort((ray_cols.reshape(-1).astype(np.uint16), ray_rows.reshape(-1).astype(np.uint16)))
     else:
         by_cell = np.argsort(sample_cells, kind="stable")
-    samples_by_cell = by_cell.astype(np.int64)
-    cell_start = np.zeros(size * size + 1, dtype=np.int64)
+    # 32-bit: half the memory a scan reads from these (a window of 2**31 samples would be 2 GB of stencil)
+    samples_by_cell = by_cell.astype(np.int32)
+    cell_start = np.zeros(size * size + 1, dtype=np.int32)
     np.cumsum(np.bincount(sample_cells, minlength=size * size), out=cell_start[1:])
     return RayStencil(half, ray_rows, ray_cols, steps, drr + half, dcc + half, rho, ray, ray_flat, disk_flat,
-                      disk_mask, disk_flat[order], start, seen_count, ray_box.astype(np.int64), samples_by_cell,
-                      cell_start)
+                      disk_mask, disk_flat[order].astype(np.int32), start, seen_count, ray_box.astype(np.int64),
+                      samples_by_cell, cell_start)
 
 
-def _shadow(st: RayStencil, hit: npt.NDArray[np.int64], first: npt.NDArray[np.int64]) -> npt.NDArray[np.intp]:
+def _shadow(st: RayStencil, hit: npt.NDArray[np.int64], first: npt.NDArray[np.int64]) -> npt.NDArray[np.int32]:
     """Window cells of the disk hidden behind rock: on each ray ``hit[j]`` (stopped at sample ``first[j]``),
     the cells beyond the ones it sees."""
     lo = st.by_ray_start[hit] + st.seen_count[hit, first]
     length = st.by_ray_start[hit + 1] - lo
     total = int(length.sum())
     if total == 0:
-        return np.zeros(0, dtype=np.intp)
+        return np.zeros(0, dtype=np.int32)
     # concatenated ranges lo[j] .. lo[j] + length[j]
     offsets = np.cumsum(length) - length
     idx = np.repeat(lo - offsets, length) + np.arange(total)
-    hidden: npt.NDArray[np.intp] = st.by_ray_flat[idx]
+    hidden: npt.NDArray[np.int32] = st.by_ray_flat[idx]
     return hidden
 
 
@@ -227,7 +228,7 @@ def seen_window(st: RayStencil, occ: npt.NDArray[np.bool_]) -> npt.NDArray[np.bo
     return mask.reshape(size, size)
 
 
-def hidden_cells(st: RayStencil, occ: npt.NDArray[np.bool_]) -> npt.NDArray[np.intp] | None:
+def hidden_cells(st: RayStencil, occ: npt.NDArray[np.bool_]) -> npt.NDArray[np.int32] | None:
     """The cells of the vision disk that rock hides (flat window indices; ``None``: none), see :func:`seen_window`."""
     if not st.steps.size:
         return None
@@ -287,7 +288,7 @@ def _first_hits_from_borders(st: RayStencil, occ: npt.NDArray[np.bool_],
     lead[0] = True
     np.not_equal(ray[1:], ray[:-1], out=lead[1:])
     hit = ray[lead]
-    return hit, samples[lead] - hit * n_steps
+    return hit.astype(np.int64), (samples[lead] - hit * n_steps).astype(np.int64)
 
 
 def raycast_scan(known: KnownMap, x_m: float, y_m: float, radius_m: float) -> int:
