@@ -261,9 +261,11 @@ def _first_hits_from_borders(st: RayStencil, occ: npt.NDArray[np.bool_],
                              rock_rows: npt.NDArray[np.intp]) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64]]:
     """:func:`_first_hits_cast`, from the samples in the rock cells with a free 8-neighbour (see seen_window)."""
     size = 2 * st.half + 1
-    # the rows of the rock, one more on each side: they hold every neighbour of a rock cell
+    # the box around the rock, one cell wider: it holds every neighbour of a rock cell
+    rock_cols = np.flatnonzero(occ.any(axis=0))
     r0, r1 = max(0, int(rock_rows[0]) - 1), min(size, int(rock_rows[-1]) + 2)
-    rock = occ[r0:r1]
+    c0, c1 = max(0, int(rock_cols[0]) - 1), min(size, int(rock_cols[-1]) + 2)
+    rock = occ[r0:r1, c0:c1]
     free = ~rock
     near_free = free.copy()  # free cells grown by one cell along the rows, then along the columns
     near_free[1:, :] |= free[:-1, :]
@@ -272,8 +274,9 @@ def _first_hits_from_borders(st: RayStencil, occ: npt.NDArray[np.bool_],
     grown[:, 1:] |= near_free[:, :-1]
     grown[:, :-1] |= near_free[:, 1:]
     grown &= rock
-    cells = np.flatnonzero(grown)  # whole rows of the window: flat window index less the rows above
-    cells += r0 * size
+    box_rows, box_cols = np.divmod(np.flatnonzero(grown), c1 - c0)
+    cells = box_rows * size
+    cells += box_cols + (r0 * size + c0)
     lo = st.cell_start[cells]
     length = st.cell_start[cells + 1] - lo
     total = int(length.sum())
