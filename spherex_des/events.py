@@ -15,6 +15,7 @@ import json
 import json.encoder
 import math
 import operator
+import types
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Final, Literal
@@ -253,6 +254,10 @@ def jsonl_bytes(events: Sequence[Event]) -> bytes:
     enc = _encode_record
     kinds = _KIND_PREFIX
     lines = []
+    # records come in time order, several at one time: the text of a time is kept while it repeats
+    # (``float.__repr__``, the shortest round-tripping digits, is the dearest part of a line)
+    last_t: float | None = None
+    t_text = ""
     for e in events:
         t, robot, fields = e.t, e.robot, e.fields
         # the line is ``{"t":<t>,"kind":"<kind>","robot":<robot>`` and the fields' object without its brace:
@@ -260,9 +265,11 @@ def jsonl_bytes(events: Sequence[Event]) -> bytes:
         # makes), else the whole record goes through the encoder
         if (t.__class__ is float and t - t == 0.0 and (robot is None or robot.__class__ is int)
                 and "t" not in fields and "kind" not in fields and "robot" not in fields):
+            if t != last_t or (t == 0.0 and math.copysign(1.0, t) != math.copysign(1.0, last_t)):
+                last_t, t_text = t, repr(t)
             head = kinds.get(e.kind) or _kind_prefix(e.kind)
-            lines.append(f'{{"t":{t!r}{head}{"null" if robot is None else robot},{enc(fields)[1:]}' if fields
-                         else f'{{"t":{t!r}{head}{"null" if robot is None else robot}}}')
+            lines.append(f'{{"t":{t_text}{head}{"null" if robot is None else robot},{enc(fields)[1:]}' if fields
+                         else f'{{"t":{t_text}{head}{"null" if robot is None else robot}}}')
         else:
             lines.append(e.to_json())
     data = ("\n".join(lines) + "\n").encode("utf-8") if lines else b""
@@ -349,7 +356,14 @@ class EventLog:
         self._last_t = 0.0
 
     def subscribe(self, observer: Observer) -> None:
-        """Call ``observer(event)`` for every record appended from now on."""
+        """Call ``observer(event)`` for every record appended from now on.
+
+        An observer that is an instance of a class with a ``__call__`` method is kept as that method bound
+        to it: the same call, without the interpreter's look-up of ``__call__`` on every record.
+        """
+        call = next((cls.__dict__["__call__"] for cls in type(observer).__mro__ if "__call__" in cls.__dict__), None)
+        if isinstance(call, types.FunctionType):
+            observer = types.MethodType(call, observer)
         self._observers.append(observer)
 
     def emit(self, t: float, kind: str, robot: int | None = None, **fields: Any) -> Event:

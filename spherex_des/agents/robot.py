@@ -53,6 +53,13 @@ class Robot:
         self.stuck = False
         self.mishap_this_hop = False
         self.proc: simpy.Process | None = None
+        #: power of each state of :meth:`draw_state`, W (the scenario is frozen: read once)
+        self._power_w: dict[str, float] = {
+            "compute": cfg.compute_power_w, "scan": cfg.scan_power_w, "camera": cfg.camera_power_w,
+            "radio_tx": cfg.radio_tx_power_w,
+            "radio_rx": cfg.radio_rx_power_w, "reaction_wheels": cfg.reaction_wheel_power_w,
+            "avionics": cfg.avionics_power_w, "roll": cfg.roll_power_w,
+        }
         self.battery = Battery(
             team.env, cfg.battery_capacity_wh, cfg.survival_power_w, rechargeable=cfg.battery_kind == "rechargeable",
             log_interval_s=cfg.survival_log_interval_s, on_survival=self._book_survival,
@@ -81,14 +88,9 @@ class Robot:
         ``reaction_wheels``,
         ``avionics`` or ``roll``.
         """
-        cfg = self.team.scenario.robots
-        power = {
-            "compute": cfg.compute_power_w, "scan": cfg.scan_power_w, "camera": cfg.camera_power_w,
-            "radio_tx": cfg.radio_tx_power_w,
-            "radio_rx": cfg.radio_rx_power_w, "reaction_wheels": cfg.reaction_wheel_power_w,
-            "avionics": cfg.avionics_power_w, "roll": cfg.roll_power_w,
-        }[state]
-        return self.draw_energy(power, duration_s, state)
+        if not self.alive:
+            return 0.0
+        return self.battery.draw(state, self._power_w[state], duration_s)
 
     @property
     def capacity_wh(self) -> float:
