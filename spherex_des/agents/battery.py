@@ -15,7 +15,7 @@ the room), so the container only added a SimPy event per draw that nothing liste
 changes by the same subtractions and additions as the container's.  The survival process waits on
 :meth:`Battery._wake`: one SimPy event that fires, one step after them, on the first of its timer and
 the next change of the level -- the order of events a ``timer | changed`` condition gives, without
-building its value.
+building its value; a change makes an event only when it is the first one the waiting process is told.
 """
 
 from __future__ import annotations
@@ -76,7 +76,10 @@ class Battery:
         self.exhausted = False
         self._settled_s = env.now
         self._unbooked_wh = 0.0
-        self._changed = env.event()
+        #: the survival process's pending wake and its trigger; whether a change was signalled to it already
+        self._wake_event: simpy.Event | None = None
+        self._wake_trigger: Callable[[simpy.Event], None] | None = None
+        self._signalled = False
         self.proc: simpy.Process | None = None
         if survival_power_w > 0.0:
             self.proc = env.process(self.survive())
@@ -95,8 +98,16 @@ class Battery:
         return amount
 
     def _notify(self) -> None:
-        changed, self._changed = self._changed, self.env.event()
-        changed.succeed()
+        """Tell the survival process the level changed (it recomputes when the battery runs out).
+
+        Only the first change while it waits counts: an event scheduled now whose processing triggers its
+        wake (the ``changed`` event of a ``timeout | changed`` condition).  Changes after that, and changes
+        while its wake is triggered already, would be events nobody listens to, so none is made.
+        """
+        wake = self._wake_event
+        if wake is not None and not self._signalled and not wake.triggered and self._wake_trigger is not None:
+            self._signalled = True
+            self.env.timeout(0.0).callbacks.append(self._wake_trigger)
 
     def settle(self) -> None:
         """Draw the survival energy accrued since the last settlement (empties the battery if short)."""
@@ -201,7 +212,7 @@ class Battery:
                 wake.succeed()
 
         env.timeout(delay_s).callbacks.append(first)
-        self._changed.callbacks.append(first)
+        self._wake_event, self._wake_trigger, self._signalled = wake, first, False
         return wake
 
     def survive(self) -> Generator[simpy.Event, Any, None]:
