@@ -38,7 +38,7 @@ def rss_kib() -> int:
 
 def soak(events: int, out: Path, sample: int = 50_000, seed: int = 1) -> dict[str, Any]:
     """Run until the mission ends with enough iterations for ``events`` SimPy events; return the figures."""
-    iterations = max(2, int(6 * events / 1_000_000) + 1)
+    iterations = max(2, int(7 * events / 1_000_000) + 1)   # about 165,000 events an iteration
     scenario = load_scenario("paper_case1", [*SOAK_SET, f"mission.max_iterations={iterations}"])
     out.mkdir(parents=True, exist_ok=True)
     log = EventLog(keep=False)
