@@ -139,19 +139,8 @@ class BurstEngine(PlannedEngine):
 
     def __init__(self, mesh: Mesh) -> None:
         self._trains: list[_Train] = []
-        self._behind: set[Node] = set()   # nodes whose train is their own queue's front only
         self._last_seq_now: IntArray = np.empty(0, np.int64)
         super().__init__(mesh, FIRST_WINDOW_S)
-
-    # -- engine interface -------------------------------------------------------------------------
-    def absorbs(self, node: Node) -> bool:
-        """Whether a message queued now at the back of ``node`` leaves the current plan valid.
-
-        True when a plan is live, it has not reached its horizon, and ``node``'s train holds only
-        packets queued at the node (nothing comes in from upstream, so nothing should queue ahead
-        of the new packets) and ends before its queue does (the new packets are past the plan).
-        """
-        return not self._dirty and self.env.now < self._horizon and node in self._behind
 
     def _lookahead(self, rate_bps: float, bits: float) -> int:
         """Packets to plan at a node sending ``bits``-bit packets at ``rate_bps``."""

@@ -80,7 +80,6 @@ class FluidEngine(PlannedEngine):
         self._attempts: dict[Node, dict[int, _Attempts]] = {}   # per sender, per message
         self._delivered: dict[int, float] = {}
         self._doomed: set[Node] = set()   # senders where some message has a packet that exhausts its retries
-        self._behind: set[Node] = set()   # senders that receive nothing and do not reach their queue's end
         self._packet_bits = float(mesh.config.packet_bits)
         super().__init__(mesh, FIRST_WINDOW_S)
 
@@ -137,16 +136,6 @@ class FluidEngine(PlannedEngine):
         return work_of
 
     # -- planning ---------------------------------------------------------------------------------
-    def absorbs(self, node: Node) -> bool:
-        """Whether a message queued now at the back of ``node`` leaves the current plan valid.
-
-        True when a plan is live, before its horizon, and ``node`` receives nothing in it and does not
-        reach the end of its queue within the plan: the new bits queue behind what it will not send before
-        the plan ends, and the node is sending already (the allocation stays).  They are added to the
-        queue at the next commit.
-        """
-        return not self._dirty and self.env.now < self._horizon and node in self._behind
-
     def _plan(self) -> None:
         self._flows = []
         self._behind = set()

@@ -133,14 +133,12 @@ class MessageEngine(PlannedEngine):
         The state it advances.
     """
 
-    #: A message is present exactly where it is queued (whole): after a topology change there is nothing
-    #: to prune (:meth:`Mesh._prune_presence <spherex_des.comms.transport.Mesh._prune_presence>`).
+    #: A message is present exactly where it is queued (whole).
     presence_is_holder = True
 
     def __init__(self, mesh: Mesh) -> None:
         self._flows: list[_Flow] = []
         self._attempts: dict[Node, dict[int, MessageAttempts]] = {}   # per sender, per message
-        self._behind: set[Node] = set()   # senders that receive nothing and send until the plan ends
         super().__init__(mesh, FIRST_WINDOW_S)
 
     def new_queue(self) -> MessageQueue:
@@ -164,15 +162,6 @@ class MessageEngine(PlannedEngine):
         positions = self.mesh.positions
         return {n: set(cast(MessageQueue, q).entries) for n, q in self.mesh.queues.items()
                 if q and n in positions}
-
-    def absorbs(self, node: Node) -> bool:
-        """Whether a message queued now at the back of ``node`` leaves the current plan valid.
-
-        True when a plan is live, before its horizon, and ``node`` receives nothing in it and is still
-        sending what it holds at the end of the plan (the plan's window or its horizon): the new message
-        queues behind all it sends in the plan, and the node holds a share already.
-        """
-        return not self._dirty and self.env.now < self._horizon and node in self._behind
 
     # -- planning ---------------------------------------------------------------------------------
     def _plan(self) -> None:
@@ -329,8 +318,7 @@ class MessageEngine(PlannedEngine):
         self._flows, self._records, self._next_record = [], [], 0
         self._horizon = math.inf
         self._t0 = t_s
-        live = in_flight
         for mine in self._attempts.values():
-            if len(mine) > 2 * len(live) + 16:
-                for m in [m for m in mine if m not in live]:
+            if len(mine) > 2 * len(in_flight) + 16:
+                for m in [m for m in mine if m not in in_flight]:
                     del mine[m]

@@ -56,6 +56,9 @@ class PacketEngine:
         if self._batch:
             self._settle()
 
+    #: Presence follows packets, not whole messages (a topology change prunes it).
+    presence_is_holder = False
+
     def absorbs(self, node: Node) -> bool:
         """Never: every new packet is scheduled through :meth:`changed`."""
         return False

@@ -65,6 +65,10 @@ class PlannedEngine:
         and twice as far as the last plan lasted after one that was cut short.
     """
 
+    #: Whether a message is present exactly where it is queued (then a topology change has no presence to
+    #: prune, :meth:`Mesh._prune_presence <spherex_des.comms.transport.Mesh._prune_presence>`).
+    presence_is_holder = False
+
     def __init__(self, mesh: Mesh, first_window_s: float = FIRST_WINDOW_S) -> None:
         self.mesh = mesh
         self.env = mesh.env
@@ -80,6 +84,8 @@ class PlannedEngine:
         self._force = True
         self._plan_links: list[tuple[Node, Node]] | None = None
         self._wake = self.env.event()
+        #: nodes a message may be queued at without a re-plan (:meth:`absorbs`), set by each plan
+        self._behind: set[Node] = set()
         self._equal_memo: dict[tuple[tuple[Node, Node], ...], dict[Node, float]] = {}
         self.proc = self.env.process(self.transmit())
 
@@ -117,8 +123,14 @@ class PlannedEngine:
             self._dirty = True
 
     def absorbs(self, node: Node) -> bool:
-        """Whether a message queued now at the back of ``node`` leaves the current plan valid (never, here)."""
-        return False
+        """Whether a message queued now at the back of ``node`` leaves the current plan valid.
+
+        True when a plan is live, before its horizon, and the plan put ``node`` in ``_behind``: it
+        receives nothing in the plan (nothing queues ahead of the new message) and is still sending what
+        it holds when the plan ends, so the new message is past the plan and the node holds a share
+        already.  Each engine says which of its nodes are behind when it plans.
+        """
+        return not self._dirty and self.env.now < self._horizon and node in self._behind
 
     def changed(self) -> None:
         """Re-plan if the state was committed (or changed) since the last plan."""

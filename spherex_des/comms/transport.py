@@ -143,10 +143,11 @@ class Mesh:
     def _append_unplanned(self, action: Callable[[], None], node: Node) -> bool:
         """Apply ``action`` -- a message queued at the back of ``node`` -- without a re-plan, if it may be.
 
-        It may when the engine's plan stays valid (:meth:`BurstEngine.absorbs`): the node only sends
-        what it has queued, its plan ends before its queue does, so packets added at the back are past
-        the plan, and the node is transmitting already, so the allocation is unchanged.  Returns
-        whether the action was applied.
+        It may when the engine's plan stays valid
+        (:meth:`~spherex_des.comms.planned_engine.PlannedEngine.absorbs`): the node only sends what it
+        has queued and is still sending when the plan ends, so what is added at the back is past the
+        plan, and the node is transmitting already, so the allocation is unchanged.  Returns whether the
+        action was applied.
         """
         if self._busy or not self.engine.absorbs(node):
             return False
@@ -319,7 +320,7 @@ class Mesh:
                     msg.held = True
                     self.log.emit(self.env.now, "msg_held", robot_of(node), msg=msg_id, node=str(node),
                                   reason="no route to destination")
-        if not getattr(self.engine, "presence_is_holder", False):
+        if not self.engine.presence_is_holder:
             self._prune_presence()
 
     def _update_routes(self) -> None:

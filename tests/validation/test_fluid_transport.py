@@ -164,16 +164,19 @@ def test_fluid_arq_exhaustion_drops_the_message() -> None:
     assert res.mesh is not None and not res.mesh.in_flight
 
 
-def sends_from_a_leaf(monkeypatch: pytest.MonkeyPatch, absorb: bool) -> tuple[list[Event], int]:
+def sends_from_a_leaf(monkeypatch: pytest.MonkeyPatch, absorb: bool,
+                      fidelity: str = "fluid") -> tuple[list[Event], int]:
     """A leaf with a backlog queues more messages while its plan ends before its queue does."""
     import spherex_des.comms.fluid_engine as fluid
+    import spherex_des.comms.message_engine as message
 
-    monkeypatch.setattr(fluid, "FIRST_WINDOW_S", 0.05)
+    engine = fluid if fidelity == "fluid" else message
+    monkeypatch.setattr(engine, "FIRST_WINDOW_S", 0.05)
     if not absorb:
-        monkeypatch.setattr(fluid.FluidEngine, "absorbs", lambda self, node: False)
+        monkeypatch.setattr(engine.PlannedEngine, "absorbs", lambda self, node: False)
     env = simpy.Environment()
     log = EventLog()
-    mesh = Mesh(env, log, chain_config(RATE, fidelity="fluid", channel="ofdma"), (), lambda n, d: 0.0)
+    mesh = Mesh(env, log, chain_config(RATE, fidelity=fidelity, channel="ofdma"), (), lambda n, d: 0.0)
     mesh.add_node("base", (0.0, 0.0, 0.0))
     mesh.add_node(1, (1.0, 0.0, 0.0))
     mesh.add_node(2, (2.0, 0.0, 0.0))

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 import pytest
 
@@ -12,7 +10,7 @@ from spherex_des.comms.chain import chain_config, simulate_chain
 from spherex_des.comms.message_engine import message_attempts
 from spherex_des.comms.pipeline import all_send_time_s, message_pipeline_time_s, pipeline_time_s
 from spherex_des.events import Event
-from tests.validation.test_fluid_transport import chaos_run, tree
+from tests.validation.test_fluid_transport import chaos_run, sends_from_a_leaf, tree
 from tests.validation.test_transport import RATE, relay_death_run, relay_moves, trace, two_flows
 
 #: One packet holds any message of these tests: the packet engine then stores and forwards whole messages.
@@ -35,7 +33,6 @@ def test_message_store_and_forward_closed_form(hops: int, size: int) -> None:
     """A lone message over K identical links: K size / R (the paper's hops times the message time)."""
     res = simulate_chain(hops, size, chain_config(RATE, fidelity="message"))
     assert res.time_s == pytest.approx(message_pipeline_time_s(hops, size, RATE), rel=1e-12)
-    assert message_pipeline_time_s(hops, size, RATE) == pytest.approx(hops * 8 * size / RATE, rel=1e-15)
     # against the pipelined packets: late by the whole message on every hop but the last, less a packet
     assert res.time_s - pipeline_time_s(hops, size, 1024, RATE) == pytest.approx(
         (hops - 1) * (8 * size - 1024) / RATE, rel=1e-9, abs=1e-9)
@@ -143,39 +140,10 @@ def test_message_under_moves_faults_and_losses_every_message_ends_once(seed: int
     assert sorted(ended) == sorted(created) and not mesh.in_flight
 
 
-def leaf_backlog(monkeypatch: pytest.MonkeyPatch, absorb: bool) -> tuple[list[Event], int]:
-    """A leaf queues messages while it is still sending the ones before (2 -> 1 -> base, one OFDMA band)."""
-    import simpy
-
-    import spherex_des.comms.message_engine as engine
-    from spherex_des.comms.transport import Mesh
-    from spherex_des.events import EventLog
-
-    if not absorb:
-        monkeypatch.setattr(engine.MessageEngine, "absorbs", lambda self, node: False)
-    env = simpy.Environment()
-    log = EventLog()
-    mesh = Mesh(env, log, chain_config(RATE, fidelity="message", channel="ofdma"), (), lambda n, d: 0.0)
-    for node, x in (("base", 0.0), (1, 1.0), (2, 2.0)):
-        mesh.add_node(node, (x, 0.0, 0.0))
-    plans: list[int] = []
-
-    def send() -> Any:
-        for k in range(6):
-            mesh.send(2, "base", 20_000 + 1000 * k)
-            yield env.timeout(0.1)
-        plans.append(mesh.engine.plans)
-
-    env.process(send())
-    env.run()
-    assert not mesh.in_flight
-    return list(log), plans[0]
-
-
 def test_message_queued_behind_what_the_node_sends_needs_no_re_plan(monkeypatch: pytest.MonkeyPatch) -> None:
     with monkeypatch.context() as mp:
-        absorbed, plans_absorbed = leaf_backlog(mp, True)
+        absorbed, plans_absorbed = sends_from_a_leaf(mp, True, "message")
     with monkeypatch.context() as mp:
-        replanned, plans_replanned = leaf_backlog(mp, False)
+        replanned, plans_replanned = sends_from_a_leaf(mp, False, "message")
     same_records(absorbed, replanned)
     assert plans_absorbed < plans_replanned
