@@ -53,6 +53,7 @@ def headline(m: dict[str, Any]) -> list[tuple[str, str]]:
         ("recovery", recovery_text(m)),
         ("robots lost", f"{_fmt(m.get('robots_lost'))} of {_fmt(m.get('robots'))}"),
         ("mirrors deployed", _fmt(m.get("mirrors_deployed"))),
+        ("relay bases laid / cable", f"{_fmt(m.get('bases_laid'))} / {num(m.get('cable_length_m'), 'm')}"),
     ]
 
 

@@ -16,7 +16,7 @@ from matplotlib.patches import Patch
 from spherex_des.cave.grid import FREE, OCCUPIED, CaveMap
 from spherex_des.events import Event
 from spherex_des.report.explored import StateGrid
-from spherex_des.report.replay import RobotTrack, base_positions, links_between, node_positions_at
+from spherex_des.report.replay import RobotTrack, base_positions, links_between, node_positions_at, relay_bases_at
 from spherex_des.report.style import new_figure, titled
 from spherex_des.scenario import Scenario
 
@@ -67,17 +67,35 @@ def explored_extent_x(truth: CaveMap, state: StateGrid, stride: int, tracks: dic
     return (lo, hi) if hi - lo < 0.7 * length else None
 
 
+def draw_relay_bases(ax: Axes, nodes: dict[str, tuple[float, float, float]],
+                     bases: dict[str, tuple[tuple[float, float, float], str]]) -> None:
+    """Relay bases (squares) and their cables, drawn straight from each base to the one it is wired to.
+
+    The cable really follows the chain's links (its length is in the ``base_laid`` record); the straight
+    segment only shows which bases are wired together.
+    """
+    if not bases:
+        return
+    segs = [[nodes[prev][:2], at[:2]] for at, prev in bases.values() if prev in nodes]
+    if segs:
+        ax.add_collection(LineCollection(segs, colors="#d62728", linewidths=0.9, linestyles=":", zorder=4,
+                                         label="cable (schematic)"))
+    xy = np.asarray([at[:2] for at, _prev in bases.values()])
+    ax.scatter(xy[:, 0], xy[:, 1], s=36, marker="s", c="#d62728", edgecolors="black", linewidths=0.6,
+               zorder=7, label="relay base")
+
+
 def draw_map(ax: Axes, truth: CaveMap, state: StateGrid, stride: int, scenario: Scenario,
              tracks: dict[int, RobotTrack], events: Sequence[Event], t_s: float, subtitle: str,
              x_view_m: tuple[float, float] | None = None) -> None:
-    """Draw the map at ``t_s`` on ``ax``: cells, links coloured by quality, robots, base, mirrors."""
+    """Draw the map at ``t_s`` on ``ax``: cells, links coloured by quality, robots, bases, cables, mirrors."""
     g = truth.geometry
     x0, y0 = g.origin_xy_m
     rows, cols = g.shape
     extent = (x0, x0 + cols * g.resolution_m, y0, y0 + rows * g.resolution_m)
     ax.imshow(cell_classes(truth, state, stride), origin="lower", extent=extent, cmap=CELL_COLOURS,
               vmin=-0.5, vmax=3.5, interpolation="nearest", aspect="equal")
-    nodes = node_positions_at(tracks, scenario, t_s)
+    nodes = node_positions_at(tracks, scenario, t_s, events)
     links = [lk for lk in links_between(nodes, scenario) if {lk.a, lk.b} != {"base0", "base1"}]
     if links:
         segs = [[nodes[lk.a][:2], nodes[lk.b][:2]] for lk in links]
@@ -103,6 +121,7 @@ def draw_map(ax: Axes, truth: CaveMap, state: StateGrid, stride: int, scenario: 
         ax.scatter(arr[:, 0], arr[:, 1], s=30, marker="x", c="red", zorder=6, label="robot lost")
     bx, by, _ = base_positions(scenario)["base1"]
     ax.scatter([bx], [by], s=40, c="red", zorder=7, label="base")
+    draw_relay_bases(ax, nodes, relay_bases_at(events, t_s))
     ax.set_xlim(*(x_view_m or (extent[0], extent[1])))
     ax.set_ylim(extent[2], extent[3])
     ax.set_ylabel("y (m)")

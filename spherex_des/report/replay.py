@@ -102,9 +102,17 @@ def base_positions(scenario: Scenario) -> dict[str, Point]:
     return {"base0": (ex, ey, scenario.cave.skylight_depth_m), "base1": (ex, ey, 0.0)}
 
 
-def node_positions_at(tracks: dict[int, RobotTrack], scenario: Scenario, t_s: float) -> dict[str, Point]:
-    """Positions of the mesh nodes that were working at ``t_s`` (bases and live robots), m."""
+def relay_bases_at(events: Sequence[Event], t_s: float) -> dict[str, tuple[Point, str]]:
+    """Relay bases laid by ``t_s`` (``base_laid`` records), in laying order: name -> (position m, previous base)."""
+    return {str(ev["base"]): (_point(ev["at"]), str(ev["previous"]))
+            for ev in events if ev.kind == "base_laid" and ev.t <= t_s}
+
+
+def node_positions_at(tracks: dict[int, RobotTrack], scenario: Scenario, t_s: float,
+                      events: Sequence[Event] = ()) -> dict[str, Point]:
+    """Positions of the mesh nodes that were working at ``t_s`` (bases, relay bases laid by then, live robots), m."""
     nodes: dict[str, Point] = dict(base_positions(scenario))
+    nodes.update({name: at for name, (at, _prev) in relay_bases_at(events, t_s).items()})
     for rid, track in tracks.items():
         pos = track.position_at(t_s)
         if pos is not None and track.alive_at(t_s):
