@@ -184,7 +184,7 @@ def handle(args: argparse.Namespace, ctx: Context) -> int:
         else:
             from spherex_des.sweep.progress import SweepProgress
 
-            with SweepProgress(ctx.out, plan.n_runs) as progress:
+            with SweepProgress(ctx.out, plan.n_runs, label="sensitivity") as progress:
                 result = run_study(plan, executor, lambda o: progress.advance(o.status == "ok"))
     except KeyboardInterrupt:
         ctx.err.print("interrupted: no study written")

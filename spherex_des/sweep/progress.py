@@ -92,15 +92,18 @@ class SweepProgress:
         Runs already stored; the estimate counts only the runs of this invocation.
     failed : int
         Failed runs among ``already``.
+    label : str
+        The bar's name (``sweep``, ``sensitivity``; a fixed word of ours, read as rich markup).
     """
 
-    def __init__(self, console: Console, total: int, already: int = 0, failed: int = 0) -> None:
+    def __init__(self, console: Console, total: int, already: int = 0, failed: int = 0,
+                 label: str = "sweep") -> None:
         self.done = already
         self.failed = failed
         self.remaining = RemainingTime(total - already, time.monotonic())
         self._shown = console.is_terminal
         self._progress = Progress(
-            TextColumn("[bold]sweep"), BarColumn(), MofNCompleteColumn(),
+            TextColumn(f"[bold]{label}"), BarColumn(), MofNCompleteColumn(),
             TextColumn("[red]{task.fields[failed]} failed"), TimeElapsedColumn(), RemainingColumn(self.remaining),
             console=console, transient=False)
         self._task: TaskID = self._progress.add_task("runs", total=total, completed=already, failed=failed)

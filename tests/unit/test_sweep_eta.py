@@ -75,3 +75,20 @@ def test_shuffled_fig9_estimates_what_grid_order_cannot() -> None:
         ratios.append(estimates(durations)[tenth - 1] / sum(durations[tenth:]))  # type: ignore[operator]
     assert ratios[0] == pytest.approx(1.5 * 360 / (400 * 10.5 - 40 * 1.5))
     assert 0.84 < ratios[1] < 1.16  # two standard errors
+
+
+@pytest.mark.parametrize("label", ["sweep", "sensitivity"])
+def test_the_bar_is_named_for_what_it_counts(label: str) -> None:
+    import io
+
+    from rich.console import Console
+
+    from spherex_des.sweep.progress import SweepProgress
+
+    console = Console(file=io.StringIO(), force_terminal=True, width=100, record=True)
+    with SweepProgress(console, 2, label=label) as bar:
+        bar.advance(True)
+        bar.advance(False)
+    text = console.export_text()
+    assert label in text and "2/2" in text and "1 failed" in text
+    assert ("sweep" in text) == (label == "sweep")
