@@ -55,9 +55,16 @@ def recovery_text(metrics: dict[str, Any]) -> str:
     if not rec.get("cut_offs"):
         return "no fault cut the team off"
     cut = _fmt(rec.get("cut_off_s"), "s", 0)
+    count = int(rec["cut_offs"])
+    if count == 1:
+        if not rec.get("reconnected"):
+            return f"cut off at {cut}, never reconnected"
+        return f"cut off at {cut}, reconnected after {_fmt(rec.get('time_s'), 's', 0)}"
+    # several cut-offs: the first one's time and the outcome of them all, never one paired with another's
     if not rec.get("reconnected"):
-        return f"cut off at {cut}, never reconnected"
-    return f"cut off at {cut}, reconnected after {_fmt(rec.get('time_s'), 's', 0)}"
+        return f"{count} cut-offs, the first at {cut}; not every one reconnected (one was open at the end)"
+    longest = _fmt(rec.get("time_s"), "s", 0)
+    return f"{count} cut-offs, the first at {cut}; each reconnected, the longest after {longest}"
 
 
 def summary_table(metrics: dict[str, Any], run_dir: Path | None) -> Table:

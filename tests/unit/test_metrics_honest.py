@@ -99,14 +99,15 @@ def test_exploration_end_apart_from_drain_end() -> None:
     assert compute_metrics([], {})["exploration_end_s"] is None
 
 
-def _fault_log(reconnect: bool) -> EventLog:
+def _fault_log(reconnect: bool, end: bool = True) -> EventLog:
     log = EventLog()
     log.emit(0.0, "robot_deployed", 1, at=[0.0, 0.0, 0.0])
     log.emit(100.0, "robot_lost", 2, cause="robot_loss")
     log.emit(100.0, "team_cut_off", None, robots=[1], cause="robot_lost", queued_bytes=10)
     if reconnect:
         log.emit(160.0, "team_reconnected", None, cut_off_s=60.0, queued_bytes=10)
-    log.emit(300.0, "mission_end", None, reason="time limit")
+    if end:
+        log.emit(300.0, "mission_end", None, reason="time limit")
     return log
 
 
@@ -125,6 +126,20 @@ def test_no_recovery_when_the_team_never_reconnected() -> None:
                              "time_s": None}
     assert m["time_disconnected_s"] == 200.0  # the cut-off still counts as time disconnected
     assert recovery_text(m) == "cut off at 100 s, never reconnected"
+
+
+def test_several_cut_offs_are_summarised_together() -> None:
+    log = _fault_log(reconnect=True, end=False)
+    log.emit(200.0, "robot_lost", 3, cause="robot_loss")
+    log.emit(200.0, "team_cut_off", None, robots=[1], cause="robot_lost", queued_bytes=10)
+    m = compute_metrics(list(log), {})
+    assert m["recovery"]["cut_offs"] == 2 and m["recovery"]["reconnected"] is False
+    # the first cut-off (100 s) reconnected; the second (200 s) did not: the text must not pair the two
+    assert recovery_text(m) == "2 cut-offs, the first at 100 s; not every one reconnected (one was open at the end)"
+    log.emit(290.0, "team_reconnected", None, cut_off_s=90.0, queued_bytes=10)
+    log.emit(300.0, "mission_end", None, reason="time limit")
+    m = compute_metrics(list(log), {})
+    assert recovery_text(m) == "2 cut-offs, the first at 100 s; each reconnected, the longest after 90 s"
 
 
 def test_no_fault_no_recovery() -> None:
