@@ -18,7 +18,8 @@ Row = dict[str, Any]
 
 #: Modules whose registered cases ``python -m benchmarks`` knows.
 MODULES: list[str] = ["benchmarks.transport", "benchmarks.ns_compare", "benchmarks.headline", "benchmarks.engine",
-                      "benchmarks.missions", "benchmarks.scaling", "benchmarks.routing"]
+                      "benchmarks.missions", "benchmarks.scaling", "benchmarks.routing",
+                      "benchmarks.channel"]
 
 #: Modules with ``run() -> str``, by benchmark name.
 TEXT_CASES: dict[str, str] = {"exploration": "benchmarks.exploration"}

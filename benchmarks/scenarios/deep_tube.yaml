@@ -32,6 +32,9 @@ comms:
   range_m: 20.0
   rate_model: shannon    # Table II: B log2(1 + SNR), capped so that Eb/N0 >= 10 dB
   data_product_bytes: 1048576
+  # a 5 km tube is many collision domains: links whose radios are farther apart than 1.78 x 20 m (or behind
+  # rock) reuse the band (docs/design-comms.md, "Spatial reuse")
+  collision_domain: interference
 planner:
   mode: connected
   distance_step_m: 0.5

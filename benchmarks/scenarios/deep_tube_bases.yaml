@@ -32,6 +32,9 @@ comms:
   range_m: 20.0
   rate_model: shannon    # Table II: B log2(1 + SNR), capped so that Eb/N0 >= 10 dB
   data_product_bytes: 1048576
+  # a 5 km tube is many collision domains: links whose radios are farther apart than 1.78 x 20 m (or behind
+  # rock) reuse the band (docs/design-comms.md, "Spatial reuse")
+  collision_domain: interference
   # whole messages: the 1 MiB scans of 200 robots keep thousands of messages in flight on the one shared band,
   # and the burst engine re-plans packet trains over all of them (62 ms of CPU a hop here, against 26 ms)
   fidelity: message

@@ -28,6 +28,11 @@ PUBLIC_SOURCES: Final[dict[str, str]] = {
     "NASA Planetary Fact Sheet": "NASA Goddard Space Flight Center, Planetary Fact Sheet (Moon, Mars, Earth): "
                                  "surface gravity and orbital semi-major axis",
     "IEEE 802.3": "IEEE Std 802.3 (Ethernet), 100BASE-FX: 100 Mbit/s over a pair of optical fibres",
+    "Xu, Gerla and Bae 2002": "K. Xu, M. Gerla and S. Bae, How effective is the IEEE 802.11 RTS/CTS handshake "
+                              "in ad hoc networks?, Proc. IEEE GLOBECOM 2002, 72-76: interference range "
+                              "d x SIR_min^(1/n), 1.78 d for a 10 dB threshold and the two-ray ground model",
+    "Gupta and Kumar 2000": "P. Gupta and P. R. Kumar, The capacity of wireless networks, IEEE Transactions on "
+                            "Information Theory 46(2), 388-404 (2000): the protocol model of interference",
     "Corning SMF-28": "Corning SMF-28 single-mode fibre data sheet: effective group index 1.4676 at 1310 nm",
 }
 

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from typing import Literal
 
+from pydantic import model_validator
+
 from spherex_des.comms.fidelity import Fidelity
 from spherex_des.comms.radio.kinds import BudgetVariant, TunnelCutoff, TunnelPolarization
 from spherex_des.comms.radio.weights import RoutingWeight
@@ -135,6 +137,19 @@ class Comms(StrictModel):
     resource_units: int = field(64, "OFDMA resource units (subcarrier groups) the band is divided into", "",
                                 ge=1, le=4096, source="assumed: 64 subcarrier groups; the paper gives none (§V)",
                                 bounds="4096: more than 802.11ax's 1992 tones in 160 MHz")
+    collision_domain: Literal["one", "interference"] = field(
+        "one", "ofdma channel: one: every active link of the mesh shares one band (one collision domain, "
+        "cave distances far below the radio range); interference: links conflict only where a transmitter of "
+        "one is within interference_range_factor x the link range of a radio of the other with no rock "
+        "between them as the link model decides (protocol model), and links that do not conflict reuse the "
+        "same units (docs/design-comms.md)", source="paper §V: one OFDMA network")
+    interference_range_factor: float = field(
+        1.78, "Interference range over the communication range (collision_domain: interference): a radio "
+        "within it of a receiver or transmitter of another link keeps that link off its units", "",
+        ge=1.0, le=100.0,
+        source="Xu, Gerla and Bae 2002: 10 dB SIR over two-ray ground (n = 4)",
+        bounds="below 1 a receiver would not be disturbed by a radio it can decode; beyond 100 ranges every "
+               "link of any cave conflicts (one domain)")
     scheduler: Literal["work_conserving", "equal", "backlog"] = field(
         "work_conserving", "Share of the band per link: work_conserving: the links whose sender has bits queued "
         "share all the units equally (a link with nothing to send leaves its units to those with data, so the "
@@ -160,3 +175,10 @@ class Comms(StrictModel):
     unreachable_policy: Literal["hold", "drop"] = field(
         "hold", "Packets with no route to the destination are held (store-carry-forward) or their message "
         "is dropped", source="assumed: store-carry-forward loses no data")
+
+    @model_validator(mode="after")
+    def _interference_needs_a_range(self) -> Comms:
+        if self.collision_domain == "interference" and self.link_model == "tunnel":
+            raise ValueError("comms.collision_domain: interference needs a link model with a finite range "
+                             "(link_model: tunnel has none); use collision_domain: one")
+        return self

@@ -20,7 +20,7 @@ calls ``engine.sync(full)`` (bring the state to now: hand back the records due, 
 
 from __future__ import annotations
 
-from collections.abc import Callable, Hashable, Mapping
+from collections.abc import Callable, Hashable, Mapping, Sequence
 from collections.abc import Set as AbstractSet
 from typing import TYPE_CHECKING, Any, Protocol
 
@@ -162,6 +162,16 @@ class EngineHost(Protocol):
 
     def allocate(self) -> dict[Node, float]:
         """Shares of the channel for the active links."""
+        ...
+
+    @property
+    def conflicts(self) -> Callable[[Sequence[tuple[Node, Node]]], list[list[int]]] | None:
+        """Which active links conflict (spatial reuse of the band), or ``None`` (one collision domain)."""
+        ...
+
+    @property
+    def conflicts_version(self) -> int:
+        """Changes whenever the conflicts between radios do."""
         ...
 
     def run_guarded(self, action: Callable[[], None], full_sync: bool = True) -> None:

@@ -34,6 +34,8 @@ import simpy
 
 from spherex_des.cave.grid import CaveMap
 from spherex_des.comms.radio.incremental_routes import IncrementalRoutes
+from spherex_des.comms.radio.interference import link_conflicts
+from spherex_des.comms.radio.interference_map import HearingMap
 from spherex_des.comms.radio.radio_graph import RadioGraph
 from spherex_des.comms.radio.routing import OpticalEdge, add_optical_edges, is_optical
 from spherex_des.comms.radio.scheduler import allocate_shares
@@ -128,6 +130,9 @@ class Mesh:
         self._drained = env.event()
         self.silent: set[Node] = set()
         self.radio_state: dict[Node, tuple[bool, bool]] = {}
+        #: who hears whom (``collision_domain: interference`` on the ``ofdma`` channel; else one domain)
+        self._hearing = (HearingMap(config, cave) if config.channel == "ofdma"
+                         and config.collision_domain == "interference" else None)
         self.engine: Engine = ENGINES[config.fidelity](self)
 
     # -- the guarded entry point ------------------------------------------------------------------
@@ -217,8 +222,8 @@ class Mesh:
             graph = silence(graph, self.silent)
         nxt, cost = self._routes_of(graph)
         relevant = relevant_nodes(self.queues, self.next_hop, self.rank)
-        if not self._busy and (transport_signature(graph, nxt, relevant)
-                               == transport_signature(self.graph, self.next_hop, relevant)):
+        if not self._busy and not self._moves_conflicts(node, relevant) and (
+                transport_signature(graph, nxt, relevant) == transport_signature(self.graph, self.next_hop, relevant)):
             # the nodes that hold packets, and those downstream of them, keep their next hops, rates and
             # error rates: the transport is unaffected (links elsewhere carry nothing)
             self.positions[node] = xyz
@@ -229,6 +234,12 @@ class Mesh:
             self.positions[node] = xyz
             self._topology_changed(graph)
         self.run_guarded(action)
+
+    def _moves_conflicts(self, node: Node, relevant: Sequence[Node]) -> bool:
+        """Whether a move of ``node`` may change which active links conflict (it is an end of one)."""
+        if self._hearing is None:
+            return False
+        return node in relevant or any(node in (u, v) for u, v in self.active_links())
 
     def remove_node(self, node: Node, reason: str) -> None:
         """Take a node off the mesh; the messages whose packets it stored are dropped."""
@@ -352,7 +363,26 @@ class Mesh:
                 backlog = {u: self.queues[u].total_bits() for u, _ in links}
         else:
             backlog = {u: self.queues[u].bits_queued(self.env.now) for u, _ in links}
-        return allocate_shares(links, backlog, self.config)
+        return allocate_shares(links, backlog, self.config, self.conflicts)
+
+    @property
+    def conflicts(self) -> Callable[[Sequence[tuple[Node, Node]]], list[list[int]]] | None:
+        """Which active links conflict (``collision_domain: interference``), or ``None`` (one collision domain)."""
+        return None if self._hearing is None else self._link_conflicts
+
+    @property
+    def conflicts_version(self) -> int:
+        """Changes whenever which radios hear each other does (0 with one collision domain)."""
+        return 0 if self._hearing is None else self._hearing.update(self.positions)
+
+    def _link_conflicts(self, links: Sequence[tuple[Node, Node]]) -> list[list[int]]:
+        """The conflict graph of ``links`` at the current positions (a link to a relay base is received there)."""
+        assert self._hearing is not None
+        self._hearing.update(self.positions)
+        receivers = [v for _, v in links]
+        if self.backbone is not None:
+            receivers = [via if (via := via_of(self.graph, u, v)) is not None else v for u, v in links]
+        return link_conflicts(links, self._hearing.hears, receivers)
 
     def link(self, node: Node) -> tuple[Node, dict[str, Any]] | None:
         """``(next hop, edge data)`` of a node's route, or ``None``."""

@@ -135,7 +135,7 @@ class PlannedEngine(Generic[Q, F, A]):
         self._wake = self.env.event()
         #: nodes a message may be queued at without a re-plan (:meth:`absorbs`), set by each plan
         self._behind: set[Node] = set()
-        self._equal_memo: dict[tuple[tuple[Node, Node], ...], dict[Node, float]] = {}
+        self._equal_memo: dict[tuple[int, tuple[tuple[Node, Node], ...]], dict[Node, float]] = {}
         self.proc = self.env.process(self.transmit())
 
     # -- the process ------------------------------------------------------------------------------
@@ -409,13 +409,13 @@ class PlannedEngine(Generic[Q, F, A]):
         data.  They depend on the links and the (fixed) channel settings only; the dict returned is
         shared and must not be changed.
         """
-        key = tuple(links)
+        key = (self.mesh.conflicts_version, tuple(links))
         got = self._equal_memo.get(key)
         if got is None:
             if len(self._equal_memo) >= 4096:
                 self._equal_memo.clear()
             got = self._equal_memo[key] = allocate_shares(links, dict.fromkeys((u for u, _ in links), 1.0),
-                                                          self.mesh.config)
+                                                          self.mesh.config, self.mesh.conflicts)
         return got
 
     # -- the horizon ------------------------------------------------------------------------------
