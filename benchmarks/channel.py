@@ -6,13 +6,15 @@ towards Base 0 (n active links: the busiest the band can be), hops one robot at 
 the shares are allocated three ways, in alternating order, and the two reuse answers compared:
 
 - ``one``: :func:`~spherex_des.comms.radio.scheduler.allocate_shares` on one domain;
-- ``reuse``: the same with ``collision_domain: interference``, the "hears" relation kept by
-  :class:`~spherex_des.comms.radio.interference_map.HearingMap` (the mover's row evaluated);
-- ``reuse_reference``: the relation rebuilt from :func:`~spherex_des.comms.radio.interference.hearing_matrix`
-  (every pair).
+- ``reuse``: the same with ``collision_domain: interference`` as the mesh runs it: the "hears" relation kept
+  by :class:`~spherex_des.comms.radio.interference_map.HearingMap` (the mover's row evaluated), the conflict
+  matrix from it and :func:`~spherex_des.comms.radio.reuse_matrix.reuse_shares_matrix`;
+- ``reference``: the relation rebuilt from :func:`~spherex_des.comms.radio.interference.hearing_matrix`
+  (every pair), :func:`~spherex_des.comms.radio.interference.link_conflicts` on its sets and
+  :func:`~spherex_des.comms.radio.ofdma.reuse_shares` (the references of the three fast paths).
 
 A round's figures are the milliseconds per move of each; the row gives their medians over the rounds and
-the median of ``reuse_reference / reuse`` (what the incremental map buys).
+the median of ``reference / reuse`` (what the fast paths buy together).
 """
 
 from __future__ import annotations
@@ -68,8 +70,7 @@ def one_round(n: int, moves: int, seed: int) -> tuple[float, float, float]:
                 got[0] = allocate_shares(links, backlog, one)
             elif side == 1:
                 hearing.update(positions)
-                hears = hearing.hears
-                got[1] = allocate_shares(links, backlog, reuse, lambda ls, h=hears: link_conflicts(ls, h))
+                got[1] = allocate_shares(links, backlog, reuse, hearing.conflicts)
             else:
                 full = reference(positions, reuse)
                 got[2] = allocate_shares(links, backlog, reuse, lambda ls, h=full: link_conflicts(ls, h))

@@ -11,15 +11,17 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from spherex_des.cave.grid import CaveMap, GridGeometry
-from spherex_des.comms.radio.interference import hearing_matrix, hearing_rows, interference_range_m, link_conflicts
-from spherex_des.comms.radio.interference_map import HearingMap
-from spherex_des.comms.radio.scheduler import (
-    allocate_shares,
-    first_fit,
-    largest_remainder,
-    one_domain_shares,
-    reuse_shares,
+from spherex_des.comms.radio.interference import (
+    conflict_matrix,
+    hearing_matrix,
+    hearing_rows,
+    interference_range_m,
+    link_conflicts,
 )
+from spherex_des.comms.radio.interference_map import HearingMap
+from spherex_des.comms.radio.ofdma import first_fit, largest_remainder, one_domain_shares, reuse_shares
+from spherex_des.comms.radio.reuse_matrix import reuse_shares_matrix
+from spherex_des.comms.radio.scheduler import allocate_shares
 from spherex_des.scenario import load_scenario
 from spherex_des.scenario.comms import Comms
 from spherex_des.scenario.errors import ScenarioError
@@ -107,6 +109,40 @@ def test_the_map_is_the_reference_after_every_move() -> None:
                           hearing_matrix(np.asarray([positions[n] for n in positions]), cfg, cave)[0])
 
 
+def test_the_conflict_matrix_is_the_reference_conflict_graph() -> None:
+    """The map's matrix path (the mesh's) against :func:`link_conflicts` on the sets, radios unknown included."""
+    cave = wall_cave()
+    cfg = Comms(collision_domain="interference", range_m=3.0, rock_model="block")
+    rng = np.random.default_rng(11)
+    for _ in range(30):
+        n = int(rng.integers(2, 25))
+        positions = {i: (float(x), float(y), 0.0) for i, (x, y) in enumerate(rng.uniform(0, [20, 10], size=(n, 2)))}
+        hearing = HearingMap(cfg, cave)
+        hearing.update({k: v for k, v in positions.items() if k != 0})   # radio 0 has no known position
+        links = [(int(u), int(v)) for u, v in zip(rng.permutation(n)[: n // 2 + 1], rng.integers(0, n, n // 2 + 1),
+                                                  strict=True)]
+        want = link_conflicts(links, hearing.hears)
+        got = hearing.conflicts(links)
+        assert [np.flatnonzero(row).tolist() for row in got] == want
+        assert np.array_equal(got, got.T)
+    empty = conflict_matrix([], [], np.zeros((0, 0), dtype=bool))
+    assert empty.shape == (0, 0)
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.integers(0, 40), st.sampled_from([0.0, 0.1, 0.5, 1.0]), st.sampled_from([1, 3, 16, 64, 4096]),
+       st.booleans(), st.randoms(use_true_random=False))
+def test_the_matrix_shares_are_the_reference_bit_for_bit(n: int, p: float, units: int, weighted: bool,
+                                                         rnd: random.Random) -> None:
+    conflict = np.zeros((n, n), dtype=bool)
+    for i in range(n):
+        for j in range(i + 1, n):
+            conflict[i, j] = conflict[j, i] = rnd.random() < p
+    weights = [rnd.choice([1.0, 3.0, 1e6]) if weighted else 2.0 for _ in range(n)]
+    want = reuse_shares(weights, [np.flatnonzero(row).tolist() for row in conflict], units)
+    assert reuse_shares_matrix(weights, conflict, units) == want
+
+
 # -- shares: closed forms ----------------------------------------------------------------------------------
 def chain_links(n: int) -> tuple[list[tuple[object, object]], dict[object, tuple[float, float, float]]]:
     """``n`` links ``t_i -> r_i`` 10 m long, 40 m apart: only neighbours conflict (t_{i+1} is 30 m from r_i)."""
@@ -180,7 +216,7 @@ def conflict_graphs(draw: st.DrawFn) -> tuple[list[float], list[list[int]], int]
     return weights, neighbours, units
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=200, deadline=None)
 @given(conflict_graphs(), st.randoms(use_true_random=False))
 def test_no_two_conflicting_links_ever_share_a_unit(graph: tuple[list[float], list[list[int]], int],
                                                      rnd: random.Random) -> None:

@@ -9,7 +9,8 @@ import pytest
 
 import spherex_des.comms
 
-PURE = ["radio.budget", "radio.interference", "radio.interference_map", "radio.kinds",
+PURE = ["radio.budget", "radio.interference", "radio.interference_map", "radio.kinds", "radio.ofdma",
+        "radio.reuse_matrix",
         "radio.links", "radio.mcs", "radio.rock_memo", "radio.rock_traversal",
         "radio.routing", "radio.scheduler", "radio.tunnel", "radio.tunnel_path", "radio.weights",
         "transport.kernels.trains", "analysis.pipeline", "transport.messages", "transport.kernels.packet_queue"]

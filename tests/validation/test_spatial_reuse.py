@@ -71,7 +71,8 @@ def test_the_groups_conflict_within_themselves_only_and_close_together_all_confl
     """A link to the merged destination is received at the relay base it goes ``via``."""
     _, far = two_groups("interference", "burst")
     assert far.conflicts is not None
-    assert far.conflicts([(1, "base0"), (2, "base0"), (3, "base0"), (4, "base0")]) == [[1], [0], [3], [2]]
+    got = far.conflicts([(1, "base0"), (2, "base0"), (3, "base0"), (4, "base0")])
+    assert [np.flatnonzero(row).tolist() for row in got] == [[1], [0], [3], [2]]
     env = simpy.Environment()
     cfg = Comms(collision_domain="interference", range_m=20.0, rate_bps=RATE_BPS, packet_error_rate=0.0)
     near = Mesh(env, EventLog(), cfg, (), lambda n, d: 0.0, cave=straight_tube())
@@ -79,7 +80,7 @@ def test_the_groups_conflict_within_themselves_only_and_close_together_all_confl
                       3: (25.0, 5.0, 0.0), 4: (25.0, 7.0, 0.0)}.items():
         near.add_node(node, xyz)
     assert near.conflicts is not None
-    assert near.conflicts([(1, "base0"), (2, "base0"), (3, 1), (4, 2)]) == [[1, 2, 3], [0, 2, 3], [0, 1, 3],
-                                                                           [0, 1, 2]]
+    got = near.conflicts([(1, "base0"), (2, "base0"), (3, 1), (4, 2)])
+    assert [np.flatnonzero(row).tolist() for row in got] == [[1, 2, 3], [0, 2, 3], [0, 1, 3], [0, 1, 2]]
     one = Mesh(simpy.Environment(), EventLog(), Comms(), (), lambda n, d: 0.0)
     assert one.conflicts is None and one.conflicts_version == 0

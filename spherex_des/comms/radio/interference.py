@@ -47,7 +47,7 @@ Node = Hashable
 Link = tuple[Node, Node]
 BoolMatrix = npt.NDArray[np.bool_]
 
-__all__ = ["hearing_matrix", "hearing_rows", "interference_range_m", "link_conflicts"]
+__all__ = ["conflict_matrix", "hearing_matrix", "hearing_rows", "interference_range_m", "link_conflicts"]
 
 
 def interference_range_m(config: Comms) -> float:
@@ -158,4 +158,28 @@ def link_conflicts(links: Sequence[Link], hears: Mapping[Node, AbstractSet[Node]
             mine.update(tx_at.get(x, ()))
         mine.discard(i)
         out.append(sorted(mine))
+    return out
+
+
+def conflict_matrix(tx: Sequence[int], rx: Sequence[int], hears: BoolMatrix) -> BoolMatrix:
+    """:func:`link_conflicts` as a symmetric ``(L, L)`` matrix, from the relation as a matrix (fast path).
+
+    Parameters
+    ----------
+    tx, rx : sequence of int
+        Row of each link's transmitter and receiver in ``hears``; -1 for a radio with no known position
+        (its links conflict with every other).
+    hears : ndarray of bool, shape (m, m)
+        Whether radio ``a`` hears radio ``b`` (symmetric, ``True`` on the diagonal of live radios).
+    """
+    t = np.asarray(tx, dtype=np.int64)
+    r = np.asarray(rx, dtype=np.int64)
+    n = len(t)
+    unknown = (t < 0) | (r < 0)
+    t_safe, r_safe = np.where(t < 0, 0, t), np.where(r < 0, 0, r)
+    from_tx = hears[t_safe]
+    out: BoolMatrix = from_tx[:, t_safe] | from_tx[:, r_safe] | hears[r_safe][:, t_safe]
+    out[unknown, :] = True
+    out[:, unknown] = True
+    out[np.arange(n), np.arange(n)] = False
     return out

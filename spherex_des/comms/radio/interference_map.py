@@ -12,12 +12,13 @@ kept while it stays.
 
 from __future__ import annotations
 
-from collections.abc import Hashable, Mapping
+from collections.abc import Hashable, Mapping, Sequence
 
 import numpy as np
+import numpy.typing as npt
 
 from spherex_des.cave.grid import CaveMap
-from spherex_des.comms.radio.interference import hearing_rows
+from spherex_des.comms.radio.interference import BoolMatrix, conflict_matrix, hearing_rows
 from spherex_des.scenario.comms import Comms
 
 Node = Hashable
@@ -42,6 +43,11 @@ class HearingMap:
         self.cave = cave
         #: the radios each radio hears, itself included
         self.hears: dict[Node, set[Node]] = {}
+        #: the same relation as a matrix over :attr:`index` (rows of radios gone are all False)
+        self.matrix: npt.NDArray[np.bool_] = np.zeros((0, 0), dtype=bool)
+        #: each radio's row and column in :attr:`matrix`
+        self.index: dict[Node, int] = {}
+        self._free: list[int] = []
         self._xyz: dict[Node, tuple[float, ...]] = {}
         #: changes whenever the relation does
         self.version = 0
@@ -61,13 +67,26 @@ class HearingMap:
                 if other != node:
                     self.hears[other].discard(node)
             del self._xyz[node]
+            at = self.index.pop(node)
+            self.matrix[at, :] = False
+            self.matrix[:, at] = False
+            self._free.append(at)
         if changed:
             nodes = list(positions)
             index = {n: i for i, n in enumerate(nodes)}
             xyz = np.asarray([positions[n] for n in nodes], dtype=float).reshape(-1, 3)
             table = hearing_rows(xyz, [index[n] for n in changed], self.config, self.cave)
             self.evaluated_rows = len(changed)
+            for node in changed:
+                if node not in self.index:
+                    self.index[node] = self._free.pop() if self._free else self._grow()
+            cols = np.asarray([self.index[n] for n in nodes], dtype=np.int64)
             for node, row in zip(changed, table, strict=True):
+                at = self.index[node]
+                self.matrix[at, :] = False
+                self.matrix[:, at] = False
+                self.matrix[at, cols[row]] = True
+                self.matrix[cols[row], at] = True
                 self._xyz[node] = tuple(positions[node])
                 for other in self.hears.get(node, set()):
                     if other != node and other in self.hears:
@@ -82,3 +101,19 @@ class HearingMap:
         if gone or any(before[n] != self.hears[n] for n in changed):
             self.version += 1
         return self.version
+
+    def _grow(self) -> int:
+        """A new row and column for a radio (the matrix doubles when full)."""
+        used = len(self.index) + len(self._free)
+        if used >= self.matrix.shape[0]:
+            size = max(16, 2 * self.matrix.shape[0])
+            grown = np.zeros((size, size), dtype=bool)
+            grown[:used, :used] = self.matrix[:used, :used]
+            self.matrix = grown
+        return used
+
+    def conflicts(self, links: Sequence[tuple[Node, Node]], receivers: Sequence[Node] | None = None) -> BoolMatrix:
+        """The conflict matrix of ``links`` (:func:`~spherex_des.comms.radio.interference.conflict_matrix`)."""
+        rx = [v for _, v in links] if receivers is None else receivers
+        return conflict_matrix([self.index.get(u, -1) for u, _ in links], [self.index.get(v, -1) for v in rx],
+                               self.matrix)

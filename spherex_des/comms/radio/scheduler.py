@@ -10,10 +10,11 @@ Two channel models:
   With ``collision_domain: interference`` only links that conflict
   (:func:`~spherex_des.comms.radio.interference.link_conflicts`) must keep off each other's units, and
   each link gets the smallest of the shares it would get in the one-domain split of the closed conflict
-  neighbourhood of any link of its own closed neighbourhood (:func:`reuse_shares`).  Those shares are
+  neighbourhood of any link of its own closed neighbourhood (:func:`~spherex_des.comms.radio.ofdma.reuse_shares`;
+  the mesh uses the same on a conflict matrix, :mod:`~spherex_des.comms.radio.reuse_matrix`).  Those shares are
   always feasible: taken in order, each link finds its whole share among the units and times its
-  conflicting predecessors left free (:func:`first_fit`, the witness).  Where every link conflicts with
-  every other (a small cave) they are the one-domain split exactly.
+  conflicting predecessors left free (:func:`~spherex_des.comms.radio.ofdma.first_fit`, the witness).
+  Where every link conflicts with every other (a small cave) they are the one-domain split exactly.
 
 Three schedulers decide which links hold a share and with what weight:
 
@@ -40,126 +41,22 @@ from __future__ import annotations
 
 from collections.abc import Callable, Hashable, Mapping, Sequence
 
+import numpy as np
+import numpy.typing as npt
+
+from spherex_des.comms.radio.ofdma import FIT_TOLERANCE, first_fit, largest_remainder, one_domain_shares, reuse_shares
+from spherex_des.comms.radio.reuse_matrix import reuse_shares_matrix
 from spherex_des.comms.radio.routing import is_optical
 from spherex_des.scenario.comms import Comms
 
 Node = Hashable
 Link = tuple[Node, Node]
-#: ``conflicts(links)``: for each of ``links``, the indices of the links it conflicts with
-Conflicts = Callable[[Sequence[Link]], Sequence[Sequence[int]]]
-#: Band-time a link may be short of its share in :func:`first_fit` (float rounding of the pieces)
-FIT_TOLERANCE = 1e-12
+#: ``conflicts(links)``: which of ``links`` conflict, as a symmetric boolean matrix (fast path) or, for each
+#: link, the indices of the links it conflicts with (the reference)
+Conflicts = Callable[[Sequence[Link]], "npt.NDArray[np.bool_] | Sequence[Sequence[int]]"]
 
-
-def largest_remainder(weights: Sequence[float], units: int) -> list[int]:
-    """Split ``units`` integer units in proportion to ``weights``, at least one each.
-
-    Requires ``len(weights) <= units``.  Ties in the remainders go to the earlier entry.
-    """
-    n = len(weights)
-    if n == 0:
-        return []
-    if n > units:
-        raise ValueError(f"{n} links cannot each get one of {units} units")
-    spare = units - n
-    total = float(sum(weights))
-    ideal = [spare * (w / total if total > 0 else 1.0 / n) for w in weights]
-    base = [int(x) for x in ideal]
-    left = spare - sum(base)
-    order = sorted(range(n), key=lambda i: (-(ideal[i] - base[i]), i))
-    for i in order[:left]:
-        base[i] += 1
-    return [1 + b for b in base]
-
-
-def one_domain_shares(weights: Sequence[float], units: int) -> list[float]:
-    """The ``ofdma`` split of one collision domain: each link's share (0..1] of the band.
-
-    With at most ``units`` links, whole units by :func:`largest_remainder` (at least one each); with more,
-    the units time-shared in proportion to ``weights``.
-    """
-    if len(weights) <= units:
-        return [ru / units for ru in largest_remainder(weights, units)]
-    total = sum(weights)
-    return [w / total for w in weights]
-
-
-def reuse_shares(weights: Sequence[float], neighbours: Sequence[Sequence[int]], units: int) -> list[float]:
-    """Shares (0..1] of the band with spatial reuse: the smallest one-domain share over the neighbourhoods.
-
-    ``N[i]`` is link ``i`` with the links it conflicts with (``neighbours[i]``, in ascending order of
-    index); ``s_H(i)`` is ``i``'s entry of :func:`one_domain_shares` of the links of ``H`` in that order.
-    Link ``i`` gets ``t_i = min over j in N[i] of s_N[j](i)``.
-
-    Feasibility: the conflicting links before ``i`` in any order hold at most
-    ``sum over j in N(i) of t_j <= sum over j in N(i) of s_N[i](j) = 1 - s_N[i](i) <= 1 - t_i`` of the band
-    (each ``t_j`` is at most its share in ``N[i]``, since ``i`` is in ``N[j]``, and the shares of one domain
-    sum to the whole band), so each link finds its whole share free (:func:`first_fit`).  When every link
-    conflicts with every other each ``N[j]`` is all of them and ``t`` is the one-domain split exactly.
-
-    Parameters
-    ----------
-    weights : sequence of float
-        Weight of each link (positive).
-    neighbours : sequence of sequences of int
-        For each link, the links it conflicts with (a symmetric relation, no self-loops).
-    units : int
-        Resource units of the band.
-    """
-    n = len(weights)
-    hoods = [sorted({i, *neighbours[i]}) for i in range(n)]
-    equal = all(w == weights[0] for w in weights)
-    memo: dict[int, list[float]] = {}
-    best = [1.0] * n
-    for hood in hoods:
-        if equal:
-            split = memo.get(len(hood))
-            if split is None:
-                split = memo[len(hood)] = one_domain_shares([weights[0]] * len(hood), units)
-        else:
-            split = one_domain_shares([weights[j] for j in hood], units)
-        for j, share in zip(hood, split, strict=True):
-            if share < best[j]:
-                best[j] = share
-    return best
-
-
-def first_fit(shares: Sequence[float], neighbours: Sequence[Sequence[int]],
-              tolerance: float = FIT_TOLERANCE) -> list[list[tuple[float, float]]]:
-    """A schedule of the band that gives each link its share, no two conflicting links at once (the witness).
-
-    The band over a frame is the interval ``[0, 1)`` (the units side by side, each a slice of time-frequency);
-    in order, each link takes the lowest pieces of it that no conflicting link before it holds, until it has
-    its share.
-
-    Returns
-    -------
-    list of lists of (start, end)
-        The pieces of each link, disjoint from those of every link it conflicts with.
-
-    Raises
-    ------
-    ValueError
-        When a link cannot find its share free (more than ``tolerance`` short): the shares are not feasible
-        in this order.
-    """
-    pieces: list[list[tuple[float, float]]] = []
-    for i, want in enumerate(shares):
-        busy = sorted(p for j in neighbours[i] if j < i for p in pieces[j])
-        mine: list[tuple[float, float]] = []
-        at, left = 0.0, want
-        for start, end in [*busy, (1.0, 1.0)]:
-            if left <= 0.0:
-                break
-            stop = min(at + left, start)
-            if stop > at:
-                mine.append((at, stop))
-                left -= stop - at
-            at = max(at, end)
-        if left > tolerance:
-            raise ValueError(f"link {i} finds {want - left} of its share {want} free")
-        pieces.append(mine)
-    return pieces
+__all__ = ["FIT_TOLERANCE", "Conflicts", "allocate_shares", "first_fit", "largest_remainder", "one_domain_shares",
+           "reuse_shares", "with_data"]
 
 
 def with_data(links: Sequence[Link], backlog_bits: Mapping[Node, float]) -> list[Link]:
@@ -209,7 +106,9 @@ def allocate_shares(links: Sequence[Link], backlog_bits: Mapping[Node, float], c
         if conflicts is None:
             shares = one_domain_shares(weights, units)
         else:
-            shares = reuse_shares(weights, conflicts(links), units)
+            found = conflicts(links)
+            shares = (reuse_shares_matrix(weights, found, units) if isinstance(found, np.ndarray)
+                      else reuse_shares(weights, found, units))
         return {u: share for (u, _), share in zip(links, shares, strict=True)}
     groups: dict[tuple[str, Node], float] = {}
     keys: list[list[tuple[str, Node]]] = []

@@ -165,7 +165,7 @@ class EngineHost(Protocol):
         ...
 
     @property
-    def conflicts(self) -> Callable[[Sequence[tuple[Node, Node]]], list[list[int]]] | None:
+    def conflicts(self) -> Callable[[Sequence[tuple[Node, Node]]], npt.NDArray[np.bool_]] | None:
         """Which active links conflict (spatial reuse of the band), or ``None`` (one collision domain)."""
         ...
 

@@ -30,11 +30,11 @@ from typing import TYPE_CHECKING, Any
 
 import networkx as nx
 import numpy as np
+import numpy.typing as npt
 import simpy
 
 from spherex_des.cave.grid import CaveMap
 from spherex_des.comms.radio.incremental_routes import IncrementalRoutes
-from spherex_des.comms.radio.interference import link_conflicts
 from spherex_des.comms.radio.interference_map import HearingMap
 from spherex_des.comms.radio.radio_graph import RadioGraph
 from spherex_des.comms.radio.routing import OpticalEdge, add_optical_edges, is_optical
@@ -366,7 +366,7 @@ class Mesh:
         return allocate_shares(links, backlog, self.config, self.conflicts)
 
     @property
-    def conflicts(self) -> Callable[[Sequence[tuple[Node, Node]]], list[list[int]]] | None:
+    def conflicts(self) -> Callable[[Sequence[tuple[Node, Node]]], npt.NDArray[np.bool_]] | None:
         """Which active links conflict (``collision_domain: interference``), or ``None`` (one collision domain)."""
         return None if self._hearing is None else self._link_conflicts
 
@@ -375,14 +375,14 @@ class Mesh:
         """Changes whenever which radios hear each other does (0 with one collision domain)."""
         return 0 if self._hearing is None else self._hearing.update(self.positions)
 
-    def _link_conflicts(self, links: Sequence[tuple[Node, Node]]) -> list[list[int]]:
-        """The conflict graph of ``links`` at the current positions (a link to a relay base is received there)."""
+    def _link_conflicts(self, links: Sequence[tuple[Node, Node]]) -> npt.NDArray[np.bool_]:
+        """The conflict matrix of ``links`` at the current positions (a link to a relay base is received there)."""
         assert self._hearing is not None
         self._hearing.update(self.positions)
         receivers = [v for _, v in links]
         if self.backbone is not None:
             receivers = [via if (via := via_of(self.graph, u, v)) is not None else v for u, v in links]
-        return link_conflicts(links, self._hearing.hears, receivers)
+        return self._hearing.conflicts(links, receivers)
 
     def link(self, node: Node) -> tuple[Node, dict[str, Any]] | None:
         """``(next hop, edge data)`` of a node's route, or ``None``."""
