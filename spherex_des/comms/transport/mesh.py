@@ -13,7 +13,9 @@ and ``fluid`` (experimental).
 
 A node holds a share of the channel while it has packets queued (the ``work_conserving`` scheduler) or
 while some message is *present* at it (its first packet has arrived and its last has not left; ``equal``
-and ``backlog``); shares come from :mod:`spherex_des.comms.radio.scheduler`.  When the
+and ``backlog``); shares come from :mod:`spherex_des.comms.radio.scheduler`, in one collision domain or,
+with ``collision_domain: interference``, from the conflicts of the active links (who hears whom is kept by
+a :class:`~spherex_des.comms.radio.interference_map.HearingMap`).  When the
 topology changes, a packet whose next hop changed is rerouted (the attempt in progress is lost);
 packets at a node with no route are held (store-carry-forward) or their messages dropped, as
 ``unreachable_policy`` says, and the log says which.  A packet that fails ``1 + arq_max_retries``

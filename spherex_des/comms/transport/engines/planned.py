@@ -406,8 +406,9 @@ class PlannedEngine(Generic[Q, F, A]):
         """Equal shares of ``links`` (:func:`~spherex_des.comms.radio.scheduler.allocate_shares`, kept).
 
         The shares of the ``equal`` scheduler, and of ``work_conserving`` when every one of ``links`` has
-        data.  They depend on the links and the (fixed) channel settings only; the dict returned is
-        shared and must not be changed.
+        data.  They depend on the links, the (fixed) channel settings and, with spatial reuse, on who hears
+        whom (kept per :attr:`~spherex_des.comms.transport.api.EngineHost.conflicts_version`); the dict
+        returned is shared and must not be changed.
         """
         key = (self.mesh.conflicts_version, tuple(links))
         got = self._equal_memo.get(key)
