@@ -6,7 +6,15 @@ Two channel models:
   radio range) and the band's ``resource_units`` are split among them, one unit each and the rest
   by the largest-remainder method on the weights (equal, or the bits each has queued).  With more
   active links than units the units are time-shared in proportion to the weights.  Shares are
-  disjoint, so no node ever transmits and receives on the same unit.
+  disjoint, so no node ever transmits and receives on the same unit.  This is ``collision_domain: one``.
+  With ``collision_domain: interference`` only links that conflict
+  (:func:`~spherex_des.comms.radio.interference.link_conflicts`) must keep off each other's units, and
+  each link gets the smallest of the shares it would get in the one-domain split of the closed conflict
+  neighbourhood of any link of its own closed neighbourhood (:func:`~spherex_des.comms.radio.ofdma.reuse_shares`;
+  the mesh uses the same on a conflict matrix, :mod:`~spherex_des.comms.radio.reuse_matrix`).  Those shares are
+  always feasible: taken in order, each link finds its whole share among the units and times its
+  conflicting predecessors left free (:func:`~spherex_des.comms.radio.ofdma.first_fit`, the witness).
+  Where every link conflicts with every other (a small cave) they are the one-domain split exactly.
 
 Three schedulers decide which links hold a share and with what weight:
 
@@ -31,34 +39,24 @@ concurrent optical senders time-share it equally (a lone optical sender gets its
 
 from __future__ import annotations
 
-from collections.abc import Hashable, Mapping, Sequence
+from collections.abc import Callable, Hashable, Mapping, Sequence
 
+import numpy as np
+import numpy.typing as npt
+
+from spherex_des.comms.radio.ofdma import FIT_TOLERANCE, first_fit, largest_remainder, one_domain_shares, reuse_shares
+from spherex_des.comms.radio.reuse_matrix import reuse_shares_matrix
 from spherex_des.comms.radio.routing import is_optical
 from spherex_des.scenario.comms import Comms
 
 Node = Hashable
 Link = tuple[Node, Node]
+#: ``conflicts(links)``: which of ``links`` conflict, as a symmetric boolean matrix (fast path) or, for each
+#: link, the indices of the links it conflicts with (the reference)
+Conflicts = Callable[[Sequence[Link]], "npt.NDArray[np.bool_] | Sequence[Sequence[int]]"]
 
-
-def largest_remainder(weights: Sequence[float], units: int) -> list[int]:
-    """Split ``units`` integer units in proportion to ``weights``, at least one each.
-
-    Requires ``len(weights) <= units``.  Ties in the remainders go to the earlier entry.
-    """
-    n = len(weights)
-    if n == 0:
-        return []
-    if n > units:
-        raise ValueError(f"{n} links cannot each get one of {units} units")
-    spare = units - n
-    total = float(sum(weights))
-    ideal = [spare * (w / total if total > 0 else 1.0 / n) for w in weights]
-    base = [int(x) for x in ideal]
-    left = spare - sum(base)
-    order = sorted(range(n), key=lambda i: (-(ideal[i] - base[i]), i))
-    for i in order[:left]:
-        base[i] += 1
-    return [1 + b for b in base]
+__all__ = ["FIT_TOLERANCE", "Conflicts", "allocate_shares", "first_fit", "largest_remainder", "one_domain_shares",
+           "reuse_shares", "with_data"]
 
 
 def with_data(links: Sequence[Link], backlog_bits: Mapping[Node, float]) -> list[Link]:
@@ -66,7 +64,8 @@ def with_data(links: Sequence[Link], backlog_bits: Mapping[Node, float]) -> list
     return [(u, v) for u, v in links if float(backlog_bits.get(u, 0.0)) > 0.0]
 
 
-def allocate_shares(links: Sequence[Link], backlog_bits: Mapping[Node, float], config: Comms) -> dict[Node, float]:
+def allocate_shares(links: Sequence[Link], backlog_bits: Mapping[Node, float], config: Comms,
+                    conflicts: Conflicts | None = None) -> dict[Node, float]:
     """Share (0..1] of the full-band rate for the transmitter of each active link.
 
     Parameters
@@ -79,6 +78,10 @@ def allocate_shares(links: Sequence[Link], backlog_bits: Mapping[Node, float], c
         sender with no bits, or missing, gets no share and is left out of the result).
     config : Comms
         ``channel``, ``scheduler``, ``resource_units``, ``half_duplex``.
+    conflicts : callable, optional
+        ``conflicts(radio links)``: which of the radio links conflict (``collision_domain: interference``,
+        :func:`~spherex_des.comms.radio.interference.link_conflicts`); ``None``: one collision domain.  Only
+        the ``ofdma`` channel uses it.
 
     Returns
     -------
@@ -92,7 +95,7 @@ def allocate_shares(links: Sequence[Link], backlog_bits: Mapping[Node, float], c
     optical = [u for u, v in links if is_optical(v)]
     if optical:
         radio = [(u, v) for u, v in links if not is_optical(v)]
-        radio_shares = allocate_shares(radio, backlog_bits, config)
+        radio_shares = allocate_shares(radio, backlog_bits, config, conflicts)
         return {u: 1.0 / len(optical) if is_optical(v) else radio_shares[u] for u, v in links}
     if config.scheduler == "backlog":
         weights = [max(float(backlog_bits.get(u, 0.0)), 1.0) for u, _ in links]
@@ -100,11 +103,13 @@ def allocate_shares(links: Sequence[Link], backlog_bits: Mapping[Node, float], c
         weights = [1.0] * len(links)
     if config.channel == "ofdma":
         units = config.resource_units
-        if len(links) <= units:
-            rus = largest_remainder(weights, units)
-            return {u: ru / units for (u, _), ru in zip(links, rus, strict=True)}
-        total = sum(weights)
-        return {u: w / total for (u, _), w in zip(links, weights, strict=True)}
+        if conflicts is None:
+            shares = one_domain_shares(weights, units)
+        else:
+            found = conflicts(links)
+            shares = (reuse_shares_matrix(weights, found, units) if isinstance(found, np.ndarray)
+                      else reuse_shares(weights, found, units))
+        return {u: share for (u, _), share in zip(links, shares, strict=True)}
     groups: dict[tuple[str, Node], float] = {}
     keys: list[list[tuple[str, Node]]] = []
     for (u, v), w in zip(links, weights, strict=True):

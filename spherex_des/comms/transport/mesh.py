@@ -13,7 +13,9 @@ and ``fluid`` (experimental).
 
 A node holds a share of the channel while it has packets queued (the ``work_conserving`` scheduler) or
 while some message is *present* at it (its first packet has arrived and its last has not left; ``equal``
-and ``backlog``); shares come from :mod:`spherex_des.comms.radio.scheduler`.  When the
+and ``backlog``); shares come from :mod:`spherex_des.comms.radio.scheduler`, in one collision domain or,
+with ``collision_domain: interference``, from the conflicts of the active links (who hears whom is kept by
+a :class:`~spherex_des.comms.radio.interference_map.HearingMap`).  When the
 topology changes, a packet whose next hop changed is rerouted (the attempt in progress is lost);
 packets at a node with no route are held (store-carry-forward) or their messages dropped, as
 ``unreachable_policy`` says, and the log says which.  A packet that fails ``1 + arq_max_retries``
@@ -30,10 +32,12 @@ from typing import TYPE_CHECKING, Any
 
 import networkx as nx
 import numpy as np
+import numpy.typing as npt
 import simpy
 
 from spherex_des.cave.grid import CaveMap
 from spherex_des.comms.radio.incremental_routes import IncrementalRoutes
+from spherex_des.comms.radio.interference_map import HearingMap
 from spherex_des.comms.radio.radio_graph import RadioGraph
 from spherex_des.comms.radio.routing import OpticalEdge, add_optical_edges, is_optical
 from spherex_des.comms.radio.scheduler import allocate_shares
@@ -128,6 +132,9 @@ class Mesh:
         self._drained = env.event()
         self.silent: set[Node] = set()
         self.radio_state: dict[Node, tuple[bool, bool]] = {}
+        #: who hears whom (``collision_domain: interference`` on the ``ofdma`` channel; else one domain)
+        self._hearing = (HearingMap(config, cave) if config.channel == "ofdma"
+                         and config.collision_domain == "interference" else None)
         self.engine: Engine = ENGINES[config.fidelity](self)
 
     # -- the guarded entry point ------------------------------------------------------------------
@@ -217,8 +224,8 @@ class Mesh:
             graph = silence(graph, self.silent)
         nxt, cost = self._routes_of(graph)
         relevant = relevant_nodes(self.queues, self.next_hop, self.rank)
-        if not self._busy and (transport_signature(graph, nxt, relevant)
-                               == transport_signature(self.graph, self.next_hop, relevant)):
+        if not self._busy and not self._moves_conflicts(node, relevant) and (
+                transport_signature(graph, nxt, relevant) == transport_signature(self.graph, self.next_hop, relevant)):
             # the nodes that hold packets, and those downstream of them, keep their next hops, rates and
             # error rates: the transport is unaffected (links elsewhere carry nothing)
             self.positions[node] = xyz
@@ -229,6 +236,12 @@ class Mesh:
             self.positions[node] = xyz
             self._topology_changed(graph)
         self.run_guarded(action)
+
+    def _moves_conflicts(self, node: Node, relevant: Sequence[Node]) -> bool:
+        """Whether a move of ``node`` may change which active links conflict (it is an end of one)."""
+        if self._hearing is None:
+            return False
+        return node in relevant or any(node in (u, v) for u, v in self.active_links())
 
     def remove_node(self, node: Node, reason: str) -> None:
         """Take a node off the mesh; the messages whose packets it stored are dropped."""
@@ -352,7 +365,26 @@ class Mesh:
                 backlog = {u: self.queues[u].total_bits() for u, _ in links}
         else:
             backlog = {u: self.queues[u].bits_queued(self.env.now) for u, _ in links}
-        return allocate_shares(links, backlog, self.config)
+        return allocate_shares(links, backlog, self.config, self.conflicts)
+
+    @property
+    def conflicts(self) -> Callable[[Sequence[tuple[Node, Node]]], npt.NDArray[np.bool_]] | None:
+        """Which active links conflict (``collision_domain: interference``), or ``None`` (one collision domain)."""
+        return None if self._hearing is None else self._link_conflicts
+
+    @property
+    def conflicts_version(self) -> int:
+        """Changes whenever which radios hear each other does (0 with one collision domain)."""
+        return 0 if self._hearing is None else self._hearing.update(self.positions)
+
+    def _link_conflicts(self, links: Sequence[tuple[Node, Node]]) -> npt.NDArray[np.bool_]:
+        """The conflict matrix of ``links`` at the current positions (a link to a relay base is received there)."""
+        assert self._hearing is not None
+        self._hearing.update(self.positions)
+        receivers = [v for _, v in links]
+        if self.backbone is not None:
+            receivers = [via if (via := via_of(self.graph, u, v)) is not None else v for u, v in links]
+        return self._hearing.conflicts(links, receivers)
 
     def link(self, node: Node) -> tuple[Node, dict[str, Any]] | None:
         """``(next hop, edge data)`` of a node's route, or ``None``."""
