@@ -53,14 +53,22 @@ lint: $(DEV_STAMP)
 typecheck: $(DEV_STAMP)
 	$(BIN)/mypy spherex_des
 
+# The tests run on every core (pytest-xdist, WORKERS=1 for one process); the tests of a module that share a
+# module-scoped fixture stay on one worker (--dist loadgroup, tests/conftest.py). The speed guards (marker
+# bench) measure ratios of wall times: they run afterwards, alone, so that no other test runs beside them.
+WORKERS ?= auto
+PARALLEL := -n $(WORKERS) --dist loadgroup
+
 test: lint typecheck
-	$(BIN)/python -m pytest -m "not slow" -q
+	$(BIN)/python -m pytest -m "not slow and not bench" -q $(PARALLEL)
+	$(BIN)/python -m pytest -m "bench and not slow" -q
 
 test-slow: $(DEV_STAMP)
-	$(BIN)/python -m pytest -m slow -q
+	$(BIN)/python -m pytest -m slow -q $(PARALLEL)
 
 test-all: lint typecheck
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -m "not bench" -q $(PARALLEL)
+	$(BIN)/python -m pytest -m bench -q
 
 docs: $(RUN_STAMP)
 	$(BIN)/python -m spherex_des.scenario.docs > docs/scenarios.md

@@ -21,6 +21,23 @@ settings.register_profile("ci", derandomize=True, database=None)
 if os.environ.get("CI"):
     settings.load_profile("ci")
 
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Keep the tests of a module that share a module-scoped fixture on one pytest-xdist worker.
+
+    ``make test`` runs the suite on several workers with ``--dist loadgroup``: tests are handed out one by
+    one, except those of one ``xdist_group``, which go to one worker together.  Without the group, each
+    worker that runs a test of such a module would build the module's fixture again (a Dask cluster, a
+    sweep, a mission run).  Runs before pytest-xdist reads the groups (``tryfirst``).
+    """
+    for item in items:
+        info = getattr(item, "_fixtureinfo", None)
+        if info is None or item.get_closest_marker("xdist_group") is not None:
+            continue
+        if any(defs[-1].scope in ("module", "package") for defs in info.name2fixturedefs.values() if defs):
+            item.add_marker(pytest.mark.xdist_group(item.nodeid.split("::", 1)[0]))
+
 #: Overrides that shrink paper_case2 to a sub-second run.
 SMALL = [
     "cave.resolution_m=0.05",

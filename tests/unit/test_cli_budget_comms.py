@@ -49,6 +49,28 @@ def test_budget_transfer_analytic_and_simulated(capsys: pytest.CaptureFixture[st
     assert "VHT MCS 9" in rows[0]["rate_from"]
 
 
+def test_budget_transfer_answers_with_the_bundled_channel_and_orders_the_models(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    # the fast test of the slow one below: the same 20 hops and relations between the models, a 16 KiB message
+    size = 16 * 2**10
+    code, out, _ = run(capsys, "budget", "transfer", "--hops", "20", "--size", "16KiB", "--rate-bps", "229745.08",
+                       "--json")
+    data = json.loads(out)
+    assert code == 0 and data["answer"] == "channel" and data["size_bytes"] == size
+    models = data["models"]
+    assert data["time_s"] == models["channel"]["time_s"]
+    assert models["pipelined"]["time_s"] == pytest.approx(pipeline_time_s(20, size, 1024, 229745.08), rel=1e-12)
+    assert models["bucket_brigade"]["time_s"] == pytest.approx(20 * 8 * size / 229745.08, rel=1e-12)
+    assert models["shared_band_all_send"]["time_s"] == pytest.approx(210 * 8 * size / 229745.08, rel=1e-12)
+    assert models["channel"]["time_s"] > models["pipelined"]["time_s"]
+    assert models["channel_all_send"]["time_s"] >= models["shared_band_all_send"]["time_s"] * (1 - 1e-9)
+    assert all(m["name"] and m["method"] in ("simulated", "closed form") for m in models.values())
+    code, out, _ = run(capsys, "budget", "transfer", "--hops", "3", "--size", "64kB")
+    assert code == 0 and "64000 B" in out and "bucket brigade" in out and "shared band" in out
+    assert "pipelined" in out and "answer" in out
+
+
+@pytest.mark.slow   # about 2 minutes of CPU: the burst engine moves 8,192 packets over 20 hops of one band, twice
 def test_budget_transfer_answers_with_the_bundled_channel_and_names_every_model(
         capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = run(capsys, "budget", "transfer", "--hops", "20", "--size", "1MiB", "--rate-bps", "229745.08",

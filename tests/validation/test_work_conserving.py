@@ -62,7 +62,8 @@ def run_tree(parents: list[int], sends: list[tuple[float, int, int]], fidelity: 
     return {int(e["msg"]): e.t for e in log if e.kind == "msg_delivered"}
 
 
-@pytest.mark.parametrize("hops", [1, 2, 5, 20])
+# 20 hops (about 10 s: the packet fidelity moves every packet) checks what 5 hops does: with the slow tests
+@pytest.mark.parametrize("hops", [1, 2, 5, pytest.param(20, marks=pytest.mark.slow)])
 def test_lone_message_on_a_shared_band_takes_its_total_airtime(hops: int) -> None:
     """One message over ``K`` links of one band: ``K size / R`` pipelined or whole (the band is never idle)."""
     size = 30_000
