@@ -38,8 +38,13 @@ class EventLog:
         """Call ``observer(event)`` for every record appended from now on."""
         self._observers.append(observer)
 
-    def emit(self, t: float, kind: str, robot: int | None = None, **fields: Any) -> Event:
+    def emit(self, t: float, kind: str, robot: int | None = None, /, **fields: Any) -> Event:
         """Append one record and return it.
+
+        ``t``, ``kind`` and ``robot`` are positional only: a call's keywords are then matched against no
+        parameter name (Python compares each keyword with every name it could bind, one record's fields
+        against three names), and are all fields.  None of them may be named ``t``, ``kind`` or ``robot``
+        (the record's own keys).
 
         Raises
         ------
@@ -47,6 +52,8 @@ class EventLog:
             If ``kind`` is not registered.
         ValueError
             If a required field is missing or time runs backwards.
+        TypeError
+            If a field is named ``t``, ``kind`` or ``robot``.
         """
         spec = EVENT_KINDS.get(kind)
         if spec is None:
@@ -54,6 +61,9 @@ class EventLog:
         if not fields.keys() >= spec.required_set:
             missing = [name for name in spec.required if name not in fields]
             raise ValueError(f"event {kind!r} lacks fields {missing}")
+        if "t" in fields or "kind" in fields or "robot" in fields:
+            taken = [name for name in ("t", "kind", "robot") if name in fields]
+            raise TypeError(f"event {kind!r}: a field cannot be named {taken[0]!r} (a key of every record)")
         if t.__class__ is not float:
             t = float(t)
         if not (t >= self._last_t and t - t == 0.0):

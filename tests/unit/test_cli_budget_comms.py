@@ -71,6 +71,7 @@ def test_budget_transfer_answers_with_the_bundled_channel_and_orders_the_models(
 
 
 @pytest.mark.slow   # about 2 minutes of CPU: the burst engine moves 8,192 packets over 20 hops of one band, twice
+@pytest.mark.timeout(900)   # a shared machine triples its wall time
 def test_budget_transfer_answers_with_the_bundled_channel_and_names_every_model(
         capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = run(capsys, "budget", "transfer", "--hops", "20", "--size", "1MiB", "--rate-bps", "229745.08",

@@ -29,6 +29,18 @@ def test_unknown_kind_missing_field_and_time_reversal_are_bugs() -> None:
         log.emit(4.0, "robot_lost", 2, cause="x")
 
 
+def test_every_keyword_is_a_field_and_the_record_keys_are_not_fields() -> None:
+    log = EventLog()
+    # t, kind and robot are positional only: the keywords are the fields, in the order given
+    ev = log.emit(2.0, "hop_refused", 4, reason="rock", target=[1.0, 2.0])
+    assert (ev.t, ev.kind, ev.robot, list(ev.fields)) == (2.0, "hop_refused", 4, ["reason", "target"])
+    assert log.emit(3.0, "iteration", None, k=1) == Event(3.0, "iteration", None, {"k": 1})
+    for name in ("t", "kind", "robot"):
+        with pytest.raises(TypeError, match=f"named '{name}'"):
+            log.emit(4.0, "robot_lost", 1, cause="x", **{name: 1})
+    assert len(log) == 2   # nothing of a refused record was kept
+
+
 def test_json_line_is_deterministic_and_round_trips() -> None:
     log = EventLog()
     ev = log.emit(2.25, "robot_deployed", 4, at=np.array([1.0, 2.5, 0.0]))
