@@ -38,6 +38,7 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
         if any(defs[-1].scope in ("module", "package") for defs in info.name2fixturedefs.values() if defs):
             item.add_marker(pytest.mark.xdist_group(item.nodeid.split("::", 1)[0]))
 
+
 #: Overrides that shrink paper_case2 to a sub-second run.
 SMALL = [
     "cave.resolution_m=0.05",
