@@ -21,7 +21,7 @@ from spherex_des.metrics_reference import TIMESERIES_REFERENCE
 ENERGY_ACTIVITY: dict[str, str] = {
     "hop": "hop", "roll": "roll", "hover": "hover", "scan": "scan", "plan": "compute",
     "msg_forwarded": "radio_tx", "radio_rx": "radio_rx",
-    "survival_power": "survival",
+    "survival_power": "survival", "reserve_listen": "radio_rx",
 }
 
 #: Columns of ``timeseries.csv``, in order (their units and definitions: :data:`TIMESERIES_REFERENCE`).
@@ -117,6 +117,9 @@ class _Tally:
         self.mirrors = 0
         self.bases = 0
         self.cable_m = 0.0
+        self.transits = 0
+        self.transit_m = 0.0
+        self.calls = 0
         self.cabled = 0
         self.recharged_wh = 0.0
         self.recharge_s = 0.0
@@ -256,6 +259,16 @@ class _Tally:
         self.cut_since = None
         return False
 
+    def _transit(self, ev: Event) -> bool:
+        self.transits += 1
+        self.transit_m += float(ev["roll_m"]) + float(ev["hop_m"])
+        self.propellant += float(ev["propellant_kg"])
+        return True
+
+    def _reserve_called(self, ev: Event) -> bool:
+        self.calls += 1
+        return False
+
     def _base_laid(self, ev: Event) -> bool:
         self.bases += 1
         self.cable_m += float(ev["cable_length_m"])
@@ -384,7 +397,8 @@ _FOLDS: dict[str, Callable[[_Tally, Event], bool]] = {
     "no_hop": _Tally._no_hop, "roll": _Tally._roll, "hover": _Tally._hover, "hop_refused": _Tally._hop_refused,
     "msg_forwarded": _Tally._msg_forwarded, "msg_rerouted": _Tally._msg_rerouted, "msg_held": _Tally._msg_held,
     "localized": _Tally._localized, "plan": _Tally._plan, "landing_mismatch": _Tally._landing_mismatch,
-    "map_mismatch": _Tally._map_mismatch, "base_laid": _Tally._base_laid, "msg_cabled": _Tally._msg_cabled,
+    "map_mismatch": _Tally._map_mismatch, "base_laid": _Tally._base_laid,
+    "transit": _Tally._transit, "reserve_called": _Tally._reserve_called, "msg_cabled": _Tally._msg_cabled,
 }
 
 #: The kinds that end the mission or its exploration (their ``reason`` goes into the metrics).
@@ -571,6 +585,9 @@ class MetricsObserver:
             "bases_laid": tally.bases,
             "cable_length_m": tally.cable_m,
             "messages_cabled": tally.cabled,
+            "transit_legs": tally.transits,
+            "transit_distance_m": tally.transit_m,
+            "reserve_calls": tally.calls,
             "beam_power_at_depth_w": tally.beam_power_at_depth,
             "trail_depth_m": max(tally.mirror_depth_m.values()),
             "energy_recharged_wh": tally.recharged_wh,

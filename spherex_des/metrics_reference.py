@@ -42,7 +42,7 @@ METRIC_REFERENCE: Final[dict[str, tuple[str, str]]] = {
     "rolls": ("", "Rolls on the floor."),
     "roll_distance_m": ("m", "Total distance rolled."),
     # consumables
-    "propellant_used_kg": ("kg", "Propellant burnt by hops, hovers and mishap recoveries, all robots."),
+    "propellant_used_kg": ("kg", "Propellant burnt by hops, hovers, transit legs and mishap recoveries, all robots."),
     "energy_used_wh": ("Wh", "Battery energy drawn by every robot event carrying `energy_wh`."),
     "energy_by_activity_wh.<activity>": ("Wh", "`energy_used_wh` split by activity (`hop`, `roll`, `hover`, "
                                                "`scan`, `camera`, `compute`, `radio_tx`, `radio_rx`, `survival`)."),
@@ -129,6 +129,10 @@ METRIC_REFERENCE: Final[dict[str, tuple[str, str]]] = {
     "bases_laid": ("", "Relay base stations laid (`base_laid`; 0 without `relays.bases`)."),
     "cable_length_m": ("m", "Cable laid between the relay bases and Base 1, all segments (slack included)."),
     "messages_cabled": ("", "Messages that came down the relay bases' cable to Base 1 (`msg_cabled`)."),
+    "transit_legs": ("", "Transit legs to the front of robots called from the reserve (`transit`; "
+                     "`relays.bases.strategy: reserve`)."),
+    "transit_distance_m": ("m", "Distance of those legs, rolled and hopped."),
+    "reserve_calls": ("", "Parked robots called forward (`reserve_called`)."),
     "beam_power_at_depth_w": ("W", "List of `{mirror, depth_m, power_w}`: the peak beamed power reaching each "
                                    "mirror (entrance first) and the mirror's depth, m."),
     "trail_depth_m": ("m", "Depth of the deepest mirror placed (0 without a trail)."),

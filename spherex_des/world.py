@@ -114,7 +114,8 @@ def build_world(scenario: Scenario, seed: int, log: EventLog) -> World:
         raise ScenarioError([Issue(scenario.name, "robots.start_spacing_m", f"{exc} (robots.count = {r.count}, "
                                    f"robots.start_spacing_m = {r.start_spacing_m} m, {scenario.cave.generator} cave "
                                    f"of this seed)")]) from None
-    team = Team(ctx, starts, base1, limits, poses, in_transit)
+    benched: set[int] = set()  # robots out of the front team (relays.bases.strategy: reserve)
+    team = Team(ctx, starts, base1, limits, poses, in_transit, benched)
     for robot in team.robots:
         robots_by_node[robot.id] = robot  # the mesh's energy callbacks book on the robot
         localizer.place(robot.id, robot.xyz[0], robot.xyz[1], chain=1)  # surveyed by Base 1 at deployment
@@ -134,12 +135,13 @@ def build_world(scenario: Scenario, seed: int, log: EventLog) -> World:
             adjacency = optical_adjacency(mirrors, mesh, team, radio, poses)
     bases: RelayBases | NoBases = NO_BASES
     if backbone is not None:
-        bases = RelayBases(ctx, team, backbone, radio, base1, limits, in_transit)
+        bases = RelayBases(ctx, team, backbone, radio, base1, limits, in_transit, benched)
+        team.reinforce = bases.reinforce
     navigator = Navigator(ctx, team, base1, adjacency, localizer, limits, snapshots, poses,
                           bases if isinstance(bases, RelayBases) else None)
     faults = FaultInjector(ctx, team, mirrors)
     cycles = [TurnCycle(ctx, robot, team, navigator, trail, faults, bases) for robot in team.robots]
-    mission = MissionControl(ctx, team, cycles, trail, beam, faults, seed)
+    mission = MissionControl(ctx, team, cycles, trail, beam, faults, seed, bases)
     return World(env, scenario, streams, log, cave, known, mesh, team, mission, faults, snapshots, mirrors, bases)
 
 

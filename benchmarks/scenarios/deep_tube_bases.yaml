@@ -1,6 +1,10 @@
-# deep_tube with relay bases instead of the mirror trail: a base every 300 m of depth, wired back to Base 1,
-# the robots behind each new base released to fly forward. No iteration limit that matters: the run ends when
-# the tube is mapped, when no robot can hop any more (propellant) or at the time limit.
+# deep_tube with relay bases instead of the mirror trail: a base every 300 m of depth, wired back to Base 1.
+# A front team of 17 robots (a chain across one spacing, an explorer and a spare) explores; the other robots
+# wait parked in reserve, the robots behind each new base hand their data on and join it, and parked robots
+# roll forward over the mapped floor when the front needs them (relays.bases.strategy: reserve; the earlier
+# strategy, every robot exploring and the released ones hopping forward, is strategy: fly_forward).
+# No iteration limit that matters: the run ends when the tube is mapped, when no robot can move any more or at
+# the time limit.
 name: deep_tube_bases
 description: "Scale: 5 km lunar lava tube at 0.5 m, 200 robots, a relay base every 300 m, robot losses"
 seed: 11
@@ -47,6 +51,7 @@ relays:
     trigger: distance
     spacing_m: 300.0
     delivery: carried
+    strategy: reserve
 faults:
   - {kind: robot_loss, robot: 17, t_s: 3600.0}
   - {kind: robot_loss, robot: 90, t_s: 7200.0}

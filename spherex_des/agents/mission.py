@@ -23,11 +23,21 @@ class Startable(Protocol):
         """Start its processes."""
 
 
+class Settles(Protocol):
+    """A part with draws to book at the end (the relay bases' reserve: its listening windows)."""
+
+    def settle(self) -> None:
+        """Book them."""
+
+
 class NothingToStart:
     """A part that has no process (a run without a mirror trail)."""
 
     def start(self) -> None:
         """Nothing to start."""
+
+    def settle(self) -> None:
+        """Nothing to book."""
 
 
 #: The beam schedule of a run without a mirror trail.
@@ -53,10 +63,12 @@ class MissionControl:
         The fault injector, started next.
     seed : int
         The run's seed (logged).
+    settles : Settles
+        What books its own draws at the end, before the robots' survival draw (the relay bases).
     """
 
     def __init__(self, ctx: RunContext, team: Team, cycles: Sequence[TurnCycle], trail: TrailHooks, beam: Startable,
-                 faults: Startable, seed: int) -> None:
+                 faults: Startable, seed: int, settles: Settles = NOTHING_TO_START) -> None:
         self.env = ctx.env
         self.log = ctx.log
         self.mesh = ctx.mesh
@@ -67,6 +79,7 @@ class MissionControl:
         self.beam = beam
         self.faults = faults
         self.seed = seed
+        self.settles = settles
         self.finished = ctx.env.event()
         self.reason = ""
         self.proc = ctx.env.process(self.run())
@@ -104,6 +117,7 @@ class MissionControl:
         records come before any other record of that time.
         """
         self.reason = reason
+        self.settles.settle()
         for robot in self.team.robots:
             self.trail.end_session(robot, "mission end")  # no charge goes unbooked
             robot.settle_energy()  # book the survival draw since the last booking

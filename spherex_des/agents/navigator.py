@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from collections.abc import Set as AbstractSet
 from typing import Protocol
 
 import numpy as np
@@ -52,6 +53,9 @@ class Anchor(Protocol):
 
     def frontier_min_x_m(self) -> float | None:
         """The x below which the frontier is closed, m (``None``: the whole frontier is open)."""
+
+    def benched_ids(self) -> AbstractSet[int]:
+        """Robots parked off the radio (not relays the planner may count on)."""
 
 
 class FirstPlan(Protocol):
@@ -116,7 +120,8 @@ class Navigator:
             first.before_first_plan()
         robots = self.roster.robots
         at = self.poses.planning_xyz
-        others = [at(rb) for rb in robots if rb.alive and rb is not robot]
+        off = self.anchor.benched_ids() if self.anchor is not None else frozenset()
+        others = [at(rb) for rb in robots if rb.alive and rb is not robot and rb.id not in off]
         anchor: int | None = None
         if self.mode == "connected":
             base = self.anchor.anchor_xyz() if self.anchor is not None else None
@@ -126,7 +131,7 @@ class Navigator:
         mover = at(robot)
         heard = None
         if self.poses.estimated:  # the links of now are what the radios hear: between the true positions
-            fixed_true = [rb.xyz for rb in robots if rb.alive and rb is not robot]
+            fixed_true = [rb.xyz for rb in robots if rb.alive and rb is not robot and rb.id not in off]
             if anchor is not None:
                 fixed_true = [others[0], *fixed_true]   # the anchor (Base 1 or the last relay base)
             heard = np.asarray([*fixed_true, robot.xyz], dtype=float).reshape(-1, 3)

@@ -23,12 +23,15 @@ from __future__ import annotations
 
 import math
 from collections.abc import Generator, Sequence
+from collections.abc import Set as AbstractSet
 from typing import Any, Protocol
 
+import networkx as nx
 import numpy as np
 import simpy
 
 from spherex_des.agents.context import RunContext
+from spherex_des.agents.reserve import Reserve
 from spherex_des.agents.robot import Robot
 from spherex_des.comms.transport.cable import Backbone
 from spherex_des.planning.connectivity import Adjacency
@@ -80,6 +83,21 @@ class NoBases:
         """Nothing to lay."""
         yield from ()
 
+    def benched_ids(self) -> AbstractSet[int]:
+        """No robot is ever benched."""
+        return frozenset()
+
+    def sit_out(self, robot: Robot) -> Generator[simpy.Event, Any, None]:
+        """No reserve."""
+        yield from ()
+
+    def reinforce(self) -> simpy.Event | None:
+        """No reserve to call on."""
+        return None
+
+    def settle(self) -> None:
+        """Nothing to book."""
+
 
 NO_BASES = NoBases()
 
@@ -103,10 +121,13 @@ class RelayBases:
         The hop planner's limits the transit hops keep to.
     released : set of int
         The robots in transit, kept here (the team's brigade reads the same set).
+    benched : set of int, optional
+        ``strategy: reserve``: the robots out of the front team (parked, handing on or called forward), kept here
+        (the team reads the same set); robots beyond the front team's size are benched at deployment.
     """
 
     def __init__(self, ctx: RunContext, team: Linked, backbone: Backbone, radio: Adjacency, base1_xyz: XYZ,
-                 limits: PlannerLimits, released: set[int]) -> None:
+                 limits: PlannerLimits, released: set[int], benched: set[int] | None = None) -> None:
         self.env = ctx.env
         self.log = ctx.log
         self.cave = ctx.cave
@@ -131,6 +152,26 @@ class RelayBases:
         self._bins: dict[int, list[XYZ]] = {}
         for robot in team.robots:
             self._add_waypoint(robot.xyz)
+        #: the tracks the team has flown or rolled (nodes: landing points, m; the start grid joined up)
+        self.tracks: nx.Graph = nx.Graph()
+        #: where each robot last landed (a node of :attr:`tracks`), m
+        self.at: dict[int, XYZ] = {rb.id: rb.xyz for rb in team.robots}
+        starts = [rb.xyz for rb in team.robots]
+        self.tracks.add_nodes_from(starts)
+        for i, a in enumerate(starts):
+            for b in starts[i + 1:]:
+                d = math.hypot(a[0] - b[0], a[1] - b[1])
+                if d <= limits.hop_range_m:
+                    self.tracks.add_edge(a, b, weight=d)
+        self.benched: set[int] = benched if benched is not None else set()
+        self.reserve: Reserve | None = None
+        self.front_size = self.front_max = 0
+        if self.cfg.strategy == "reserve":
+            self.reserve = Reserve(ctx, self, limits, self.benched, released)
+            self.front_size = front_team_size(self.cfg.front_robots, self.cfg.trigger, self.cfg.spacing_m,
+                                              self.cfg.spacing_hops, self.join_m)
+            self.front_max = self.cfg.front_robots_max or 2 * self.front_size
+            self.reserve.bench([rb for rb in team.robots if rb.id > self.front_size])
 
     # -- what the others ask ------------------------------------------------------------------------
     def __contains__(self, robot_id: object) -> bool:
@@ -139,6 +180,104 @@ class RelayBases:
     def anchor_xyz(self) -> XYZ:
         """The last base laid (Base 1 before the first), m: the planner's Case I anchor."""
         return self.bases[-1][1]
+
+    @property
+    def robots(self) -> Sequence[Robot]:
+        """Every robot, 1..N."""
+        return self.team.robots
+
+    def check_link(self, cause: str) -> None:
+        """Recompute which working robots are cut off (the team's link check)."""
+        self.team.check_link(cause)
+
+    def last_base(self) -> str:
+        """Name of the last base laid."""
+        return self.bases[-1][0]
+
+    def front_x_m(self) -> float | None:
+        """Depth (x) of the foremost working robot outside the released, m (``None``: none)."""
+        xs = [rb.xyz[0] for rb in self.team.working() if rb.id not in self.released]
+        return max(xs) if xs else None
+
+    def way_forward(self, robot: Robot, goal_x_m: float) -> list[XYZ]:
+        """The way from where ``robot`` last landed to the deepest point no deeper than ``goal_x_m`` that the
+        team's flown tracks reach, m (the start first; fewest metres along the tracks; ``[start]`` if none)."""
+        src = self.at[robot.id]
+        pred, dist = nx.dijkstra_predecessor_and_distance(self.tracks, src, weight="weight")
+        best = max((n for n in dist if n[0] <= goal_x_m), key=lambda n: (n[0], -dist[n]), default=src)
+        path = [best]
+        while path[-1] != src:
+            path.append(pred[path[-1]][0])
+        path.reverse()
+        return path
+
+    def moved(self, robot: Robot) -> None:
+        """Book ``robot``'s move from where it last landed to where it stands (a flown track)."""
+        a, b = self.at[robot.id], robot.xyz
+        if a != b:
+            self.tracks.add_edge(a, b, weight=math.hypot(a[0] - b[0], a[1] - b[1]))
+        self.at[robot.id] = b
+
+    def benched_ids(self) -> AbstractSet[int]:
+        """The robots out of the front team (``strategy: reserve``; a live view)."""
+        return self.benched
+
+    def sit_out(self, robot: Robot) -> Generator[simpy.Event, Any, None]:
+        """A benched robot's life until it is back in the front team (:meth:`Reserve.sit_out`)."""
+        if self.reserve is not None:
+            yield from self.reserve.sit_out(robot)
+
+    def reinforce(self) -> simpy.Event | None:
+        """The front stalled: an event that fires when a called robot arrives, or ``None`` (nothing to wait for).
+
+        A robot already on its way is waited for; else, below ``front_robots_max``, one more is called.
+        """
+        res = self.reserve
+        if res is None:
+            return None
+        if res.in_transit():
+            return res.arrived
+        spare = self.spare_relay()
+        if spare is not None:   # a robot the chain can do without goes ahead instead
+            res.leapfrog(spare)
+            return res.arrived
+        if len(res.front_team()) < self.front_max and res.call(1, "front stalled"):
+            return res.arrived
+        return None
+
+    def spare_relay(self) -> Robot | None:
+        """The rearmost robot of the front team the chain can do without, more than a radio range behind its end.
+
+        Without it every other robot of the front team still has a path to the last base (it is no
+        articulation point of the front team's link graph, the last base included); robots that cannot move
+        (stuck, no propellant) are not taken.
+        """
+        front = [rb for rb in self.team.working() if rb.id not in self.released]
+        if len(front) < 3:
+            return None
+        pts = np.asarray([self.bases[-1][1], *(rb.xyz for rb in front)], dtype=float)
+        graph = nx.from_numpy_array(np.asarray(self.radio(pts), dtype=bool) & ~np.eye(len(pts), dtype=bool))
+        if not nx.is_connected(graph):
+            return None
+        needed = set(nx.articulation_points(graph))
+        end_x = max(rb.xyz[0] for rb in front)
+        spare = [rb for i, rb in enumerate(front, start=1)
+                 if i not in needed and rb.xyz[0] < end_x - self.join_m and rb.can_hop and not rb.stuck]
+        return min(spare, key=lambda rb: (rb.xyz[0], rb.id)) if spare else None
+
+    def settle(self) -> None:
+        """Book what the reserve has not booked yet (its listening windows; call at the mission's end)."""
+        if self.reserve is not None:
+            self.reserve.settle()
+
+    def _top_up(self, why: str) -> None:
+        """Call robots forward until the front team (with those on their way) is ``front_robots`` strong."""
+        res = self.reserve
+        if res is None:
+            return
+        short = self.front_size - len(res.front_team()) - len(res.called)
+        if short > 0:
+            res.call(short, why)
 
     def frontier_min_x_m(self) -> float | None:
         """With ``explore_behind: false``, the last relay base's x, m: the segment behind it is closed."""
@@ -171,10 +310,13 @@ class RelayBases:
         """After ``robot`` landed (``explored``: an exploration hop): waypoints, the end of transit, a base due."""
         if explored:
             self._add_waypoint(robot.xyz)
+        if self.reserve is not None:
+            self.moved(robot)
         elif robot.id in self.released and robot.xyz[0] >= self.anchor_xyz()[0]:
             chain = [rb.xyz[0] for rb in self.team.working() if rb.id not in self.released]
             if not chain or robot.xyz[0] >= max(chain) - self.join_m:
                 self._end_transit(robot)
+        self._top_up("front team short")
         if self.laid >= self.cfg.max_bases:
             return
         yield from self.lay_if_due(robot)
@@ -204,6 +346,14 @@ class RelayBases:
             layer = max(carriers, key=lambda rb: (rb.xyz[0], -rb.id))
         site = layer.xyz
         path = chain_path(pts, adj if adj is not None else self.radio(pts), 0, 1 + working.index(layer))
+        if path is None and self.reserve is not None:
+            # the cable follows spots the team stood on: the chain of now, or where its robots park or were lost
+            rest = [rb for rb in self.team.robots if rb not in working]
+            every = np.asarray([*pts, *(rb.xyz for rb in rest)], dtype=float)
+            path = chain_path(every, self.radio(every), 0, 1 + working.index(layer))
+            nodes = [*working, *rest]
+        else:
+            nodes = working
         if path is None:
             self._refuse(last_name, "the chain does not reach the last base", lander)
             return
@@ -224,9 +374,14 @@ class RelayBases:
                                   cable_m * cfg.cable_latency_s_per_m + cfg.cable_base_latency_s)
         self.mesh.add_node(name, site)
         self.bases.append((name, site))
-        released = sorted(rb.id for rb in self.team.working() if rb.xyz[0] < site[0] and rb is not layer)
-        self.released.update(released)
-        route = [last_name if i == 0 else str(working[i - 1].id) for i in path[1][:-1]] + [name]
+        freed = [rb for rb in self.team.working()
+                 if rb.xyz[0] < site[0] and rb is not layer and rb.id not in self.benched]
+        released = sorted(rb.id for rb in freed)
+        if self.reserve is not None:
+            self.reserve.release(freed)
+        else:
+            self.released.update(released)
+        route = [last_name if i == 0 else str(nodes[i - 1].id) for i in path[1][:-1]] + [name]
         self.log.emit(self.env.now, "base_laid", layer.id, base=name, at=list(site),
                       depth_m=self.cave.depth_m(site[0], site[1]), previous=last_name, cable_length_m=cable_m,
                       cable_route=route, delivery=cfg.delivery, released=released, duration_s=cfg.lay_duration_s,
@@ -234,6 +389,7 @@ class RelayBases:
                       robot_mass_kg=layer.mass_kg)
         self.refused_after = None
         self.team.check_link("base_laid")
+        self._top_up("base laid")
 
     def _end_transit(self, robot: Robot) -> None:
         self.released.discard(robot.id)
@@ -249,3 +405,15 @@ class RelayBases:
 
     def _add_waypoint(self, xyz: XYZ) -> None:
         self._bins.setdefault(math.floor(xyz[0] / WAYPOINT_BIN_M), []).append(xyz)
+
+
+def front_team_size(front_robots: int, trigger: str, spacing_m: float, spacing_hops: int, range_m: float) -> int:
+    """The front team's size: ``front_robots``, or (0) the chain across one spacing plus an explorer and a spare.
+
+    ``distance``: ``ceil(spacing_m / range_m) + 2``; ``hops``: ``spacing_hops + 2``.
+    """
+    if front_robots > 0:
+        return front_robots
+    if trigger == "hops":
+        return spacing_hops + 2
+    return math.ceil(spacing_m / range_m) + 2

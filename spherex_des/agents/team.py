@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from collections.abc import Set as AbstractSet
 
 import simpy
@@ -37,11 +37,15 @@ class Team:
         as cut off).
     poses : PoseSource
         The positions the return hops are planned on (``planner.position_source``).
+    benched : set of int, optional
+        Robots out of the front team (``relays.bases.strategy: reserve``; a live view): they take no turns, so an
+        iteration is over when every other working robot has had its turn.
     """
 
     def __init__(self, ctx: RunContext, starts: Sequence[tuple[float, float, float]],
                  base1_xyz: tuple[float, float, float], limits: PlannerLimits,
-                 poses: PoseSource = TRUE_POSES, in_transit: AbstractSet[int] = frozenset()) -> None:
+                 poses: PoseSource = TRUE_POSES, in_transit: AbstractSet[int] = frozenset(),
+                 benched: AbstractSet[int] = frozenset()) -> None:
         self.env = ctx.env
         self.scenario = ctx.scenario
         self.log = ctx.log
@@ -62,6 +66,11 @@ class Team:
         self.stop_reason = ""
         self._turns: set[int] = set()
         self._moved = False
+        self.benched = benched
+        #: while the front waits for a robot called forward: the event its arrival fires (else ``None``)
+        self.hold: simpy.Event | None = None
+        #: asked when an iteration ends without a move: an event to wait for instead of stopping, or ``None``
+        self.reinforce: Callable[[], simpy.Event | None] | None = None
 
     def positions(self) -> dict[int, tuple[float, float, float]]:
         """Positions of the working robots by id, m."""
@@ -126,10 +135,21 @@ class Team:
         else:
             self._check_iteration()
 
+    def _wait_for_reinforcement(self) -> bool:
+        """An iteration without a move: hold the front team while a robot called forward comes (if one does)."""
+        if self.reinforce is None:
+            return False
+        ev = self.reinforce()
+        if ev is None:
+            return False
+        self.hold = ev
+        self.log.emit(self.env.now, "front_hold", None, iteration=self.iteration)
+        return True
+
     def _check_iteration(self) -> None:
         if self.exploration_over:
             return
-        working = {rb.id for rb in self.working()}
+        working = {rb.id for rb in self.working()} - self.benched if self.benched else {rb.id for rb in self.working()}
         if not working <= self._turns:
             return
         self.iteration += 1
@@ -146,6 +166,8 @@ class Team:
         reforming = self.brigade.iteration_ended(moved)
         if not any(rb.can_hop for rb in self.working()):
             self.end_exploration("propellant exhausted", force=True)
+        elif not moved and not self.returning and not reforming and self._wait_for_reinforcement():
+            return
         elif not moved and not self.returning and not reforming:
             self.end_exploration("no frontier left" if self.known.frontier_size == 0 else "no safe hop left")
         elif self.iteration >= self.scenario.mission.max_iterations:

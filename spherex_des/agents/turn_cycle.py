@@ -60,15 +60,27 @@ class TurnCycle:
         """The robot's life: scan where it landed, then take hop turns until exploration ends."""
         robot, team = self.robot, self.team
         try:
-            yield from robot.scan(self.navigator.scan_error(robot))
+            if robot.id not in self.bases.benched_ids():   # a robot benched at deployment scans nothing
+                yield from robot.scan(self.navigator.scan_error(robot))
             while robot.alive and not team.exploration_over:
+                if robot.id in self.bases.benched_ids():   # out of the front team: park until called forward
+                    yield from self.bases.sit_out(robot)
+                    continue
+                if team.hold is not None:   # the front waits for a robot called forward
+                    hold = team.hold
+                    yield hold
+                    if team.hold is hold:
+                        team.hold = None
+                    continue
                 with team.turn.request() as turn:
                     if robot.battery.rechargeable and not turn.triggered:
                         yield from self.trail.charge_while(robot, turn)  # idle in the beam: recharge
                     yield turn
                     if team.exploration_over or not robot.alive:
                         break
-                    moved = yield from self.take_turn()
+                    moved = False
+                    if robot.id not in self.bases.benched_ids():   # benched while it queued: no turn
+                        moved = yield from self.take_turn()
                 team.turn_done(robot, moved)
         except simpy.Interrupt:
             return

@@ -103,5 +103,11 @@ EVENT_KINDS: Final[dict[str, KindSpec]] = {
     "base_laid": KindSpec("relays", ("base", "at", "depth_m", "previous", "cable_length_m", "delivery", "released")),
     "base_refused": KindSpec("relays", ("reason", "previous")),
     "transit_end": KindSpec("relays", ("at", "depth_m", "base")),
+    "parked": KindSpec("relays", ("at", "held_bytes", "base")),
+    "reserve_called": KindSpec("relays", ("at", "reason", "front_x_m", "energy_left_wh", "propellant_left_kg")),
+    "reserve_listen": KindSpec("relays", ("wakeups", "duration_s", "energy_wh")),
+    "transit": KindSpec("relays", ("from", "to", "steps", "roll_m", "hops", "hop_m", "duration_s", "propellant_kg",
+                                   "propellant_left_kg", "energy_wh", "depth_m")),
+    "front_hold": KindSpec("relays", ("iteration",)),
     "msg_cabled": KindSpec("comms", ("msg", "base", "to", "size_bytes", "duration_s", "cable_m")),
 }

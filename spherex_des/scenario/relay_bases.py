@@ -74,3 +74,37 @@ class RelayBases(StrictModel):
     lay_power_w: float = field(5.0, "Power the layer draws while it sets up a base", "W", ge=0.0, le=1e3,
                                bounds="up to 1 kW",
                                source="assumed: its radio and computer at a few W")
+    strategy: Literal["fly_forward", "reserve"] = field(
+        "fly_forward", "What the team does with the robots a new base frees. fly_forward: every robot explores; the "
+        "robots behind a new base fly forward to the front by transit hops and explore again. reserve: only a front "
+        "team (front_robots) explores and relays; the others wait parked (radio off, a wake-up timer) and the robots "
+        "behind a new base hand their data on and join them; parked robots are called forward, nearest first, to "
+        "keep the front team at strength, and one more when the front stalls, and roll (hopping where the floor "
+        "steps) over the mapped floor to the front in one transit leg",
+        source="assumed: fly_forward is this model's first strategy; reserve is the mission design of "
+               "docs/design-relays.md (Team strategy)")
+    front_robots: int = field(
+        0, "reserve: robots in the front team (explorers and the chain from the last base); 0: spacing_m / "
+           "comms.range_m rounded up, plus 2 (trigger hops: spacing_hops plus 2)", ge=0, le=5000,
+        bounds="none (derived) to the largest team",
+        source="assumed: a chain that spans one base spacing, plus an explorer and a spare")
+    front_robots_max: int = field(
+        0, "reserve: most robots in the front team when stalls call more forward; 0: twice front_robots", ge=0,
+        le=5000, bounds="none (derived) to the largest team",
+        source="assumed: a stall may need a longer chain round a bend, not the whole reserve")
+    reserve_wake_interval_s: float = field(
+        600.0, "reserve: a parked robot's radio is off; it wakes this often to listen for a call", "s", gt=0.0,
+        le=86400.0, bounds="up to once a day",
+        source="assumed: a call answered within ten minutes, beside hours of transit")
+    reserve_listen_s: float = field(
+        1.0, "reserve: how long a parked robot's receiver listens at each wake-up (drawn at radio_rx_power_w)", "s",
+        ge=0.0, le=600.0, bounds="none to ten minutes",
+        source="assumed: a beacon slot of about a second")
+    handoff_timeout_s: float = field(
+        3600.0, "reserve: a robot leaving the front team keeps its radio on until the messages it holds have left "
+        "it, at most this long; what it still holds then stays held (in flight) until it is back on the mesh", "s",
+        ge=0.0, le=1e6, bounds="none to about 11 days",
+        source="assumed: an hour, many times the airtime of a few 1 MiB messages")
+    handoff_poll_s: float = field(
+        60.0, "reserve: how often a robot handing its data on looks whether it has left", "s", gt=0.0, le=3600.0,
+        bounds="up to an hour", source="assumed: a minute, a few 1 MiB messages' airtime")

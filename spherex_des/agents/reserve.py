@@ -1,0 +1,320 @@
+"""The reserve of a relay-base team (``relays.bases.strategy: reserve``): parked robots called forward.
+
+Only the front team explores and relays.  Every other robot is *benched*: it hands on the data it holds,
+parks where it stands (no hops, no scans, off the mesh: its radio off but for a wake-up timer) and waits to
+be called.  A called robot answers at its next wake-up, then goes to the front in one transit leg over the
+mapped floor (:mod:`~spherex_des.planning.transit_leg`: rolled where the floor allows, hopped where it steps),
+comes back on the mesh there and explores with the front team.
+
+- :meth:`Reserve.sit_out` is a benched robot's life until it is back in the front team (a generator the
+  robot's turn cycle yields from): :meth:`hand_on`, park, wait for the call, :meth:`transit`.
+- :meth:`Reserve.call` picks the robots to call: the deepest parked robots that can afford the leg.
+- The wake-up timer is a closed form: a robot parked at ``t_p`` listens for ``reserve_listen_s`` at
+  ``t_p + k W`` (``W = reserve_wake_interval_s``); a call at ``t_c`` is heard at the first of them at or
+  after ``t_c``.  The listening windows are booked (``reserve_listen``) when the robot wakes to a call and,
+  for a robot still parked, at the mission's end (:meth:`settle`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Generator, Sequence
+from typing import Any, Protocol
+
+import numpy as np
+import simpy
+
+from spherex_des.agents.context import RunContext
+from spherex_des.agents.robot import Robot
+from spherex_des.physics.hop import InfeasibleHopError
+from spherex_des.planning.hop_planner import PlannerLimits
+from spherex_des.planning.transit_leg import clear_end, leg_cost, transit_route
+
+XYZ = tuple[float, float, float]
+
+
+class Front(Protocol):
+    """What the reserve reads of the relay bases: the team, the waypoints, where the front and the last base are."""
+
+    @property
+    def robots(self) -> Sequence[Robot]:
+        """Every robot, 1..N."""
+
+    def front_x_m(self) -> float | None:
+        """Depth (x) of the foremost robot of the front team, m (``None``: no front team)."""
+
+    def way_forward(self, robot: Robot, goal_x_m: float) -> list[XYZ]:
+        """The way along the team's flown tracks from where ``robot`` stands towards ``goal_x_m``, m (start first)."""
+
+    def moved(self, robot: Robot) -> None:
+        """Book ``robot``'s move to where it stands (a flown track)."""
+
+    def last_base(self) -> str:
+        """Name of the last base laid."""
+
+    def check_link(self, cause: str) -> None:
+        """Recompute which working robots are cut off."""
+
+
+def wake_time_s(parked_s: float, called_s: float, interval_s: float) -> tuple[float, int]:
+    """When a robot parked at ``parked_s`` hears a call made at ``called_s`` (s), and its wake-ups till then.
+
+    It wakes at ``parked_s + k interval_s`` (k = 1, 2, ...); the first of them at or after the call is heard.
+    """
+    k = max(1, math.ceil((called_s - parked_s) / interval_s - 1e-12))
+    return parked_s + k * interval_s, k
+
+
+class Reserve:
+    """The benched robots of a run and their calls (see the module docstring).
+
+    Parameters
+    ----------
+    ctx : RunContext
+        The run's clock, log, scenario, maps and mesh.
+    front : Front
+        The relay bases (the front team, the waypoints, the last base).
+    limits : PlannerLimits
+        The planner's limits a leg keeps to (hop range, footprint, separation).
+    benched : set of int
+        The benched robots (parked, handing on, or in transit), kept here; the team and the brigade read it.
+    released : set of int
+        The robots outside the front team (the brigade does not count them as cut off); a benched robot is in it.
+    """
+
+    def __init__(self, ctx: RunContext, front: Front, limits: PlannerLimits, benched: set[int],
+                 released: set[int]) -> None:
+        self.env = ctx.env
+        self.log = ctx.log
+        self.mesh = ctx.mesh
+        self.cave = ctx.cave
+        self.known = ctx.known
+        self.scenario = ctx.scenario
+        self.cfg = ctx.scenario.relays.bases
+        self.front = front
+        self.limits = limits
+        self.benched = benched
+        self.released = released
+        self.join_m = ctx.scenario.comms.range_m
+        #: when each parked robot parked (its wake-up timer's phase), s
+        self.parked_at: dict[int, float] = {}
+        #: wake-ups already booked of each parked robot
+        self.booked_wakes: dict[int, int] = {}
+        self.calls: dict[int, simpy.Event] = {}
+        self.called: set[int] = set()
+        self.arrived = ctx.env.event()
+        self.batch_of: dict[int, simpy.Event] = {}
+        #: where each robot in transit will stand, m (the next legs end clear of them)
+        self.claimed: dict[int, XYZ] = {}
+        #: robots a call found unable to reach the front (never called again)
+        self.stranded: set[int] = set()
+
+    # -- the bench --------------------------------------------------------------------------------
+    def bench(self, robots: Sequence[Robot]) -> None:
+        """Take ``robots`` out of the front team (their turn cycles then :meth:`sit_out`)."""
+        for rb in robots:
+            self.benched.add(rb.id)
+            self.released.add(rb.id)
+
+    def front_team(self) -> list[Robot]:
+        """The working robots of the front team."""
+        return [rb for rb in self.front.robots if rb.alive and rb.id not in self.benched]
+
+    def in_transit(self) -> bool:
+        """Whether a called robot is still on its way."""
+        return bool(self.called)
+
+    def callable(self) -> list[Robot]:
+        """Benched robots that may be called: alive, not called yet, able to hop; deepest first (ties: lower id)."""
+        out = [self.front.robots[i - 1] for i in sorted(self.benched - self.called - self.stranded)]
+        out = [rb for rb in out if rb.alive and rb.can_hop and not rb.stuck]
+        return sorted(out, key=lambda rb: (-rb.xyz[0], rb.id))
+
+    def call(self, count: int, why: str) -> int:
+        """Call up to ``count`` robots forward, nearest to the front first; return how many were called."""
+        front_x = self.front.front_x_m()
+        n = 0
+        for rb in self.callable():
+            if n >= count:
+                break
+            if front_x is not None and not self._affords(rb, front_x):
+                continue
+            self.called.add(rb.id)
+            self.log.emit(self.env.now, "reserve_called", rb.id, at=list(rb.xyz), reason=why,
+                          front_x_m=front_x, energy_left_wh=rb.energy_wh, propellant_left_kg=rb.propellant_kg)
+            ev = self.calls.get(rb.id)
+            if ev is not None and not ev.triggered:
+                ev.succeed()
+            n += 1
+        return n
+
+    def _affords(self, rb: Robot, front_x_m: float) -> bool:
+        """Whether ``rb``'s battery covers rolling to the front with a third to spare (winding, the survival draw)."""
+        r = self.scenario.robots
+        dist = max(0.0, front_x_m - rb.xyz[0])
+        roll_s = dist / r.roll_speed_mps
+        need = (r.roll_power_w + r.survival_power_w) * roll_s / 3600.0
+        return rb.energy_wh > 4.0 / 3.0 * need
+
+    # -- a benched robot's life -----------------------------------------------------------------------
+    def release(self, robots: Sequence[Robot]) -> None:
+        """Bench the robots a new base frees: they stand as a chain until none of them holds data, then park."""
+        if not robots:
+            return
+        self.bench(robots)
+        batch = self.env.event()
+        for rb in robots:
+            self.batch_of[rb.id] = batch
+        self.env.process(self.hand_on([rb.id for rb in robots], batch))
+
+    def leapfrog(self, robot: Robot) -> None:
+        """Send a robot of the front team the chain can do without to the front (it hands its data on first)."""
+        self.called.add(robot.id)
+        self.log.emit(self.env.now, "reserve_called", robot.id, at=list(robot.xyz), reason="leapfrog",
+                      front_x_m=self.front.front_x_m(), energy_left_wh=robot.energy_wh,
+                      propellant_left_kg=robot.propellant_kg)
+        self.release([robot])
+
+    def hand_on(self, ids: list[int], batch: simpy.Event) -> Generator[simpy.Event, Any, None]:
+        """Wait until no robot of ``ids`` holds data (at most ``handoff_timeout_s``), then fire ``batch``."""
+        waited = 0.0
+        while waited < self.cfg.handoff_timeout_s and any(self._holds_data(i) for i in ids):
+            step = min(self.cfg.handoff_poll_s, self.cfg.handoff_timeout_s - waited)
+            yield self.env.timeout(step)
+            waited += step
+        batch.succeed()
+
+    def sit_out(self, robot: Robot) -> Generator[simpy.Event, Any, None]:
+        """A benched robot's life until it is back in the front team: hand on, park, wait for a call, transit.
+
+        A robot the call finds unable to reach the front (no route over the mapped floor, or not propellant
+        enough for the steps it must hop) parks again and is not called again.
+        """
+        rid = robot.id
+        batch = self.batch_of.pop(rid, None)
+        if batch is not None:
+            yield batch   # the released robots stand as a chain until their data has left them
+        while True:
+            on_mesh = rid in self.mesh.node_positions()
+            held = self.mesh.bytes_in_flight(rid) if on_mesh else 0
+            if on_mesh and not self._holds_data(rid):
+                self.mesh.remove_node(rid, "parked")
+                on_mesh = False
+            elif on_mesh and rid not in self.mesh.silent_nodes():
+                self.mesh.set_radio(rid, False, False)   # what it still holds waits with it
+            if rid not in self.called:
+                self.parked_at[rid] = self.env.now
+                self.booked_wakes[rid] = 0
+                self.log.emit(self.env.now, "parked", rid, at=list(robot.xyz), held_bytes=held,
+                              base=self.front.last_base())
+                ev = self.calls[rid] = self.env.event()
+                yield ev
+                wake_s, wakes = wake_time_s(self.parked_at[rid], self.env.now, self.cfg.reserve_wake_interval_s)
+                if wake_s > self.env.now:
+                    yield self.env.timeout(wake_s - self.env.now)
+                self._book_listening(robot, wakes)
+                del self.parked_at[rid]
+                self.calls.pop(rid, None)
+                if not robot.alive:
+                    return
+            try:
+                joined = yield from self.transit(robot, on_mesh)
+            finally:
+                self.called.discard(rid)
+                self._fire_arrival()
+            if joined or not robot.alive:
+                return
+            self.stranded.add(rid)
+
+    def _holds_data(self, rid: int) -> bool:
+        return any(rid in msg.present for msg in self.mesh.in_flight_messages().values())
+
+    def _book_listening(self, robot: Robot, wakes: int) -> None:
+        new = wakes - self.booked_wakes.get(robot.id, 0)
+        if new <= 0 or not robot.alive:
+            return
+        self.booked_wakes[robot.id] = wakes
+        duration = new * self.cfg.reserve_listen_s
+        energy = robot.draw_state("radio_rx", duration)
+        self.log.emit(self.env.now, "reserve_listen", robot.id, wakeups=new, duration_s=duration, energy_wh=energy)
+
+    def settle(self) -> None:
+        """Book the listening windows of every robot still parked (call at the mission's end)."""
+        for rid in sorted(self.parked_at):
+            robot = self.front.robots[rid - 1]
+            if not robot.alive:
+                continue
+            wakes = int((self.env.now - self.parked_at[rid]) // self.cfg.reserve_wake_interval_s)
+            self._book_listening(robot, wakes)
+
+    def _fire_arrival(self) -> None:
+        ev, self.arrived = self.arrived, self.env.event()
+        ev.succeed()
+
+    def transit(self, robot: Robot, on_mesh: bool) -> Generator[simpy.Event, Any, bool]:
+        """Go to the front in one leg over the mapped floor, come back on the mesh and rejoin the front team.
+
+        Return whether it rejoined: a robot with no route that stands farther than two radio ranges behind the
+        front stays benched.
+        """
+        r = self.scenario.robots
+        front_x = self.front.front_x_m()
+        start = robot.xyz
+        route: list[XYZ] = []
+        if front_x is not None:
+            goal = front_x - 0.5 * self.join_m
+            route = transit_route(self.known, self.front.way_forward(robot, goal), self.limits)
+            bodies = np.asarray([*(rb.xyz for rb in self.front.robots if rb is not robot),
+                                 *(xyz for rid, xyz in self.claimed.items() if rid != robot.id)], dtype=float)
+            route = clear_end(self.known, route, start, bodies, self.limits)
+        hop_of: Callable[[XYZ, XYZ], Any] = robot.hop_trajectory
+        try:
+            cost = leg_cost(start, route, robot.mass_kg, roll_speed_mps=r.roll_speed_mps, roll_power_w=r.roll_power_w,
+                            roll_max_step_m=r.roll_max_step_m, attitude_time_s=r.attitude_time_s,
+                            reaction_wheel_power_w=r.reaction_wheel_power_w, avionics_power_w=r.avionics_power_w,
+                            isp_s=r.isp_s, hop_of=hop_of)
+        except InfeasibleHopError as exc:
+            route, cost = [], None
+            self.log.emit(self.env.now, "hop_refused", robot.id, reason=exc.reason, target=list(start),
+                          **{"from": list(start)})
+        if cost is not None and robot.propellant_kg - cost.propellant_kg < r.propellant_reserve_kg:
+            route, cost = [], None
+        end_x = route[-1][0] if route else start[0]
+        if front_x is not None and end_x < front_x - 2.0 * self.join_m:
+            self.log.emit(self.env.now, "no_hop", robot.id, reason="no transit leg to the front")
+            return False
+        if route and cost is not None:
+            robot.moving = True
+            self.claimed[robot.id] = route[-1]
+            try:
+                yield self.env.timeout(cost.duration_s)
+            finally:
+                robot.moving = False
+                self.claimed.pop(robot.id, None)
+            split = {"roll": robot.draw_energy(r.roll_power_w, cost.roll_s, "roll"),
+                     "reaction_wheels": robot.draw_energy(r.reaction_wheel_power_w, cost.attitude_s,
+                                                          "reaction_wheels"),
+                     "avionics": robot.draw_energy(r.avionics_power_w, cost.flight_s, "avionics")}
+            if not robot.alive:
+                return False
+            robot.propellant_kg -= cost.propellant_kg
+            robot.mass_kg -= cost.propellant_kg
+            robot.xyz = route[-1]
+            self.front.moved(robot)
+            self.log.emit(self.env.now, "transit", robot.id, **{"from": list(start), "to": list(robot.xyz)},
+                          steps=len(route), roll_m=cost.roll_m, hops=cost.hops, hop_m=cost.hop_m,
+                          duration_s=cost.duration_s, propellant_kg=cost.propellant_kg,
+                          propellant_left_kg=robot.propellant_kg, energy_wh=sum(split.values()),
+                          energy_split_wh=split, depth_m=self.cave.depth_m(robot.xyz[0], robot.xyz[1]))
+            robot.arrive()
+        if on_mesh:
+            self.mesh.move_node(robot.id, robot.xyz)
+            self.mesh.set_radio(robot.id, True, True)
+        else:
+            self.mesh.add_node(robot.id, robot.xyz)
+        self.benched.discard(robot.id)
+        self.released.discard(robot.id)
+        self.log.emit(self.env.now, "transit_end", robot.id, at=list(robot.xyz),
+                      depth_m=self.cave.depth_m(robot.xyz[0], robot.xyz[1]), base=self.front.last_base())
+        self.front.check_link("transit_end")
+        return True
