@@ -195,7 +195,7 @@ class RelayBases:
         return self.bases[-1][0]
 
     def front_x_m(self) -> float | None:
-        """Depth (x) of the foremost working robot outside the released, m (``None``: none)."""
+        """Depth (x) of the foremost working robot of the front team, m (``None``: no front team)."""
         xs = [rb.xyz[0] for rb in self.team.working() if rb.id not in self.released]
         return max(xs) if xs else None
 
@@ -275,7 +275,8 @@ class RelayBases:
         res = self.reserve
         if res is None:
             return
-        short = self.front_size - len(res.front_team()) - len(res.called)
+        fresh = [rb for rb in res.front_team() if rb.energy_wh > self.cfg.retire_energy_wh]
+        short = self.front_size - len(fresh) - len(res.called)
         if short > 0:
             res.call(short, why)
 

@@ -196,12 +196,14 @@ class Reserve:
             yield batch   # the released robots stand as a chain until their data has left them
         while True:
             on_mesh = rid in self.mesh.node_positions()
-            held = self.mesh.bytes_in_flight(rid) if on_mesh else 0
-            if on_mesh and not self._holds_data(rid):
+            held = self._held_bytes(rid) if on_mesh else 0
+            if on_mesh and not held:
                 self.mesh.remove_node(rid, "parked")
                 on_mesh = False
+                self.log.emit(self.env.now, "radio_off", rid, held_bytes=0, on_mesh=False)
             elif on_mesh and rid not in self.mesh.silent_nodes():
                 self.mesh.set_radio(rid, False, False)   # what it still holds waits with it
+                self.log.emit(self.env.now, "radio_off", rid, held_bytes=held, on_mesh=True)
             if rid not in self.called:
                 self.parked_at[rid] = self.env.now
                 self.booked_wakes[rid] = 0
@@ -228,6 +230,10 @@ class Reserve:
 
     def _holds_data(self, rid: int) -> bool:
         return any(rid in msg.present for msg in self.mesh.in_flight_messages().values())
+
+    def _held_bytes(self, rid: int) -> int:
+        """Bytes of the messages some of whose packets ``rid`` holds, B."""
+        return sum(msg.size_bytes for msg in self.mesh.in_flight_messages().values() if rid in msg.present)
 
     def _book_listening(self, robot: Robot, wakes: int) -> None:
         new = wakes - self.booked_wakes.get(robot.id, 0)

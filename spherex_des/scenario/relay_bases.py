@@ -108,3 +108,9 @@ class RelayBases(StrictModel):
     handoff_poll_s: float = field(
         60.0, "reserve: how often a robot handing its data on looks whether it has left", "s", gt=0.0, le=3600.0,
         bounds="up to an hour", source="assumed: a minute, a few 1 MiB messages' airtime")
+    retire_energy_wh: float = field(
+        0.0, "reserve: a front-team robot with less battery energy than this no longer counts towards the front "
+        "team's strength, so a fresh robot is called forward before it runs empty", "Wh", ge=0.0, le=1e5,
+        bounds="none to far beyond any robot's battery",
+        source="assumed: off (0), a robot counts until it runs empty (20 Wh took the 1 km, 40-robot deep_tube_bases "
+               "to 859 m against 987 m without)")
