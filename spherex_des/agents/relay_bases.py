@@ -35,13 +35,16 @@ from spherex_des.agents.reserve import Reserve
 from spherex_des.agents.robot import Robot
 from spherex_des.comms.transport.cable import Backbone
 from spherex_des.planning.connectivity import Adjacency
-from spherex_des.planning.hop_planner import HopPlan, PlannerLimits
+from spherex_des.planning.hop_planner import HopPlan, PlannerLimits, track_clear
 from spherex_des.planning.transit import transit_hop
+from spherex_des.planning.transit_leg import transit_route
 from spherex_des.relays.base_site import base_due, chain_hops, chain_path
 
 XYZ = tuple[float, float, float]
 #: Width of the depth bins the waypoints are kept in, m (a transit hop reads the bins within hop range).
 WAYPOINT_BIN_M = 10.0
+#: Nearest landings a new landing is joined to in the graph of flown tracks (``strategy: reserve``).
+JOIN_TRIES = 3
 
 
 class Released(Protocol):
@@ -157,6 +160,10 @@ class RelayBases:
         #: where each robot last landed (a node of :attr:`tracks`), m
         self.at: dict[int, XYZ] = {rb.id: rb.xyz for rb in team.robots}
         starts = [rb.xyz for rb in team.robots]
+        self.team_starts = starts
+        self._track_bins: dict[int, list[XYZ]] = {}
+        for p in starts:
+            self._track_bins.setdefault(math.floor(p[0] / WAYPOINT_BIN_M), []).append(p)
         self.tracks.add_nodes_from(starts)
         for i, a in enumerate(starts):
             for b in starts[i + 1:]:
@@ -199,6 +206,20 @@ class RelayBases:
         xs = [rb.xyz[0] for rb in self.team.working() if rb.id not in self.released]
         return max(xs) if xs else None
 
+    def goal_x_m(self) -> float | None:
+        """Where a robot called forward goes (x, m): half a radio range short of the chain's end, or, where the
+        chain is broken (a relay lost), into the gap: 0.9 radio range beyond the foremost robot of the front team
+        with a radio path to Base 0.  ``None`` without a front team."""
+        front = [rb for rb in self.team.working() if rb.id not in self.released]
+        if not front:
+            return None
+        end = max(rb.xyz[0] for rb in front)
+        linked = self.mesh.connected_to("base0")
+        xs = [rb.xyz[0] for rb in front if rb.id in linked]
+        if xs and end > max(xs) + self.join_m:
+            return max(xs) + 0.9 * self.join_m
+        return end - 0.5 * self.join_m
+
     def way_forward(self, robot: Robot, goal_x_m: float) -> list[XYZ]:
         """The way from where ``robot`` last landed to the deepest point no deeper than ``goal_x_m`` that the
         team's flown tracks reach, m (the start first; fewest metres along the tracks; ``[start]`` if none)."""
@@ -211,12 +232,59 @@ class RelayBases:
         path.reverse()
         return path
 
-    def moved(self, robot: Robot) -> None:
-        """Book ``robot``'s move from where it last landed to where it stands (a flown track)."""
-        a, b = self.at[robot.id], robot.xyz
-        if a != b:
-            self.tracks.add_edge(a, b, weight=math.hypot(a[0] - b[0], a[1] - b[1]))
-        self.at[robot.id] = b
+    def track_way(self, base_xyz: XYZ, layer: Robot) -> tuple[float, list[int]] | None:
+        """The cable's way along the team's flown tracks from a base to where ``layer`` stands: (m, ``[0, 1]``).
+
+        The shortest way along the tracks, straightened where a straight track is explored free floor within one
+        hop range (:func:`~spherex_des.planning.transit_leg.transit_route`).  A relay base stands on its layer's
+        landing point (a node of the tracks); Base 1 is joined to the nearest start point by a straight line.
+        ``None`` when the tracks do not join them.
+        """
+        if base_xyz in self.tracks:
+            src, lead = base_xyz, 0.0
+        else:
+            src = min(self.team_starts, key=lambda p: (math.hypot(p[0] - base_xyz[0], p[1] - base_xyz[1]), p))
+            lead = math.hypot(src[0] - base_xyz[0], src[1] - base_xyz[1])
+        try:
+            way = nx.dijkstra_path(self.tracks, src, self.at[layer.id], weight="weight")
+        except nx.NetworkXNoPath:
+            return None
+        length, here = lead, way[0]
+        for nxt in transit_route(self.known, way, self.limits):   # straight where the floor allows
+            length += math.hypot(nxt[0] - here[0], nxt[1] - here[1])
+            here = nxt
+        return length, [0, 1]
+
+    def moved(self, robot: Robot, via: Sequence[XYZ] = ()) -> None:
+        """Book ``robot``'s move from where it last landed to where it stands, through ``via`` (m; a transit leg's
+        steps), as flown tracks; join the new landing to the nearest landings of the others (:meth:`_join`)."""
+        a = self.at[robot.id]
+        for b in (*via, robot.xyz):
+            if a != b:
+                self.tracks.add_edge(a, b, weight=math.hypot(a[0] - b[0], a[1] - b[1]))
+            a = b
+        self._join(robot.xyz)
+        self.at[robot.id] = robot.xyz
+
+    def _join(self, xyz: XYZ) -> None:
+        """Join a landing to up to :data:`JOIN_TRIES` of the nearest landings within one hop range whose straight
+        track is explored free floor (so the tracks of different robots cross where they come close)."""
+        x = xyz[0]
+        reach = self.limits.hop_range_m
+        lo, hi = math.floor((x - reach) / WAYPOINT_BIN_M), math.floor((x + reach) / WAYPOINT_BIN_M)
+        near = [p for k in range(lo, hi + 1) for p in self._track_bins.get(k, ()) if p != xyz]
+        near.sort(key=lambda p: (math.hypot(p[0] - x, p[1] - xyz[1]), p))
+        here = np.asarray(xyz[:2], dtype=float)
+        joined = 0
+        for p in near:
+            d = math.hypot(p[0] - x, p[1] - xyz[1])
+            if d > reach or joined >= JOIN_TRIES:
+                break
+            if self.tracks.has_edge(xyz, p) or track_clear(self.known, here, np.asarray(p[:2], dtype=float),
+                                                            self.limits):
+                self.tracks.add_edge(xyz, p, weight=d)
+                joined += 1
+        self._track_bins.setdefault(math.floor(x / WAYPOINT_BIN_M), []).append(xyz)
 
     def benched_ids(self) -> AbstractSet[int]:
         """The robots out of the front team (``strategy: reserve``; a live view)."""
@@ -347,14 +415,11 @@ class RelayBases:
             layer = max(carriers, key=lambda rb: (rb.xyz[0], -rb.id))
         site = layer.xyz
         path = chain_path(pts, adj if adj is not None else self.radio(pts), 0, 1 + working.index(layer))
+        along = "chain"
         if path is None and self.reserve is not None:
-            # the cable follows spots the team stood on: the chain of now, or where its robots park or were lost
-            rest = [rb for rb in self.team.robots if rb not in working]
-            every = np.asarray([*pts, *(rb.xyz for rb in rest)], dtype=float)
-            path = chain_path(every, self.radio(every), 0, 1 + working.index(layer))
-            nodes = [*working, *rest]
-        else:
-            nodes = working
+            # the chain is broken (a relay lost): the cable is strung along the floor the team flew over
+            path = self.track_way(last_xyz, layer)
+            along = "tracks"
         if path is None:
             self._refuse(last_name, "the chain does not reach the last base", lander)
             return
@@ -382,12 +447,13 @@ class RelayBases:
             self.reserve.release(freed)
         else:
             self.released.update(released)
-        route = [last_name if i == 0 else str(nodes[i - 1].id) for i in path[1][:-1]] + [name]
+        route = ([last_name if i == 0 else str(working[i - 1].id) for i in path[1][:-1]] + [name]
+                 if along == "chain" else [last_name, "tracks", name])
         self.log.emit(self.env.now, "base_laid", layer.id, base=name, at=list(site),
                       depth_m=self.cave.depth_m(site[0], site[1]), previous=last_name, cable_length_m=cable_m,
                       cable_route=route, delivery=cfg.delivery, released=released, duration_s=cfg.lay_duration_s,
                       energy_wh=energy_wh, kit_kg=self.kit_kg if cfg.delivery == "carried" else 0.0,
-                      robot_mass_kg=layer.mass_kg)
+                      robot_mass_kg=layer.mass_kg, **({"cable_along": along} if self.reserve is not None else {}))
         self.refused_after = None
         self.team.check_link("base_laid")
         self._top_up("base laid")

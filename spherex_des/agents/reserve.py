@@ -43,14 +43,20 @@ class Front(Protocol):
     def front_x_m(self) -> float | None:
         """Depth (x) of the foremost robot of the front team, m (``None``: no front team)."""
 
+    def goal_x_m(self) -> float | None:
+        """Where a robot called forward goes (x), m (``None``: no front team)."""
+
     def way_forward(self, robot: Robot, goal_x_m: float) -> list[XYZ]:
         """The way along the team's flown tracks from where ``robot`` stands towards ``goal_x_m``, m (start first)."""
 
-    def moved(self, robot: Robot) -> None:
-        """Book ``robot``'s move to where it stands (a flown track)."""
+    def moved(self, robot: Robot, via: Sequence[XYZ] = ()) -> None:
+        """Book ``robot``'s move to where it stands through ``via`` (m), as flown tracks."""
 
     def last_base(self) -> str:
         """Name of the last base laid."""
+
+    def anchor_xyz(self) -> XYZ:
+        """Position of the last base laid, m."""
 
     def check_link(self, cause: str) -> None:
         """Recompute which working robots are cut off."""
@@ -224,9 +230,10 @@ class Reserve:
             finally:
                 self.called.discard(rid)
                 self._fire_arrival()
-            if joined or not robot.alive:
+            if joined == "joined" or not robot.alive:
                 return
-            self.stranded.add(rid)
+            if joined == "no leg":
+                self.stranded.add(rid)
 
     def _holds_data(self, rid: int) -> bool:
         return any(rid in msg.present for msg in self.mesh.in_flight_messages().values())
@@ -257,18 +264,18 @@ class Reserve:
         ev, self.arrived = self.arrived, self.env.event()
         ev.succeed()
 
-    def transit(self, robot: Robot, on_mesh: bool) -> Generator[simpy.Event, Any, bool]:
+    def transit(self, robot: Robot, on_mesh: bool) -> Generator[simpy.Event, Any, str]:
         """Go to the front in one leg over the mapped floor, come back on the mesh and rejoin the front team.
 
-        Return whether it rejoined: a robot with no route that stands farther than two radio ranges behind the
-        front stays benched.
+        Return ``"joined"``; ``"no leg"`` for a robot whose leg would end farther than two radio ranges behind
+        the front (it stays benched and is not called again); ``"behind"`` for one whose leg ended behind the
+        last base, laid while it was on its way (it parks there, back in the reserve).
         """
         r = self.scenario.robots
-        front_x = self.front.front_x_m()
+        goal = self.front.goal_x_m()
         start = robot.xyz
         route: list[XYZ] = []
-        if front_x is not None:
-            goal = front_x - 0.5 * self.join_m
+        if goal is not None:
             route = transit_route(self.known, self.front.way_forward(robot, goal), self.limits)
             bodies = np.asarray([*(rb.xyz for rb in self.front.robots if rb is not robot),
                                  *(xyz for rid, xyz in self.claimed.items() if rid != robot.id)], dtype=float)
@@ -286,9 +293,9 @@ class Reserve:
         if cost is not None and robot.propellant_kg - cost.propellant_kg < r.propellant_reserve_kg:
             route, cost = [], None
         end_x = route[-1][0] if route else start[0]
-        if front_x is not None and end_x < front_x - 2.0 * self.join_m:
+        if goal is not None and end_x < goal - 1.5 * self.join_m:
             self.log.emit(self.env.now, "no_hop", robot.id, reason="no transit leg to the front")
-            return False
+            return "no leg"
         if route and cost is not None:
             robot.moving = True
             self.claimed[robot.id] = route[-1]
@@ -302,17 +309,19 @@ class Reserve:
                                                           "reaction_wheels"),
                      "avionics": robot.draw_energy(r.avionics_power_w, cost.flight_s, "avionics")}
             if not robot.alive:
-                return False
+                return "lost"
             robot.propellant_kg -= cost.propellant_kg
             robot.mass_kg -= cost.propellant_kg
             robot.xyz = route[-1]
-            self.front.moved(robot)
+            self.front.moved(robot, route[:-1])
             self.log.emit(self.env.now, "transit", robot.id, **{"from": list(start), "to": list(robot.xyz)},
                           steps=len(route), roll_m=cost.roll_m, hops=cost.hops, hop_m=cost.hop_m,
                           duration_s=cost.duration_s, propellant_kg=cost.propellant_kg,
                           propellant_left_kg=robot.propellant_kg, energy_wh=sum(split.values()),
                           energy_split_wh=split, depth_m=self.cave.depth_m(robot.xyz[0], robot.xyz[1]))
             robot.arrive()
+            if robot.xyz[0] < self.front.anchor_xyz()[0]:
+                return "behind"
         if on_mesh:
             self.mesh.move_node(robot.id, robot.xyz)
             self.mesh.set_radio(robot.id, True, True)
@@ -323,4 +332,4 @@ class Reserve:
         self.log.emit(self.env.now, "transit_end", robot.id, at=list(robot.xyz),
                       depth_m=self.cave.depth_m(robot.xyz[0], robot.xyz[1]), base=self.front.last_base())
         self.front.check_link("transit_end")
-        return True
+        return "joined"
