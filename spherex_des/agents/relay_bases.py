@@ -17,6 +17,12 @@ again.  Ending at the front matters in a winding tube: a robot far behind the fr
 line to it, so one left just past the base would never move again.  A released robot in transit
 carries no new data and holds no one's link, so the brigade does not count it as cut off.  The planner's
 Case I anchor is the last base laid: a robot must keep its multi-hop path to it.
+
+That is ``strategy: fly_forward``.  With ``strategy: reserve`` only a front team explores (``front_robots``);
+the robots behind a new base and those beyond the front team's size are benched into the reserve
+(:mod:`~spherex_des.agents.reserve`), and :class:`RelayBases` keeps the front team at strength, calls one
+more (or leapfrogs a spare relay) when the front stalls, and keeps the graph of flown tracks the transit legs
+and, where the chain is broken, the cable follow.
 """
 
 from __future__ import annotations
