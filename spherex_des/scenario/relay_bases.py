@@ -81,17 +81,16 @@ class RelayBases(StrictModel):
         "behind a new base hand their data on and join them; parked robots are called forward, nearest first, to "
         "keep the front team at strength, and one more when the front stalls, and roll (hopping where the floor "
         "steps) over the mapped floor to the front in one transit leg",
-        source="assumed: fly_forward is this model's first strategy; reserve is the mission design of "
-               "docs/design-relays.md (Team strategy)")
+        source="assumed: fly_forward, this model's first (design-relays.md)")
     front_robots: int = field(
         0, "reserve: robots in the front team (explorers and the chain from the last base); 0: spacing_m / "
            "comms.range_m rounded up, plus 2 (trigger hops: spacing_hops plus 2)", ge=0, le=5000,
         bounds="none (derived) to the largest team",
-        source="assumed: a chain that spans one base spacing, plus an explorer and a spare")
+        source="assumed: a chain across one spacing, an explorer, a spare")
     front_robots_max: int = field(
         0, "reserve: most robots in the front team when stalls call more forward; 0: twice front_robots", ge=0,
         le=5000, bounds="none (derived) to the largest team",
-        source="assumed: a stall may need a longer chain round a bend, not the whole reserve")
+        source="assumed: a bend may need a longer chain, not the whole reserve")
     reserve_wake_interval_s: float = field(
         600.0, "reserve: a parked robot's radio is off; it wakes this often to listen for a call", "s", gt=0.0,
         le=86400.0, bounds="up to once a day",
@@ -112,5 +111,4 @@ class RelayBases(StrictModel):
         0.0, "reserve: a front-team robot with less battery energy than this no longer counts towards the front "
         "team's strength, so a fresh robot is called forward before it runs empty", "Wh", ge=0.0, le=1e5,
         bounds="none to far beyond any robot's battery",
-        source="assumed: off (0), a robot counts until it runs empty (20 Wh took the 1 km, 40-robot deep_tube_bases "
-               "to 859 m against 987 m without)")
+        source="assumed: off; 20 Wh cut the 1 km, 40-robot run (design-relays.md)")

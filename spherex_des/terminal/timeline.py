@@ -128,6 +128,14 @@ FORMATS: dict[str, Callable[[Event], str]] = {
                             f"{len(e['released'])} robots released"),
     "base_refused": lambda e: f"a base is due beyond {e['previous']} but cannot be laid: {e['reason']}",
     "transit_end": lambda e: f"joined the front past {e['base']} at depth {e['depth_m']:.1f} m",
+    "parked": lambda e: f"parked in reserve at {_xy(e['at'])} (last base {e['base']})",
+    "radio_off": lambda e: ("radio off, " + (f"{_mib(int(e['held_bytes']))} held aboard" if e["held_bytes"]
+                                             else "nothing held") + ("" if e["on_mesh"] else ", off the mesh")),
+    "reserve_called": lambda e: f"called forward from {_xy(e['at'])}: {e['reason']}",
+    "reserve_listen": lambda e: f"{e['wakeups']} wake-ups listened for a call",
+    "transit": lambda e: (f"transit {_xy(e['from'])} -> {_xy(e['to'])}: {e['roll_m']:.1f} m rolled, "
+                          f"{e['hops']} hops, {_dur(e['duration_s'])}"),
+    "front_hold": lambda e: "the front holds for a robot called forward",
     "msg_cabled": lambda e: (f"msg #{e['msg']} down the cable {e['base']} → {e['to']} "
                              f"({e['cable_m']:.0f} m) in {_dur(e['duration_s'])}"),
 }

@@ -148,6 +148,14 @@ class ReferenceTally(_Tally):
         elif kind == "msg_cabled":
             self.cabled += 1
             return False
+        elif kind == "transit":
+            self.transits += 1
+            self.transit_m += float(ev["roll_m"]) + float(ev["hop_m"])
+            self.propellant += float(ev["propellant_kg"])
+            return True
+        elif kind == "reserve_called":
+            self.calls += 1
+            return False
         elif kind == "map_mismatch":
             self.free_on_rock += int(ev["free_on_rock_cells"])
             self.rock_on_free += int(ev["rock_on_free_cells"])
