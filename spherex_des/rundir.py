@@ -12,12 +12,14 @@ Layout::
                           names relative to the run directory and pins by its SHA-256
         PARTIAL           present only while a run is going or after it was interrupted
 
-Every file but the event log is written to a temporary file in the same folder and moved into place
-with ``os.replace``, so a reader never sees half a file.  ``events.jsonl`` is streamed in place while
-the run goes on, in whole batches of lines, under the ``PARTIAL`` marker (written first, removed last):
-whatever stops the run, also SIGKILL or a full disk, the records written so far survive as a prefix of
-the run's log.  Only a kill in the middle of a write can leave its last line cut (no newline at its end);
-a full disk cannot (the file is cut back to its last whole batch).
+Every file but the event log and a streamed time series is written to a temporary file in the same
+folder and moved into place with ``os.replace``, so a reader never sees half a file.  ``events.jsonl``
+is streamed in place while the run goes on, in whole batches of lines, under the ``PARTIAL`` marker
+(written first, removed last): whatever stops the run, also SIGKILL or a full disk, the records written
+so far survive as a prefix of the run's log.  Only a kill in the middle of a write can leave its last
+line cut (no newline at its end); a full disk cannot (the file is cut back to its last whole batch).
+``run --stream`` streams ``timeseries.csv`` the same way: its rows go out with each batch of the log
+(so the two files stop near the same simulation time), and what was written stays as a prefix.
 """
 
 from __future__ import annotations
@@ -196,12 +198,13 @@ class RunWriter:
         self._created = not path.exists()
         path.mkdir(parents=True, exist_ok=True)
         self._events = path / "events.jsonl"
-        self._series_tmp = path / ".timeseries.csv.tmp"
+        self._series_path = path / "timeseries.csv"
         self._fd: int | None = None
         self._batch: bytes | None = None   # the batch being written, and the file offset where it begins
         self._batch_start = 0
-        self._series: Any = None
-        self._series_fh: IO[str] | None = None
+        self._series: Any = None   # csv.DictWriter of streamed rows into _series_text, or None
+        self._series_text = io.StringIO()   # streamed rows not yet written
+        self._series_fd: int | None = None
         self._snapshot_pool: ThreadPoolExecutor | None = None
         self._snapshot_jobs: list[Future[Path]] = []
         self._mode = file_mode()  # read once, here: snapshots are written on another thread
@@ -223,10 +226,11 @@ class RunWriter:
         """Remove what the writer has written (bad input found as the run was built) and the directory it made."""
         self.wait_snapshots()
         self._close_events()
-        if self._series_fh is not None:
-            self._series_fh.close()
-            self._series_fh = None
-        for name in (PARTIAL_MARKER, "scenario.yaml", self._events.name, self._series_tmp.name):
+        names = [PARTIAL_MARKER, "scenario.yaml", self._events.name]
+        if self._series is not None:
+            self._close_series()
+            names.append(self._series_path.name)
+        for name in names:
             (self.path / name).unlink(missing_ok=True)
         if (self.path / MAP_FOLDER).is_dir():
             import shutil
@@ -333,16 +337,52 @@ class RunWriter:
             if not is_storage_error(exc):
                 raise
             raise StorageError.from_os_error(self._events, exc) from None
+        self._write_series()
 
     def timeseries_row(self, row: dict[str, float]) -> None:
-        """Stream one time-series row to disk (for runs that do not keep rows in memory)."""
-        with self._writing(self.path / "timeseries.csv"):
-            if self._series is None:
-                self._series_fh = open(self._series_tmp, "w", encoding="utf-8", newline="")  # noqa: SIM115
-                self._series = csv.DictWriter(self._series_fh, fieldnames=list(TIMESERIES_COLUMNS),
-                                              lineterminator="\n")
-                self._series.writeheader()
-            self._series.writerow({k: row.get(k, "") for k in TIMESERIES_COLUMNS})
+        """Stream one time-series row (for runs that do not keep rows in memory).
+
+        ``timeseries.csv`` is created in place with its header at the first row; the rows go out to it
+        with the next batch of the event log (:meth:`take`) and at :meth:`finish`.
+        """
+        if self._series is None:
+            with self._writing(self._series_path):
+                self._series_fd = os.open(self._series_path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, self._mode)
+            self._series = csv.DictWriter(self._series_text, fieldnames=list(TIMESERIES_COLUMNS),
+                                          lineterminator="\n")
+            self._series.writeheader()
+            self._write_series()   # the header at once: a file cut back keeps it
+        self._series.writerow({k: row.get(k, "") for k in TIMESERIES_COLUMNS})
+
+    def _write_series(self) -> None:
+        """Append the streamed rows not yet written to ``timeseries.csv``, whole.
+
+        A write the machine refuses cuts the file back to its last whole row and raises
+        :class:`~spherex_des.storage_error.StorageError`.
+        """
+        if self._series_fd is None or not self._series_text.tell():
+            return
+        data = self._series_text.getvalue().encode("utf-8")
+        self._series_text.seek(0)
+        self._series_text.truncate()
+        fd = self._series_fd
+        start = os.lseek(fd, 0, os.SEEK_CUR)
+        view, done = memoryview(data), 0
+        try:
+            while done < len(data):
+                done += os.write(fd, view[done:])
+        except OSError as exc:
+            with contextlib.suppress(OSError):
+                os.ftruncate(fd, start)
+                os.lseek(fd, start, os.SEEK_SET)
+            if not is_storage_error(exc):
+                raise
+            raise StorageError.from_os_error(self._series_path, exc) from None
+
+    def _close_series(self) -> None:
+        if self._series_fd is not None:
+            fd, self._series_fd = self._series_fd, None
+            os.close(fd)
 
     def finish(self, metrics: dict[str, Any], rows: list[dict[str, float]], partial: bool) -> None:
         """Sync the event log and write metrics and time series.
@@ -361,17 +401,17 @@ class RunWriter:
         with self._writing(self._events):
             os.fsync(fd)
         self._close_events()
-        series = self.path / "timeseries.csv"
-        with self._writing(series):
-            if self._series_fh is not None:
-                for row in rows:
-                    self.timeseries_row(row)
-                self._series_fh.flush()
-                os.fsync(self._series_fh.fileno())
-                self._series_fh.close()
-                self._series_fh = None
-                os.replace(self._series_tmp, series)
-            else:
+        series = self._series_path
+        if self._series is not None:
+            for row in rows:
+                self.timeseries_row(row)
+            self._write_series()
+            if self._series_fd is not None:
+                with self._writing(series):
+                    os.fsync(self._series_fd)
+            self._close_series()
+        else:
+            with self._writing(series):
                 atomic_write_text(series, timeseries_csv(rows))
         with self._writing(self.path / "metrics.json"):
             atomic_write_text(self.path / "metrics.json", json.dumps(metrics, indent=2) + "\n")
@@ -391,19 +431,18 @@ class RunWriter:
     def abort(self, reason: str) -> None:
         """Leave the directory of a run that cannot finish consistent; never raises an OSError.
 
-        The queued snapshots are waited for (their errors dropped), ``events.jsonl`` is closed as written
-        (whole lines: a refused write was cut back), the temporary files are removed, and the ``PARTIAL``
-        marker says ``reason`` (when the disk takes it; the marker written at the start stays otherwise).
-        ``metrics.json`` and ``timeseries.csv`` are not written: the run has no end to measure.
+        The queued snapshots are waited for (their errors dropped), ``events.jsonl`` (and a streamed
+        ``timeseries.csv``) are closed as written (whole lines: a refused write was cut back), the temporary
+        files are removed, and the ``PARTIAL`` marker says ``reason`` (when the disk takes it; the marker
+        written at the start stays otherwise).  ``metrics.json`` is not written, nor a time series kept in
+        memory: the run has no end to measure.
         """
         with contextlib.suppress(Exception):
             self.wait_snapshots()
         with contextlib.suppress(OSError):
             self._close_events()
-        if self._series_fh is not None:
-            with contextlib.suppress(OSError):
-                self._series_fh.close()
-            self._series_fh = None
+        with contextlib.suppress(OSError):
+            self._close_series()
         for folder in (self.path, self.path / "snapshots"):
             with contextlib.suppress(OSError):
                 for entry in folder.iterdir():
@@ -412,4 +451,5 @@ class RunWriter:
                             entry.unlink()
         with contextlib.suppress(OSError):
             atomic_write_text(self.path / PARTIAL_MARKER, f"{reason}\nevents.jsonl holds the records written "
-                              "before (a prefix of the run's log); there is no metrics.json\n")
+                              "before (a prefix of the run's log), a streamed timeseries.csv its rows so far; "
+                              "there is no metrics.json\n")

@@ -77,6 +77,16 @@ def load_run(path: Path) -> RunData:
         If a file is missing or unreadable (the CLI turns it into exit code 2).
     """
     missing = [name for name in RUN_FILES if not (path / name).is_file()]
+    marker = path / PARTIAL_MARKER
+    if "metrics.json" in missing and marker.is_file():
+        # stopped before its end (killed, or a disk that filled up): say so, and what it keeps
+        try:
+            why = marker.read_text(encoding="utf-8", errors="replace").strip().splitlines()[0][:300]
+        except (OSError, IndexError):
+            why = "no reason given"
+        raise ScenarioError([Issue(str(path), "", f"a partial run stopped before its end ({why}): it has no "
+                                   "metrics.json to report; events.jsonl holds the records written so far")],
+                            "run directory")
     if missing:
         raise ScenarioError([Issue(str(path), "", f"not a run directory: missing {', '.join(missing)}")],
                             "run directory")

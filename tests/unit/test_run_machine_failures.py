@@ -31,9 +31,10 @@ BUSY = ("run", "paper_case2", "--quiet", "--set", "cave.resolution_m=0.05", "--s
         "--set", "mission.max_iterations=40")
 
 
-def _start_long_run(out: Path, env: dict[str, str], min_bytes: int = 20_000) -> subprocess.Popen[bytes]:
-    """Start the long run into ``out`` and return once its event log holds ``min_bytes``."""
-    proc = subprocess.Popen(cli(*LONG, "--out", str(out)), env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+def _start_long_run(out: Path, env: dict[str, str], min_bytes: int = 20_000, *extra: str) -> subprocess.Popen[bytes]:
+    """Start the long run (with ``extra`` arguments) into ``out``; return once its event log holds ``min_bytes``."""
+    proc = subprocess.Popen(cli(*LONG, *extra, "--out", str(out)), env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE)
     events = out / "events.jsonl"
     deadline = time.monotonic() + 90
     while time.monotonic() < deadline and not (events.exists() and events.stat().st_size >= min_bytes):
@@ -74,6 +75,41 @@ def test_sigterm_is_handled_like_ctrl_c_and_sigkill_keeps_a_prefix(tmp_path: Pat
     assert (term / "PARTIAL").exists() and not list(term.glob(".*.tmp"))
     # the same seed gives the same log: what the SIGKILL left is the start of it
     assert raw.startswith(kept)
+
+
+def _csv_rows(raw: bytes) -> list[str]:
+    """The whole lines of a streamed ``timeseries.csv`` (a kill in the middle of a write may cut the last)."""
+    return raw[:raw.rfind(b"\n") + 1].decode().splitlines()
+
+
+def test_a_sigkilled_streamed_run_keeps_its_time_series_so_far_and_no_temporary_file(
+        tmp_path: Path, cli_env: dict[str, str]) -> None:
+    killed = tmp_path / "killed"
+    proc = _start_long_run(killed, cli_env, 200_000, "--stream")
+    proc.send_signal(signal.SIGKILL)
+    proc.communicate(timeout=30)
+    assert proc.returncode == -signal.SIGKILL
+    assert not list(killed.rglob(".*.tmp")), sorted(p.name for p in killed.iterdir())
+    assert sorted(p.name for p in killed.iterdir()) == ["PARTIAL", "events.jsonl", "scenario.yaml", "timeseries.csv"]
+    series = _csv_rows((killed / "timeseries.csv").read_bytes())
+    assert series[0].startswith("t_s,") and len(series) > 2
+    events = (killed / "events.jsonl").read_bytes()
+    # the report says the run is partial (and why there are no figures), in one line, exit 2
+    report = subprocess.run(cli("report", str(killed)), env=cli_env, capture_output=True, timeout=60)
+    err = report.stderr.decode()
+    assert report.returncode == 2, err
+    assert "Traceback" not in err and "partial run" in err and "metrics.json" in err
+
+    # SIGTERM of the same run: its series (and log) begin with what the SIGKILL left
+    term = tmp_path / "terminated"
+    proc = _start_long_run(term, cli_env, len(events) + 1, "--stream")
+    proc.send_signal(signal.SIGTERM)
+    _, err_bytes = proc.communicate(timeout=60)
+    assert proc.returncode == 143, err_bytes.decode()
+    assert not list(term.rglob(".*.tmp"))
+    whole = (term / "timeseries.csv").read_bytes()
+    assert whole.endswith(b"\n") and whole.decode().splitlines()[:len(series)] == series
+    assert (term / "events.jsonl").read_bytes().startswith(events[:events.rfind(b"\n") + 1])
 
 
 @pytest.mark.slow
@@ -141,9 +177,29 @@ def test_a_full_disk_during_a_streamed_run_leaves_a_consistent_partial_directory
     assert code == 74, err
     assert f"cannot write {out / 'events.jsonl'}: No space left on device (ENOSPC)" in err
     assert "Traceback" not in err and len(err.strip().splitlines()) == 1
-    # the streamed time series' temporary file is gone; the log is cut back to its last whole batch
-    assert sorted(p.name for p in out.iterdir()) == ["PARTIAL", "events.jsonl", "scenario.yaml", "snapshots"]
+    # no temporary file; the streamed time series keeps its rows so far; the log is cut back to its last whole batch
+    assert sorted(p.name for p in out.iterdir()) == ["PARTIAL", "events.jsonl", "scenario.yaml", "snapshots",
+                                                     "timeseries.csv"]
+    assert (out / "timeseries.csv").read_bytes().endswith(b"\n")
     assert not list(out.rglob(".*.tmp"))
     raw = (out / "events.jsonl").read_bytes()
     assert 0 < len(raw) <= 150_000
     _whole_lines(raw)
+
+
+def test_a_full_disk_on_the_streamed_time_series_keeps_whole_rows(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "full"
+    _disk_with_room(monkeypatch, out / "timeseries.csv", 50_000)
+    code = main([*BUSY, "--stream", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 74, err
+    assert f"cannot write {out / 'timeseries.csv'}: No space left on device (ENOSPC)" in err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert not list(out.rglob(".*.tmp")) and (out / "PARTIAL").exists() and not (out / "metrics.json").exists()
+    raw = (out / "timeseries.csv").read_bytes()
+    # cut back to the last whole batch of rows: every line whole, with every column
+    assert 0 < len(raw) <= 50_000 and raw.endswith(b"\n")
+    lines = raw.decode().splitlines()
+    assert len(lines) > 1 and {line.count(",") for line in lines} == {lines[0].count(",")}
+    _whole_lines((out / "events.jsonl").read_bytes())
