@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 from collections.abc import Sequence
+from contextlib import AbstractContextManager, nullcontext
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -210,27 +211,35 @@ def handle(args: argparse.Namespace, ctx: Context) -> int:
 
     report: SweepReport | None = None
     resume_hint = f"continue with: spherex-des sweep {args.spec} --out {out} --resume"
-    try:
-        if args.quiet:
-            report = run_sweep(spec, out, executor, args.resume, spec_text, args.parquet, shown,
-                               keep_failed=args.keep_failed, rerun=args.rerun)
-        else:
-            ctx.out.print(f"sweep {spec.name}: {len(spec.points)} points x {spec.replications} replications = "
-                          f"{spec.n_runs} runs on {executor.name}; results in {out}", markup=False)
-            already = _already(out, args.keep_failed) if args.resume and not args.rerun else (0, 0)
-            with SweepProgress(ctx.out, spec.n_runs, *already) as progress:
+    # a running scheduler is reached first: one that cannot be is bad input, found before the sweep's
+    # directory, spec copy and store are made
+    from spherex_des.sweep.dask_cluster import DaskExecutor
+
+    session: AbstractContextManager[object] = nullcontext()
+    if isinstance(executor, DaskExecutor) and executor.scheduler is not None:
+        session = executor
+    with session:
+        try:
+            if args.quiet:
                 report = run_sweep(spec, out, executor, args.resume, spec_text, args.parquet, shown,
                                    keep_failed=args.keep_failed, rerun=args.rerun)
-    except KeyboardInterrupt:
-        what = "terminated (SIGTERM)" if terminated() else "interrupted"
-        ctx.err.print(f"{what}: the runs finished so far are stored in {out / STORE_NAME}; {resume_hint}",
-                      markup=False, highlight=False, soft_wrap=True)
-        return interrupted_exit_code()
-    except StorageError as exc:
-        ctx.err.print(f"spherex-des: {exc}; the sweep stopped, the runs stored before are kept in "
-                      f"{out / STORE_NAME}; free some space, then {resume_hint}",
-                      markup=False, highlight=False, soft_wrap=True)
-        return EXIT_WRITE_FAILED
+            else:
+                ctx.out.print(f"sweep {spec.name}: {len(spec.points)} points x {spec.replications} replications = "
+                              f"{spec.n_runs} runs on {executor.name}; results in {out}", markup=False)
+                already = _already(out, args.keep_failed) if args.resume and not args.rerun else (0, 0)
+                with SweepProgress(ctx.out, spec.n_runs, *already) as progress:
+                    report = run_sweep(spec, out, executor, args.resume, spec_text, args.parquet, shown,
+                                       keep_failed=args.keep_failed, rerun=args.rerun)
+        except KeyboardInterrupt:
+            what = "terminated (SIGTERM)" if terminated() else "interrupted"
+            ctx.err.print(f"{what}: the runs finished so far are stored in {out / STORE_NAME}; {resume_hint}",
+                          markup=False, highlight=False, soft_wrap=True)
+            return interrupted_exit_code()
+        except StorageError as exc:
+            ctx.err.print(f"spherex-des: {exc}; the sweep stopped, the runs stored before are kept in "
+                          f"{out / STORE_NAME}; free some space, then {resume_hint}",
+                          markup=False, highlight=False, soft_wrap=True)
+            return EXIT_WRITE_FAILED
     if not args.quiet:
         ctx.out.print(aggregate_table(spec, report.table, width=ctx.out.width))
     ok = report.stored - report.failed

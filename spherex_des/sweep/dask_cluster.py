@@ -22,6 +22,8 @@ from spherex_des.sweep.worker import RunOutcome, execute_run, failed_outcome
 
 #: Environment of the LocalCluster's worker processes: one thread per numeric library.
 SINGLE_THREADED_ENV = {"OMP_NUM_THREADS": 1, "MKL_NUM_THREADS": 1, "OPENBLAS_NUM_THREADS": 1}
+#: Seconds the client keeps trying to reach a running scheduler (``--scheduler``) before it is bad input.
+CONNECT_TIMEOUT_S = 20.0
 
 
 class DaskExecutor:
@@ -61,7 +63,7 @@ class DaskExecutor:
         if self.scheduler is not None:
             security = _tls_security(self.scheduler)
             try:
-                return None, Client(self.scheduler, timeout="20s", security=security)  # type: ignore[no-untyped-call]
+                return None, Client(self.scheduler, timeout=CONNECT_TIMEOUT_S, security=security)  # type: ignore[no-untyped-call]
             except (OSError, ValueError) as exc:   # no scheduler there, or not one (a refused or wrong address)
                 raise ScenarioError([Issue("--scheduler", "", f"cannot reach a Dask scheduler at {self.scheduler}: "
                                            f"{exc}")], "command-line input") from None
@@ -81,7 +83,14 @@ class DaskExecutor:
         return cluster, Client(cluster)  # type: ignore[no-untyped-call]
 
     def __enter__(self) -> DaskExecutor:
-        """Start (or connect to) the cluster once for several :meth:`run` calls."""
+        """Start (or connect to) the cluster once for several :meth:`run` calls.
+
+        Raises
+        ------
+        ScenarioError
+            On ``--scheduler``: a scheduler that cannot be reached, or a ``tls://`` one without usable
+            certificates.
+        """
         self._cluster, self.client = self._connect()
         return self
 

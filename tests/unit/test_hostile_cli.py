@@ -135,12 +135,18 @@ def test_good_scheduler_addresses_pass_the_check() -> None:
         ["", "", ""]
 
 
-@pytest.mark.slow
-def test_an_unreachable_scheduler_is_bad_input(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_an_unreachable_scheduler_is_bad_input_and_leaves_nothing(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                                                  monkeypatch: pytest.MonkeyPatch) -> None:
+    from spherex_des.sweep import dask_cluster
+
+    monkeypatch.setattr(dask_cluster, "CONNECT_TIMEOUT_S", 1.0)   # nothing listens on port 1 of the loopback
     spec = tmp_path / "sweep.yaml"
     spec.write_text("name: s\nscenario: paper_case1\nparameters:\n  robots.count: [2]\nreplications: 1\nseed: 1\n")
     code, text = cli(capsys, "sweep", str(spec), "--scheduler", "tcp://127.0.0.1:1", "--out", str(tmp_path / "o"))
     assert code == 2 and "--scheduler: cannot reach a Dask scheduler at tcp://127.0.0.1:1" in text
+    assert "Traceback" not in text
+    # the scheduler is reached before anything is written: no spec copy, no empty store, no tables
+    assert not (tmp_path / "o").exists()
 
 
 @pytest.mark.parametrize("config", [{}, {"distributed.comm.tls.ca-file": "/nonexistent/ca.pem",
@@ -154,7 +160,7 @@ def test_a_tls_scheduler_without_usable_certificates_is_bad_input(config: dict[s
     with dask.config.set(config):
         code, text = cli(capsys, "sweep", str(spec), "--scheduler", "tls://127.0.0.1:1", "--out", str(tmp_path / "o"))
     assert code == 2 and "--scheduler:" in text and "distributed.comm.tls" in text, text[-800:]
-    assert "Traceback" not in text
+    assert "Traceback" not in text and not (tmp_path / "o").exists()
 
 
 @pytest.mark.parametrize("name", ["timeseries.csv", "events.jsonl", "metrics.json"])
