@@ -48,11 +48,13 @@ def _stored(out: Path) -> list[tuple[int, int, str, dict[str, Any] | None]]:
             for r in rows]
 
 
-def _start_sweep(tmp_path: Path, env: dict[str, str], rows: int = 2) -> tuple[subprocess.Popen[bytes], Path]:
-    """A process-pool sweep in a subprocess, returned once ``rows`` runs are stored."""
+def _start_sweep(tmp_path: Path, env: dict[str, str], rows: int = 2,
+                 executor: str = "process") -> tuple[subprocess.Popen[bytes], Path]:
+    """A sweep of 60 runs in a subprocess (process pool, or a Dask LocalCluster on the loopback), returned once
+    ``rows`` runs are stored."""
     spec = _spec_file(tmp_path, {**SLOWER, "replications": 30})
     out = tmp_path / "out"
-    proc = subprocess.Popen(cli("sweep", str(spec), "--executor", "process", "--workers", "2", "--out", str(out),
+    proc = subprocess.Popen(cli("sweep", str(spec), "--executor", executor, "--workers", "2", "--out", str(out),
                                 "--quiet"), env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     deadline = time.monotonic() + 90
     while time.monotonic() < deadline:
@@ -90,6 +92,51 @@ def test_sigterm_of_a_sweep_is_handled_like_ctrl_c(tmp_path: Path, cli_env: dict
     _, alive = psutil.wait_procs(children, timeout=10)
     assert not [p for p in alive if p.status() != psutil.STATUS_ZOMBIE]
     assert len(_rows(out)) >= 2 and (out / "runs.csv").exists()
+
+
+def _gone(children: list[psutil.Process], timeout_s: float) -> list[psutil.Process]:
+    """The processes of ``children`` still alive (zombies aside) after up to ``timeout_s`` seconds."""
+    _, alive = psutil.wait_procs(children, timeout=timeout_s)
+    return [p for p in alive if p.status() != psutil.STATUS_ZOMBIE]
+
+
+@pytest.mark.slow
+def test_sigterm_of_a_dask_sweep_keeps_its_runs_and_leaves_no_process(tmp_path: Path, cli_env: dict[str, str]) -> None:
+    proc, out = _start_sweep(tmp_path, cli_env, executor="dask")
+    children = psutil.Process(proc.pid).children(recursive=True)
+    assert len(children) >= 2   # the two worker processes (their nannies and the scheduler live in the sweep)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 143, err.decode()
+    assert b"terminated (SIGTERM): the runs finished so far are stored in" in err
+    assert b"--resume" in err and b"Traceback" not in err
+    assert not _gone(children, 10)
+    assert len(_rows(out)) >= 2 and (out / "runs.csv").exists()
+
+
+@pytest.mark.slow
+def test_a_killed_dask_sweep_leaves_no_process_and_resume_runs_each_run_once(
+        tmp_path: Path, cli_env: dict[str, str]) -> None:
+    proc, out = _start_sweep(tmp_path, cli_env, rows=3, executor="dask")
+    children = psutil.Process(proc.pid).children(recursive=True)
+    assert len(children) >= 2
+    proc.kill()
+    proc.communicate(timeout=20)   # the output ends once no process holds it: the workers have gone
+    assert not _gone(children, 10)
+    kept = _stored(out)
+    assert len(kept) >= 3
+    spec = out.parent / "spec.yaml"
+    resumed = subprocess.run(cli("sweep", str(spec), "--executor", "dask", "--workers", "2", "--out", str(out),
+                                 "--resume", "--quiet"), env=cli_env, capture_output=True, timeout=300)
+    assert resumed.returncode == 0, resumed.stderr.decode()
+    assert f"60/60 runs stored ({len(kept)} from before, {60 - len(kept)} now)".encode() in resumed.stdout
+    after = _stored(out)
+    assert [r[0] for r in after] == list(range(60)) and {r[2] for r in after} == {"ok"}
+    assert [r for r in after if r[0] in {k[0] for k in kept}] == kept   # the stored runs were not run again
+    # equal to a clean serial sweep of the same spec
+    serial = tmp_path / "serial"
+    run_sweep(spec_from_data({**SLOWER, "replications": 30}, "spec.yaml"), serial, SerialExecutor())
+    assert after == _stored(serial)
 
 
 @pytest.fixture(scope="module")
