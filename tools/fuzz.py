@@ -10,20 +10,27 @@ path traversal), each given to ``validate``, a tiny ``run``, ``report`` or ``com
 run). Each case runs in its own process and folder with 5 s of CPU time (``RLIMIT_CPU``), 30 s of wall time (a
 process blocked on a FIFO uses no CPU) and a 1 GiB address-space limit (``RLIMIT_AS``). A case fails on a traceback
 or ``MemoryError`` in its output, on a hang past either limit or on death by a signal; ``--first K --cases 1``
-re-runs case ``K`` alone. Prints each failure with its reproducer, then the counts per exit code as JSON; exit 0
+re-runs case ``K`` alone. With ``--isolation fork`` (the default) each case is a child forked by a server that
+has imported the package once (``tools/fuzz_fork.py``, one per job); ``--isolation process`` starts a new
+interpreter per case, the reference (both give the same exit codes; a new interpreter costs about a second of
+imports per case). Prints each failure with its reproducer, then the counts per exit code as JSON; exit 0
 when no case failed, 1 otherwise.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import random
+import select
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from collections import Counter
 from collections.abc import Callable
@@ -47,6 +54,9 @@ HOSTILE_VALUES: list[Any] = [None, True, False, 0, -1, 1, 2**63, -(2**63), 10**4
                              ".nan", ".inf", "-.inf", "nan", "inf", "NaN", "1e999", "-0", "", "x", [], {}, [1, 2],
                              {"a": 1}, [[[[]]]], "[1,2", "{", "!!python/object:os.system", "0x10", "1_000",
                              "2026-01-01", "~", "*a", "&a x"]
+
+#: The fork server of ``--isolation fork``.
+FORK_SERVER = Path(__file__).resolve().with_name("fuzz_fork.py")
 
 #: A run directory's files a damaged copy may lose or have garbled.
 RUN_FILES = ["scenario.yaml", "events.jsonl", "metrics.json", "timeseries.csv", "PARTIAL", "snapshots/k0001.npz"]
@@ -412,19 +422,34 @@ class Outcome:
 FAILURE_MARKS = ("Traceback (most recent call last)", "MemoryError", "internal error")
 
 
+def case_env() -> dict[str, str]:
+    """The environment of a case: one thread per numerical library, no display, a wide terminal, fault handler."""
+    return {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
+            "MPLBACKEND": "Agg", "COLUMNS": "200", "PYTHONFAULTHANDLER": "1"}
+
+
+def judge(case: Case, returncode: int, text: str, seconds: float, timeout_s: float) -> Outcome:
+    """The outcome of a case that ended with ``returncode`` (negative: killed by that signal) and printed ``text``."""
+    if returncode < 0:
+        what = f"more than {timeout_s:g} s of CPU time" if -returncode == 24 else f"killed by signal {-returncode}"
+        return Outcome(case, f"signal {-returncode}", what, seconds)
+    for mark in FAILURE_MARKS:
+        if mark in text:
+            return Outcome(case, str(returncode), f"{mark!r} in the output:\n{text[-1500:]}", seconds)
+    return Outcome(case, str(returncode), "", seconds)
+
+
 def run_case(case: Case, base_run: Path | None, timeout_s: float, mem_bytes: int, wall_s: float) -> Outcome:
-    """Run one case in its own process and folder; judge its output.
+    """Run one case in a new interpreter (``--isolation process``, the reference) and folder; judge its output.
 
     ``timeout_s`` is CPU time (``RLIMIT_CPU``: a busy loop is killed by SIGXCPU); ``wall_s`` catches a process
     that blocks without using the CPU (a FIFO).  On a loaded machine wall time says little about a hang.
     """
-    env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
-           "MPLBACKEND": "Agg", "COLUMNS": "200", "PYTHONFAULTHANDLER": "1"}
     with tempfile.TemporaryDirectory(prefix="fuzz-") as tmp:
         folder = Path(tmp)
         prepare(case, folder, base_run)
         t0 = time.perf_counter()
-        proc = subprocess.Popen([sys.executable, "-m", "spherex_des", *case.argv], cwd=folder, env=env,
+        proc = subprocess.Popen([sys.executable, "-m", "spherex_des", *case.argv], cwd=folder, env=case_env(),
                                 stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                 preexec_fn=_limits(mem_bytes, timeout_s))
         try:
@@ -435,14 +460,81 @@ def run_case(case: Case, base_run: Path | None, timeout_s: float, mem_bytes: int
             return Outcome(case, "timeout", f"no exit within {wall_s:g} s (wall time)", time.perf_counter() - t0)
         seconds = time.perf_counter() - t0
     text = err.decode("utf-8", "replace") + out.decode("utf-8", "replace")
-    code = proc.returncode
-    if code < 0:
-        what = f"more than {timeout_s:g} s of CPU time" if -code == 24 else f"killed by signal {-code}"
-        return Outcome(case, f"signal {-code}", what, seconds)
-    for mark in FAILURE_MARKS:
-        if mark in text:
-            return Outcome(case, str(code), f"{mark!r} in the output:\n{text[-1500:]}", seconds)
-    return Outcome(case, str(code), "", seconds)
+    return judge(case, proc.returncode, text, seconds, timeout_s)
+
+
+class ForkServer:
+    """A ``tools/fuzz_fork.py`` process: the package imported once, one forked child per case."""
+
+    def __init__(self) -> None:
+        self.proc = subprocess.Popen([sys.executable, str(FORK_SERVER)], env=case_env(), stdin=subprocess.PIPE,
+                                     stdout=subprocess.PIPE)
+        assert self.proc.stdin is not None and self.proc.stdout is not None
+        self.requests, self.replies = self.proc.stdin, self.proc.stdout
+        ready = self.replies.readline()
+        if not ready.startswith(b"ready"):
+            raise RuntimeError(f"the fork server did not start (it said {ready!r})")
+
+    def run(self, request: dict[str, Any], wall_s: float) -> tuple[int, bool]:
+        """Run one case; its wait status and whether it was killed past ``wall_s`` seconds of wall time."""
+        self.requests.write(json.dumps(request).encode() + b"\n")
+        self.requests.flush()
+        pid = int(self.replies.readline())
+        ready, _, _ = select.select([self.replies], [], [], wall_s)
+        if not ready:
+            with contextlib.suppress(ProcessLookupError, PermissionError):
+                os.killpg(pid, signal.SIGKILL)   # the child leads its own session: its whole group
+        return int(self.replies.readline()), not ready
+
+    def close(self) -> None:
+        """End the server (it leaves when its request pipe closes)."""
+        self.requests.close()
+        self.proc.wait()
+        self.replies.close()
+
+
+def run_case_fork(case: Case, base_run: Path | None, timeout_s: float, mem_bytes: int, wall_s: float,
+                  server: ForkServer) -> Outcome:
+    """Run one case in a child forked by ``server`` (``--isolation fork``), in its own folder; judge its output."""
+    with tempfile.TemporaryDirectory(prefix="fuzz-") as tmp, tempfile.TemporaryDirectory(prefix="fuzz-io-") as io:
+        folder = Path(tmp)
+        prepare(case, folder, base_run)
+        out, err = Path(io) / "stdout", Path(io) / "stderr"
+        t0 = time.perf_counter()
+        status, timed_out = server.run({"cwd": str(folder), "stdout": str(out), "stderr": str(err),
+                                        "argv": case.argv, "mem_bytes": mem_bytes, "cpu_s": timeout_s}, wall_s)
+        seconds = time.perf_counter() - t0
+        if timed_out:
+            return Outcome(case, "timeout", f"no exit within {wall_s:g} s (wall time)", seconds)
+        text = err.read_text("utf-8", "replace") + out.read_text("utf-8", "replace")
+    return judge(case, os.waitstatus_to_exitcode(status), text, seconds, timeout_s)
+
+
+class CaseRunner:
+    """Runs cases in the chosen isolation from any number of threads (a fork server per thread)."""
+
+    def __init__(self, isolation: str, base_run: Path | None, timeout_s: float, mem_bytes: int,
+                 wall_s: float) -> None:
+        self.isolation, self.base_run = isolation, base_run
+        self.timeout_s, self.mem_bytes, self.wall_s = timeout_s, mem_bytes, wall_s
+        self.local = threading.local()
+        self.servers: list[ForkServer] = []
+        self.lock = threading.Lock()
+
+    def __call__(self, case: Case) -> Outcome:
+        if self.isolation == "process":
+            return run_case(case, self.base_run, self.timeout_s, self.mem_bytes, self.wall_s)
+        server = getattr(self.local, "server", None)
+        if server is None:
+            server = self.local.server = ForkServer()
+            with self.lock:
+                self.servers.append(server)
+        return run_case_fork(case, self.base_run, self.timeout_s, self.mem_bytes, self.wall_s, server)
+
+    def close(self) -> None:
+        """End the fork servers."""
+        for server in self.servers:
+            server.close()
 
 
 def make_base_run(folder: Path) -> Path:
@@ -465,22 +557,29 @@ def main(argv: list[str] | None = None) -> int:
                         help="wall-clock seconds a case may take (a process blocked without using the CPU)")
     parser.add_argument("--mem-mb", type=int, default=1024, help="address-space limit of a case, MiB")
     parser.add_argument("--jobs", type=int, default=1, help="cases run at once")
+    parser.add_argument("--isolation", choices=["fork", "process"], default="fork",
+                        help="fork: a child of a server that has imported the package (fast); process: a new "
+                             "interpreter per case (the reference)")
     args = parser.parse_args(argv)
     keys = _scenario_keys()
     cases = [draw_case(args.seed, k, keys) for k in range(args.first, args.first + args.cases)]
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="fuzz-base-") as tmp:
         base = make_base_run(Path(tmp)) if any(c.needs_run for c in cases) else None
-        with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
-            outcomes = list(pool.map(
-                lambda c: run_case(c, base, args.timeout, args.mem_mb << 20, args.wall_timeout), cases))
+        runner = CaseRunner(args.isolation, base, args.timeout, args.mem_mb << 20, args.wall_timeout)
+        try:
+            with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+                outcomes = list(pool.map(runner, cases))
+        finally:
+            runner.close()
     codes: Counter[str] = Counter(o.code for o in outcomes)
     kinds: Counter[str] = Counter(o.case.kind for o in outcomes)
     failures = [o for o in outcomes if o.failure]
     for o in failures:
         print(f"FAIL case {o.case.index} ({o.case.kind}, exit {o.code}): {o.failure}\n  reproduce: "
               f"{o.case.reproducer().replace('SEED', str(args.seed))}", flush=True)
-    summary = {"cases": len(outcomes), "seed": args.seed, "failures": len(failures),
+    summary = {"cases": len(outcomes), "seed": args.seed, "isolation": args.isolation, "jobs": args.jobs,
+               "failures": len(failures),
                "exit_codes": dict(sorted(codes.items())), "kinds": dict(sorted(kinds.items())),
                "slowest_s": round(max((o.seconds for o in outcomes), default=0.0), 2),
                "wall_s": round(time.perf_counter() - t0, 1)}

@@ -1,7 +1,9 @@
 """``tools/fuzz.py``: hostile input to the command line ends in a clear exit, never a traceback.
 
 The default suite runs 30 fast cases in this process (``validate`` and ``sweep --validate``, through the CLI's
-``main``); the slow suite runs 300 cases of every kind, each in its own process under the tool's limits.
+``main``) and CASES_FORKED cases of every kind in children of the fork server under the tool's limits; the
+slow suite checks on a seeded sample that the fork server and a new interpreter per case (the reference) give
+the same exit codes.
 """
 
 from __future__ import annotations
@@ -10,6 +12,8 @@ import contextlib
 import importlib.util
 import io
 import os
+import random
+import socket
 import sys
 from pathlib import Path
 from types import ModuleType
@@ -63,7 +67,54 @@ def test_fuzz_case_in_process(case: object, tmp_path: Path) -> None:
     assert code in (0, 2) and "Traceback" not in err.getvalue(), (case, err.getvalue()[-1500:])
 
 
-@pytest.mark.slow
-def test_fuzz_300_cases_in_subprocesses(capsys: pytest.CaptureFixture[str]) -> None:
-    code = fuzz.main(["--cases", "300", "--seed", "1", "--jobs", "2"])
+#: Cases of seed 1 the default suite runs in children of the fork server (every kind, two at a time).
+CASES_FORKED = 200
+
+
+def test_fuzz_cases_in_forked_children(capsys: pytest.CaptureFixture[str]) -> None:
+    code = fuzz.main(["--cases", str(CASES_FORKED), "--seed", "1", "--jobs", "2", "--isolation", "fork"])
     assert code == 0, capsys.readouterr().out[-3000:]
+
+
+def test_the_fork_server_reports_a_memory_failure_and_a_hang(tmp_path: Path) -> None:
+    server = fuzz.ForkServer()
+    try:
+        probe = fuzz.Case(0, "probe", ["validate", "paper_case1"])
+        ok = fuzz.run_case_fork(probe, None, 5.0, 1 << 30, 30.0, server)
+        assert (ok.code, ok.failure) == ("0", "")
+        # an address space smaller than what the server had mapped: the first allocation fails
+        starved = fuzz.run_case_fork(probe, None, 5.0, 64 << 20, 30.0, server)
+        assert starved.failure and ("MemoryError" in starved.failure or starved.code.startswith("signal"))
+        # a scheduler that takes the connection and never answers: the wall limit kills the child's group
+        with socket.socket() as listener:
+            listener.bind(("127.0.0.1", 0))
+            listener.listen(1)
+            spec = tmp_path / "spec.yaml"
+            spec.write_text("name: s\nscenario: paper_case1\nparameters:\n  robots.count: [2]\n"
+                            "replications: 1\nseed: 1\n", encoding="utf-8")
+            hang = fuzz.Case(1, "probe", ["sweep", str(spec), "--quiet", "--out", str(tmp_path / "o"),
+                                          "--scheduler", f"tcp://127.0.0.1:{listener.getsockname()[1]}"])
+            hung = fuzz.run_case_fork(hang, None, 5.0, 1 << 30, 2.0, server)
+        assert hung.code == "timeout" and "wall time" in hung.failure
+        again = fuzz.run_case_fork(probe, None, 5.0, 1 << 30, 30.0, server)   # the server goes on
+        assert (again.code, again.failure) == ("0", "")
+    finally:
+        server.close()
+    assert server.proc.returncode == 0
+
+
+@pytest.mark.slow
+def test_fork_and_process_isolation_give_the_same_exit_codes(tmp_path: Path) -> None:
+    keys = fuzz._scenario_keys()
+    sample = sorted(random.Random(22).sample(range(10_000), 40))
+    cases = [fuzz.draw_case(0, k, keys) for k in sample]
+    base = fuzz.make_base_run(tmp_path)
+    server = fuzz.ForkServer()
+    try:
+        forked = [fuzz.run_case_fork(c, base, 5.0, 1 << 30, 30.0, server) for c in cases]
+    finally:
+        server.close()
+    spawned = [fuzz.run_case(c, base, 5.0, 1 << 30, 30.0) for c in cases]
+    assert [(o.case.index, o.code, bool(o.failure)) for o in forked] == \
+        [(o.case.index, o.code, bool(o.failure)) for o in spawned]
+    assert len({o.code for o in spawned}) > 1   # the sample is not all of one exit code
