@@ -3,7 +3,10 @@
 Started by ``tools/fuzz.py --isolation fork`` (the default) as ``python tools/fuzz_fork.py``, one server per job.
 The server imports every ``spherex_des`` module and ``matplotlib.pyplot`` (what a fresh ``python -m spherex_des``
 spends most of its start-up on), stays single-threaded and never runs a case itself, so each child starts from
-the same freshly imported state a new interpreter would reach.  It reads one JSON request a line on its standard
+the same freshly imported state a new interpreter would reach.  The imported objects are frozen out of the
+garbage collector's reach (``gc.freeze``) before the first fork, so that a child's collections do not touch,
+and copy, the pages it shares with the server (without it a case that fails at once still costs 0.1 s of CPU
+in page copies).  It reads one JSON request a line on its standard
 input::
 
     {"cwd": "...", "stdout": "...", "stderr": "...", "argv": [...], "mem_bytes": N, "cpu_s": S}
@@ -21,6 +24,7 @@ from __future__ import annotations
 
 import contextlib
 import faulthandler
+import gc
 import importlib
 import json
 import os
@@ -119,6 +123,10 @@ def main() -> int:
     os.dup2(2, 1)
     os.close(null)
     loaded = preload()
+    # what the imports made goes to the collector's permanent generation: a child's collections do not walk
+    # it (each walk would write to, and so copy, every page the child shares with the server)
+    gc.collect()
+    gc.freeze()
     replies.write(f"ready {loaded}\n".encode())
     serve(requests, replies)
     return 0
