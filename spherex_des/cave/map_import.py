@@ -51,6 +51,17 @@ MAX_IMAGE_BYTES: Final = 64 << 20
 #: Pillow's own decompression-bomb error (at 1.8e8 pixels), so that the message is ours.
 MAX_IMAGE_PIXELS: Final = 150_000_000
 
+#: Cell sizes a map YAML may give, m: 0.1 mm is finer than any lidar or photogrammetry map of a tube floor
+#: (assumed); 10 m is ``cave.resolution_m``'s own upper bound (coarser than any robot or obstacle).  Within
+#: them, and with :data:`MAX_ORIGIN_M`, a point's cell index is a finite number.
+MIN_RESOLUTION_M: Final = 1e-4
+MAX_RESOLUTION_M: Final = 10.0
+
+#: Largest distance of the map origin's x or y from the frame's zero, m: the 100 km bound of
+#: ``cave.entrance_xy_m``, which lies in the same frame (assumed: a tube's map is drawn near its frame's zero,
+#: as ``map_server`` maps are).
+MAX_ORIGIN_M: Final = 1e5
+
 
 def check_regular_file(path: Path, what: str, max_bytes: int) -> None:
     """Refuse anything but a regular file of at most ``max_bytes`` (B), before it is opened.
@@ -128,13 +139,17 @@ def read_map_yaml(path: Path) -> dict[str, Any]:
     if not isinstance(image, str) or not image:
         raise MapFileError(f"{path}: required key 'image' (the PGM/PNG file name) is missing or not a string")
     resolution = _number(meta, "resolution", path)
-    if resolution <= 0:
-        raise MapFileError(f"{path}: 'resolution' must be positive (got {resolution})")
+    if not MIN_RESOLUTION_M <= resolution <= MAX_RESOLUTION_M:
+        raise MapFileError(f"{path}: 'resolution' must be between {MIN_RESOLUTION_M:g} and {MAX_RESOLUTION_M:g} m "
+                           f"a cell (got {resolution:g})")
     origin = meta.get("origin")
     if (not isinstance(origin, list) or len(origin) != 3
             or not all(_is_finite_number(v) for v in origin)):
         raise MapFileError(f"{path}: 'origin' must be a list of three numbers [x_m, y_m, yaw_rad] "
                            f"(got {_short(origin)})")
+    if any(abs(float(v)) > MAX_ORIGIN_M for v in origin[:2]):
+        raise MapFileError(f"{path}: 'origin' x and y must lie within {MAX_ORIGIN_M:g} m of the map frame's zero, "
+                           f"as cave.entrance_xy_m does (got {_short(origin)})")
     if abs(float(origin[2])) > 1e-12:
         raise MapFileError(f"{path}: 'origin' yaw {origin[2]} is not supported (only 0)")
     negate = meta.get("negate", 0)

@@ -56,7 +56,7 @@ def test_trinary_thresholds_and_negate() -> None:
 @pytest.mark.parametrize(("yaml_text", "needle"), [
     ("resolution: 0.1\norigin: [0, 0, 0]\n", "'image'"),
     ("image: m.pgm\norigin: [0, 0, 0]\n", "'resolution'"),
-    ("image: m.pgm\nresolution: -1\norigin: [0, 0, 0]\n", "'resolution' must be positive"),
+    ("image: m.pgm\nresolution: -1\norigin: [0, 0, 0]\n", "'resolution' must be between 0.0001 and 10 m a cell"),
     ("image: m.pgm\nresolution: 0.1\norigin: [0, 0]\n", "'origin'"),
     ("image: m.pgm\nresolution: 0.1\norigin: [0, 0, 0.5]\n", "yaw"),
     ("image: m.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nfree_thresh: 0.9\noccupied_thresh: 0.5\n", "thresholds"),

@@ -103,3 +103,18 @@ def test_integers_too_large_for_a_float_in_a_map_yaml_are_bad_input(tmp_path: Pa
     path.write_text("".join(f"{k}: {v}\n" for k, v in fields.items()))
     (tmp_path / "m.pgm").write_bytes(b"P5\n4 4\n255\n" + bytes([254]) * 16)
     assert key in map_issue(path)
+
+
+@pytest.mark.parametrize(("line", "key"), [("origin: [1.0e+308, 1.0e+308, 0]", "origin"),   # fuzz case 3564, seed 0
+                                           ("origin: [-1.5e+5, 0, 0]", "origin"),
+                                           ("origin: [0, 200000, 0]", "origin"),
+                                           ("resolution: 1.0e-320", "resolution"),
+                                           ("resolution: 11", "resolution")])
+def test_a_map_origin_or_cell_size_past_its_bounds_is_bad_input(tmp_path: Path, line: str, key: str) -> None:
+    path = tmp_path / "map.yaml"
+    fields = {"image": "m.pgm", "resolution": "0.1", "origin": "[0, 0, 0]"}
+    fields[key] = line.split(": ", 1)[1]
+    path.write_text("".join(f"{k}: {v}\n" for k, v in fields.items()))
+    (tmp_path / "m.pgm").write_bytes(b"P5\n4 4\n255\n" + bytes([254]) * 16)
+    message = map_issue(path, "cave.entrance_xy_m=[0.5,1.0]")
+    assert f"'{key}'" in message, message
