@@ -466,25 +466,44 @@ def run_case(case: Case, base_run: Path | None, timeout_s: float, mem_bytes: int
 class ForkServer:
     """A ``tools/fuzz_fork.py`` process: the package imported once, one forked child per case."""
 
-    def __init__(self) -> None:
-        self.proc = subprocess.Popen([sys.executable, str(FORK_SERVER)], env=case_env(), stdin=subprocess.PIPE,
-                                     stdout=subprocess.PIPE)
+    def __init__(self, command: list[str] | None = None) -> None:
+        self.proc = subprocess.Popen(command or [sys.executable, str(FORK_SERVER)], env=case_env(),
+                                     stdin=subprocess.PIPE, stdout=subprocess.PIPE)
         assert self.proc.stdin is not None and self.proc.stdout is not None
         self.requests, self.replies = self.proc.stdin, self.proc.stdout
-        ready = self.replies.readline()
-        if not ready.startswith(b"ready"):
+        # the replies are read from the descriptor into a buffer of our own: a reader's buffer could hold the
+        # next line already while the descriptor, which ``select`` waits on, has nothing more to give
+        self._fd, self._pending = self.replies.fileno(), b""
+        ready = self._line(None)
+        if ready is None or not ready.startswith(b"ready"):
             raise RuntimeError(f"the fork server did not start (it said {ready!r})")
+
+    def _line(self, timeout_s: float | None) -> bytes | None:
+        """The server's next reply line; None when none is complete within ``timeout_s`` seconds (None: wait)."""
+        deadline = None if timeout_s is None else time.monotonic() + timeout_s
+        while b"\n" not in self._pending:
+            if deadline is not None:
+                ready, _, _ = select.select([self._fd], [], [], max(0.0, deadline - time.monotonic()))
+                if not ready:
+                    return None
+            chunk = os.read(self._fd, 4096)
+            if not chunk:
+                raise RuntimeError(f"the fork server ended (exit status {self.proc.wait()})")
+            self._pending += chunk
+        line, _, self._pending = self._pending.partition(b"\n")
+        return line
 
     def run(self, request: dict[str, Any], wall_s: float) -> tuple[int, bool]:
         """Run one case; its wait status and whether it was killed past ``wall_s`` seconds of wall time."""
         self.requests.write(json.dumps(request).encode() + b"\n")
         self.requests.flush()
-        pid = int(self.replies.readline())
-        ready, _, _ = select.select([self.replies], [], [], wall_s)
-        if not ready:
-            with contextlib.suppress(ProcessLookupError, PermissionError):
-                os.killpg(pid, signal.SIGKILL)   # the child leads its own session: its whole group
-        return int(self.replies.readline()), not ready
+        pid = int(self._line(None) or b"")
+        status = self._line(wall_s)
+        if status is not None:
+            return int(status), False
+        with contextlib.suppress(ProcessLookupError, PermissionError):
+            os.killpg(pid, signal.SIGKILL)   # the child leads its own session: its whole group
+        return int(self._line(None) or b""), True
 
     def close(self) -> None:
         """End the server (it leaves when its request pipe closes)."""

@@ -2,8 +2,8 @@
 
 The default suite runs 30 fast cases in this process (``validate`` and ``sweep --validate``, through the CLI's
 ``main``) and CASES_FORKED cases of every kind in children of the fork server under the tool's limits; the
-slow suite checks on a seeded sample that the fork server and a new interpreter per case (the reference) give
-the same exit codes.
+slow suite runs 1,000 more and checks on a seeded sample that the fork server and a new interpreter per case
+(the reference) give the same exit codes.  The 10,000-case run is a documented command (docs/reliability.md).
 """
 
 from __future__ import annotations
@@ -76,6 +76,12 @@ def test_fuzz_cases_in_forked_children(capsys: pytest.CaptureFixture[str]) -> No
     assert code == 0, capsys.readouterr().out[-3000:]
 
 
+@pytest.mark.slow
+def test_fuzz_1000_more_cases_in_forked_children(capsys: pytest.CaptureFixture[str]) -> None:
+    code = fuzz.main(["--cases", "1000", "--first", str(CASES_FORKED), "--seed", "1", "--jobs", "2"])
+    assert code == 0, capsys.readouterr().out[-3000:]
+
+
 def test_the_fork_server_reports_a_memory_failure_and_a_hang(tmp_path: Path) -> None:
     server = fuzz.ForkServer()
     try:
@@ -101,6 +107,24 @@ def test_the_fork_server_reports_a_memory_failure_and_a_hang(tmp_path: Path) -> 
     finally:
         server.close()
     assert server.proc.returncode == 0
+
+
+#: A stand-in fork server that answers a request's two lines (a process id, a wait status) in one write, as the
+#: real one does when its child ends before the caller has read the first line.
+BOTH_LINES_AT_ONCE = ("import os, sys\nsys.stdout.buffer.write(b'ready 0\\n'); sys.stdout.flush()\n"
+                      "for line in sys.stdin.buffer:\n"
+                      "    os.write(1, f'{os.getpid()}\\n{2 << 8}\\n'.encode())\n")
+
+
+def test_a_status_that_comes_with_the_process_id_is_not_a_hang() -> None:
+    # found by the 10,000-case run: 7 instant cases were "no exit within 30 s", the status read into the
+    # reply pipe's buffer with the process id while the wait looked at the pipe itself
+    server = fuzz.ForkServer([sys.executable, "-c", BOTH_LINES_AT_ONCE])
+    try:
+        for _ in range(3):
+            assert server.run({"argv": []}, 5.0) == (2 << 8, False)
+    finally:
+        server.close()
 
 
 @pytest.mark.slow
