@@ -205,6 +205,8 @@ class RunWriter:
         self._series: Any = None   # csv.DictWriter of streamed rows into _series_text, or None
         self._series_text = io.StringIO()   # streamed rows not yet written
         self._series_fd: int | None = None
+        self._series_pending = b""   # rows being written to the file, and the file offset where they begin
+        self._series_start = 0
         self._snapshot_pool: ThreadPoolExecutor | None = None
         self._snapshot_jobs: list[Future[Path]] = []
         self._mode = file_mode()  # read once, here: snapshots are written on another thread
@@ -360,24 +362,31 @@ class RunWriter:
         A write the machine refuses cuts the file back to its last whole row and raises
         :class:`~spherex_des.storage_error.StorageError`.
         """
-        if self._series_fd is None or not self._series_text.tell():
-            return
-        data = self._series_text.getvalue().encode("utf-8")
-        self._series_text.seek(0)
-        self._series_text.truncate()
         fd = self._series_fd
-        start = os.lseek(fd, 0, os.SEEK_CUR)
-        view, done = memoryview(data), 0
+        if fd is None:
+            return
+        if self._series_text.tell():
+            if not self._series_pending:
+                self._series_start = os.lseek(fd, 0, os.SEEK_CUR)
+            self._series_pending += self._series_text.getvalue().encode("utf-8")
+            self._series_text.seek(0)
+            self._series_text.truncate()
+        data = self._series_pending
+        view = memoryview(data)
         try:
+            # from the file's offset: a write that Ctrl-C cut short goes on where it stopped, at the next call
+            done = os.lseek(fd, 0, os.SEEK_CUR) - self._series_start
             while done < len(data):
                 done += os.write(fd, view[done:])
         except OSError as exc:
+            self._series_pending = b""
             with contextlib.suppress(OSError):
-                os.ftruncate(fd, start)
-                os.lseek(fd, start, os.SEEK_SET)
+                os.ftruncate(fd, self._series_start)
+                os.lseek(fd, self._series_start, os.SEEK_SET)
             if not is_storage_error(exc):
                 raise
             raise StorageError.from_os_error(self._series_path, exc) from None
+        self._series_pending = b""
 
     def _close_series(self) -> None:
         if self._series_fd is not None:
