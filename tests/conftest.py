@@ -17,9 +17,11 @@ REPO = Path(__file__).resolve().parent.parent
 # Property and fuzz tests draw new examples on every local run (and keep the failures they find in
 # .hypothesis/); on CI (CI=true) they draw the same ones every time, so that a submission's result does not
 # depend on the luck of the draw.
-settings.register_profile("ci", derandomize=True, database=None)
-if os.environ.get("CI"):
-    settings.load_profile("ci")
+# No example has a deadline: a test checks values, never time (speed lives in benchmarks/), and on a loaded
+# machine Hypothesis's 200 ms default fails examples that are merely slow.
+settings.register_profile("local", deadline=None)
+settings.register_profile("ci", derandomize=True, database=None, deadline=None)
+settings.load_profile("ci" if os.environ.get("CI") else "local")
 
 
 @pytest.hookimpl(tryfirst=True)
