@@ -189,3 +189,69 @@ def test_a_graph_silenced_after_it_was_routed() -> None:
     reconnect(graph, xy, 3, 0.6)
     same_answer(routes.next_hops(graph, 0, "signal"), next_hops(graph, 0, "signal"))
     assert routes.incremental_runs == 1
+
+
+def edge_values(graph: nx.Graph) -> dict[frozenset[Hashable], dict[str, object]]:
+    return {frozenset((u, v)): dict(e) for u, v, e in graph.edges(data=True)}
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), n=st.sampled_from([3, 12, 40]), weight=st.sampled_from(["signal", "distance"]),
+       lag=st.integers(1, 3))
+def test_the_radio_graphs_patch_gives_the_comparisons_answer(seed: int, n: int, weight: Weight, lag: int) -> None:
+    """Routes patched from ``RadioGraph.touched_since`` (several updates apart, moves, joins, leaves, two radios at
+    one spot) equal Dijkstra's, and the radios it names cover every edge that changed."""
+    cfg = Comms(link_model="log_distance", routing_weight=weight)
+    radio = RadioGraph(cfg, None, (("base0", "base1"),))
+    rng = np.random.default_rng(seed)
+    positions: dict[Hashable, tuple[float, float, float]] = {"base0": (0.0, 0.0, 30.0), "base1": (0.0, 0.0, 0.0)}
+    for r in range(n):
+        positions[f"r{r}"] = (float(rng.uniform(1, 120)), float(rng.uniform(-3, 3)), 0.0)
+    radio.update(positions)
+    routes = IncrementalRoutes(min_nodes=0)
+    last = radio.graph()
+    version = radio.version
+    same_answer(routes.next_hops(last, "base0", weight), next_hops(last, "base0", weight))
+    for step in range(30):
+        for _ in range(lag):
+            kind = int(rng.integers(0, 8))
+            names = [k for k in positions if str(k).startswith("r")]
+            robot = names[int(rng.integers(0, len(names)))] if names else None
+            if robot is not None and kind < 5:
+                x, _, z = positions[robot]
+                positions[robot] = (x + float(rng.uniform(-10, 10)), float(rng.uniform(-3, 3)), z)
+            elif robot is not None and kind == 5 and len(names) > 1:
+                other = names[int(rng.integers(0, len(names)))]
+                positions[robot] = positions[other]
+            elif robot is not None and kind == 6:
+                positions.pop(robot)
+            else:
+                positions[f"n{step}"] = (float(rng.uniform(1, 120)), 0.0, 0.0)
+            radio.update(positions)
+        graph = radio.graph()
+        touched = radio.touched_since(version)
+        if touched is not None:
+            before, now = edge_values(last), edge_values(graph)
+            for edge in before.keys() | now.keys():
+                if before.get(edge) != now.get(edge):
+                    assert edge & touched, (edge, touched)
+        same_answer(routes.next_hops(graph, "base0", weight, touched), next_hops(graph, "base0", weight))
+        last, version = graph, radio.version
+
+
+def test_touched_since_forgets_rebuilds_and_old_versions() -> None:
+    radio = RadioGraph(Comms(), None, ())
+    positions: dict[Hashable, tuple[float, float, float]] = {f"r{r}": (float(r), 0.0, 0.0) for r in range(10)}
+    radio.update(positions)
+    first = radio.version
+    assert radio.touched_since(first) == frozenset()
+    positions["r3"] = (3.5, 0.0, 0.0)
+    radio.update(positions)
+    radio.update(positions)  # nothing moved: no new version
+    assert radio.version == first + 1 and radio.touched_since(first) == {"r3"}
+    assert radio.touched_since(first - 1) is None  # across the first build
+    assert radio.touched_since(radio.version + 1) is None
+    for k in range(70):
+        positions["r5"] = (5.0 + 0.01 * (k + 1), 0.0, 0.0)
+        radio.update(positions)
+    assert radio.touched_since(first) is None and radio.touched_since(radio.version - 3) == {"r5"}

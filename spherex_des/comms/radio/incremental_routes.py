@@ -5,9 +5,11 @@ relaxations in Python; on the dense graph of a large team that is most of a move
 changes only the mover's links.  :class:`IncrementalRoutes` keeps the last shortest-path tree and, for
 the next graph, repairs only what the change can reach (Ramalingam and Reps' dynamic update):
 
-1. the nodes whose links changed are found by comparing each node's neighbour dict with the last
-   graph's (a C-level comparison: an edge whose attribute dict is the same object or equal in value is
-   unchanged), and a small set of nodes that covers every changed edge is picked;
+1. the nodes whose links changed are those the caller names (``touched``: the radios that moved, joined or
+   left since the last graph, :meth:`~spherex_des.comms.radio.radio_graph.RadioGraph.touched_since`), or
+   else are found by comparing each node's neighbour dict with the last graph's (the reference,
+   :meth:`IncrementalRoutes._cover`: a C-level comparison, an edge whose attribute dict is the same object or
+   equal in value is unchanged, then a small set of nodes that covers every changed edge is picked);
 2. the nodes whose tree path runs through that cover lose their routes, and take as first estimate
    their best link to a node that kept its route;
 3. a Dijkstra over the heap of those estimates settles them again, and also lowers any other node that
@@ -31,6 +33,7 @@ from __future__ import annotations
 
 import heapq
 from collections.abc import Hashable, Mapping
+from collections.abc import Set as AbstractSet
 from typing import Any
 
 import networkx as nx
@@ -76,8 +79,15 @@ class IncrementalRoutes:
         self.incremental_runs = 0
 
     # -- the answer ---------------------------------------------------------------------------------
-    def next_hops(self, graph: nx.Graph, dst: Node, weight: Weight) -> tuple[dict[Node, Node], dict[Node, float]]:
-        """Next hops and route costs towards ``dst``, as :func:`~spherex_des.comms.radio.routing.next_hops`."""
+    def next_hops(self, graph: nx.Graph, dst: Node, weight: Weight,
+                  touched: AbstractSet[Node] | None = None) -> tuple[dict[Node, Node], dict[Node, float]]:
+        """Next hops and route costs towards ``dst``, as :func:`~spherex_des.comms.radio.routing.next_hops`.
+
+        ``touched``, when given, covers every edge that differs between ``graph`` and the graph this router
+        answered for last (each such edge has an end in it; nodes that joined or left are in it): the
+        update starts from those nodes instead of comparing every neighbour dict (:meth:`_cover`).  A set
+        that is too small gives wrong routes; ``None`` compares.
+        """
         if dst not in graph:
             self._valid = False
             return {}, {}
@@ -87,7 +97,7 @@ class IncrementalRoutes:
             return next_hops(graph, dst, weight)
         edges = graph.number_of_edges()
         if (self._valid and self._key == (dst, weight) and weight != "hops" and self._edges_now() == self._edges
-                and self._update(adj, dst, weight)):
+                and self._update(adj, dst, weight, touched)):
             self.incremental_runs += 1
             self._keep(adj, edges)
             return self._answer(adj)
@@ -142,10 +152,10 @@ class IncrementalRoutes:
                        and self._order(adj) == list(cost))
 
     # -- the update ---------------------------------------------------------------------------------
-    def _update(self, adj: Adj, dst: Node, weight: Weight) -> bool:
+    def _update(self, adj: Adj, dst: Node, weight: Weight, touched: AbstractSet[Node] | None = None) -> bool:
         """Repair the tree for ``adj``; ``False`` (state invalid) when the reference must run instead."""
         self._valid = False
-        cover = self._cover(adj)
+        cover = self._cover(adj) if touched is None else self._cover_of(adj, touched)
         if cover is None or dst in cover:
             return False
         if not cover:
@@ -267,6 +277,12 @@ class IncrementalRoutes:
                 out.append(node)
             i = j
         return out
+
+    def _cover_of(self, adj: Adj, touched: AbstractSet[Node]) -> set[Node] | None:
+        """:meth:`_cover` from the nodes the caller says were touched (those in either graph)."""
+        old = self._adj
+        cover = {u for u in touched if u in adj or u in old}
+        return None if 2 * len(cover) > len(adj) else cover
 
     def _cover(self, adj: Adj) -> set[Node] | None:
         """Nodes that touch every edge changed since the last graph (``None``: too many to repair)."""

@@ -12,6 +12,12 @@ positions mapping, then the fixed links) -- Dijkstra breaks ties by neighbour or
 routes, and therefore the event log, are the same too.  Attribute dicts are shared between the
 graphs handed out and must never be changed in place: :func:`~spherex_des.comms.radio.routing.replace_edge_data`
 gives an edge a new dict instead.
+
+Each graph handed out carries no more than its links; what changed between two of them is kept beside
+(:meth:`RadioGraph.touched_since`): the radios whose links may differ (those that moved, joined or left),
+a set that covers every changed edge.  A consumer that held the older graph (the routes,
+:class:`~spherex_des.comms.radio.incremental_routes.IncrementalRoutes`) patches those radios' edges instead of
+comparing every node's neighbour dict.
 """
 
 from __future__ import annotations
@@ -30,7 +36,10 @@ Node = Hashable
 XYZ = tuple[float, float, float]
 Point = tuple[float, ...]
 
-__all__ = ["RadioGraph"]
+__all__ = ["CHANGE_LOG", "RadioGraph"]
+
+#: How many updates back :meth:`RadioGraph.touched_since` can answer (older versions: ``None``).
+CHANGE_LOG = 64
 
 
 class RadioGraph:
@@ -59,6 +68,34 @@ class RadioGraph:
         self._fixed_cfg = config.model_copy(update={"link_model": "free_space", "rock_model": "none"})
         #: radios whose rows were evaluated by the last :meth:`update` (all of them after a rebuild)
         self.evaluated_rows = 0
+        #: counts the updates that changed a link (or may have): the version of the links now
+        self.version = 0
+        #: per version after the first kept one, the radios it touched (``None``: rebuilt)
+        self._log: list[frozenset[Node] | None] = []
+
+    # -- what changed -------------------------------------------------------------------------------
+    def touched_since(self, version: int) -> frozenset[Node] | None:
+        """Radios whose links may differ between the links of ``version`` and those of now.
+
+        Every edge (and every fixed link) that was added, removed or given new values since ``version``
+        has an end among them (those that moved, joined or left); ``None`` when that is not known (a
+        rebuild in between, or ``version`` older than :data:`CHANGE_LOG` updates).
+        """
+        back = self.version - version
+        if back < 0 or back > len(self._log):
+            return None
+        touched: set[Node] = set()
+        for step in self._log[len(self._log) - back:]:
+            if step is None:
+                return None
+            touched |= step
+        return frozenset(touched)
+
+    def _bump(self, touched: frozenset[Node] | None) -> None:
+        self.version += 1
+        self._log.append(touched)
+        if len(self._log) > CHANGE_LOG:
+            del self._log[0]
 
     # -- keeping the links up to date ---------------------------------------------------------------
     def update(self, positions: Mapping[Node, XYZ]) -> None:
@@ -68,7 +105,8 @@ class RadioGraph:
         if not self._nodes or nodes[: len(kept)] != kept:
             self._rebuild(positions)
             return
-        for gone in [n for n in self._nodes if n not in positions]:
+        gone_nodes = [n for n in self._nodes if n not in positions]
+        for gone in gone_nodes:
             for other in self._adj.pop(gone):
                 self._adj[other].pop(gone, None)
             del self._xyz[gone]
@@ -76,10 +114,13 @@ class RadioGraph:
         self._nodes = nodes
         self.evaluated_rows = len(changed)
         if not changed:
+            if gone_nodes:
+                self._bump(frozenset(gone_nodes))
             return
         if 2 * len(changed) > len(nodes):
             self._rebuild(positions)
             return
+        self._bump(frozenset([*gone_nodes, *(nodes[i] for i in changed)]))
         for i in changed:
             self._xyz[nodes[i]] = tuple(positions[nodes[i]])
             self._adj.setdefault(nodes[i], {})
@@ -114,6 +155,7 @@ class RadioGraph:
             self._adj[other] = {m: nbrs[m] for m in sorted(nbrs, key=index.__getitem__)}
 
     def _rebuild(self, positions: Mapping[Node, XYZ]) -> None:
+        self._bump(None)
         nodes = list(positions)
         self._nodes = nodes
         self._xyz = {n: tuple(xyz) for n, xyz in positions.items()}

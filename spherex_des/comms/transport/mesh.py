@@ -119,6 +119,11 @@ class Mesh:
         self._routes_memo: tuple[nx.Graph, tuple[Node, int], dict[Node, Node], dict[Node, float]] | None = None
         #: the routes of the last graph, repaired for the next one (Dijkstra's answer, see its module)
         self._router = IncrementalRoutes()
+        #: the last graph built that is the radio links alone (no optical links, delivery points or silenced
+        #: radios), with the version of :attr:`radio` it shows
+        self._plain: tuple[nx.Graph, int] | None = None
+        #: the version of :attr:`radio` the router answered for last, if that graph was plain
+        self._routed_version: int | None = None
         self.generated_bytes = 0
         self.delivered_bytes = 0
         self.dropped_bytes = 0
@@ -187,10 +192,14 @@ class Mesh:
         """
         self.radio.update(positions)
         graph = self.radio.graph()
+        plain = not self.silent
         if self.optical is not None:
             add_optical_edges(graph, self.optical(positions), self.config)
+            plain = False
         if self.backbone is not None and self.backbone.bases:
             merge_delivery_points(graph, self.backbone.sink, self.backbone.bases, self.config.routing_weight)
+            plain = False
+        self._plain = (graph, self.radio.version) if plain else None
         return graph
 
     def refresh_topology(self) -> None:
@@ -271,7 +280,13 @@ class Mesh:
         memo = self._routes_memo
         if memo is not None and memo[0] is graph and memo[1] == key:
             return memo[2], memo[3]
-        nxt, cost = self._router.next_hops(graph, self.sink, self.config.routing_weight)
+        # from one plain graph to the next, the radios that moved, joined or left cover every changed link
+        plain = self._plain
+        version = plain[1] if plain is not None and plain[0] is graph and plain[1] == self.radio.version else None
+        touched = (self.radio.touched_since(self._routed_version)
+                   if version is not None and self._routed_version is not None else None)
+        nxt, cost = self._router.next_hops(graph, self.sink, self.config.routing_weight, touched)
+        self._routed_version = version
         self._routes_memo = (graph, key, nxt, cost)
         return nxt, cost
 
