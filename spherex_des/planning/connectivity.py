@@ -21,6 +21,7 @@ import numpy.typing as npt
 from spherex_des.cave.grid import CaveMap
 from spherex_des.comms.radio.links import disk_adjacency, disk_rows, link_adjacency, link_adjacency_to, link_rows
 from spherex_des.comms.radio.rock_memo import blocked_memo
+from spherex_des.planning.adjacency_memo import AdjacencyMemo
 from spherex_des.planning.touched_components import touched_components
 from spherex_des.scenario.comms import Comms
 
@@ -132,8 +133,14 @@ class DiskModel:
 
     def __init__(self, range_m: float) -> None:
         self.range_m = range_m
+        #: the last matrix, re-evaluated in the rows of new positions only (links are a function of distance)
+        self.memo = AdjacencyMemo(self.rows, self.full)
 
     def __call__(self, positions: npt.NDArray[np.float64]) -> npt.NDArray[np.bool_]:
+        return self.memo(positions)
+
+    def full(self, positions: npt.NDArray[np.float64]) -> npt.NDArray[np.bool_]:
+        """The matrix evaluated in full (:func:`~spherex_des.comms.radio.links.disk_adjacency`; the reference)."""
         return disk_adjacency(positions, self.range_m)
 
     def rows(self, positions: npt.NDArray[np.float64], rows: npt.ArrayLike) -> npt.NDArray[np.bool_]:
@@ -181,6 +188,10 @@ class DiskRockModel(DiskModel):
         self.rock = blocked_memo(cave)  # the traversal, each segment once (shared with the mesh)
 
     def __call__(self, positions: npt.NDArray[np.float64]) -> npt.NDArray[np.bool_]:
+        return self.full(positions)
+
+    def full(self, positions: npt.NDArray[np.float64]) -> npt.NDArray[np.bool_]:
+        """The matrix in full (a pair's rock depends on which end comes first: no memo)."""
         xyz = np.asarray(positions, dtype=float).reshape(-1, 3)
         adj = disk_adjacency(xyz, self.range_m)
         i, j = np.nonzero(np.triu(adj, 1))
@@ -269,6 +280,39 @@ class BudgetModel:
 
 #: Graphs up to this many nodes are labelled by a plain search (cheaper than building a sparse matrix).
 SMALL_GRAPH_NODES = 64
+#: Larger graphs with more than this many links per node on average are labelled by a search over the dense
+#: matrix (:func:`_dense_components`; building the sparse matrix costs more); sparser ones go to scipy.
+DENSE_LINKS_PER_NODE = 16
+
+
+def _dense_components(adj: npt.NDArray[np.bool_]) -> tuple[int, npt.NDArray[np.int64]]:
+    """:func:`_components` by a breadth-first search over the rows of the dense matrix (fast path).
+
+    From the lowest node not labelled yet, each step ORs the rows of the nodes reached last (numpy, O(n) per
+    node reached), so a component costs its size times ``n`` and one Python step per hop of its depth; the
+    labels are those of :func:`_components` (by each component's lowest node).
+    """
+    n = len(adj)
+    sym = np.asarray(adj, dtype=bool)
+    sym = sym | sym.T
+    label = np.full(n, -1, dtype=np.int64)
+    n_comp = 0
+    seed = 0
+    while True:
+        reached = np.zeros(n, dtype=bool)
+        reached[seed] = True
+        frontier = np.asarray([seed], dtype=np.int64)
+        while frontier.size:
+            new = sym[frontier].any(axis=0)
+            new &= ~reached
+            reached |= new
+            frontier = np.flatnonzero(new)
+        label[reached] = n_comp
+        n_comp += 1
+        rest = np.flatnonzero(label[seed:] < 0)
+        if not rest.size:
+            return n_comp, label
+        seed += int(rest[0])
 
 
 def _components(adj: npt.NDArray[np.bool_]) -> tuple[int, npt.NDArray[np.int64]]:
@@ -276,11 +320,14 @@ def _components(adj: npt.NDArray[np.bool_]) -> tuple[int, npt.NDArray[np.int64]]
 
     Labels count from 0 in the order of each component's lowest node, as
     :func:`scipy.sparse.csgraph.connected_components` numbers them (a link in either direction
-    counts).  Small graphs are searched in plain Python, larger ones go to scipy.
+    counts).  Small graphs are searched in plain Python, larger dense ones over their matrix
+    (:func:`_dense_components`), the others go to scipy.
     """
     n = len(adj)
     if n == 0:
         return 0, np.zeros(0, dtype=np.int64)
+    if n > SMALL_GRAPH_NODES and int(np.count_nonzero(adj)) > DENSE_LINKS_PER_NODE * n:
+        return _dense_components(adj)
     if n > SMALL_GRAPH_NODES:
         from scipy.sparse import csr_matrix  # only large graphs: a run of a few robots never imports scipy
         from scipy.sparse.csgraph import connected_components
