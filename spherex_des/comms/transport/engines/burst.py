@@ -97,6 +97,25 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
                 passed_at.setdefault(node, set()).add(m)
         self._passed_at = passed_at
 
+    def _may_send(self) -> set[Node]:
+        """The nodes with packets queued and every node downstream of them (on the mesh, not the sink).
+
+        :meth:`_plan_node` does nothing for a node with an empty queue that receives nothing, and only the
+        next hops of nodes with a train receive; leaving the others out before the sort keeps the order of
+        the rest.
+        """
+        mesh = self.mesh
+        positions, sink, next_hop, queues = mesh.positions, mesh.sink, mesh.next_hop, self.queues
+        out: set[Node] = set()
+        for node, queue in queues.items():
+            if not queue:
+                continue
+            hop: Node | None = node
+            while hop is not None and hop not in out and hop != sink and hop in positions and hop in queues:
+                out.add(hop)
+                hop = next_hop.get(hop)
+        return out
+
     def _plan_node(self, node: Node, queue: NodeQueue, parts: list[Part], plan: Plan[Part]) -> None:
         """The train of ``node``: its queued packets, then those ``parts`` bring, up to the lookahead."""
         mesh, cfg, t0 = self.mesh, self.mesh.config, self._t0
@@ -341,8 +360,11 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
     def _last_seq(self) -> IntArray:
         """``out[m]``: sequence number of message ``m``'s last packet (-1 for messages not in flight)."""
         out = np.full(self.mesh.last_id + 1, -1, dtype=np.int64)
-        for m, msg in self.mesh.in_flight.items():
-            out[m] = msg.packets - 1
+        in_flight = self.mesh.in_flight
+        n = len(in_flight)
+        if n:   # one assignment, not one numpy item write per message
+            ids = np.fromiter(in_flight, dtype=np.int64, count=n)
+            out[ids] = np.fromiter((msg.packets for msg in in_flight.values()), dtype=np.int64, count=n) - 1
         return out
 
     # -- committing -------------------------------------------------------------------------------

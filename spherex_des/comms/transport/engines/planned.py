@@ -24,7 +24,7 @@ and cuts the plan at its horizon; :meth:`PlannedEngine._commit` hands each node'
 from __future__ import annotations
 
 import math
-from collections.abc import Hashable
+from collections.abc import Hashable, Iterable
 from dataclasses import dataclass, field
 from typing import Any, Generic, Protocol, TypeVar
 
@@ -211,7 +211,7 @@ class PlannedEngine(Generic[Q, F, A]):
         mesh = self.mesh
         self._begin_plan()
         plan: Plan[A] = Plan(shares)
-        for node in sorted((n for n in self.queues if n in mesh.positions and n != mesh.sink), key=mesh.order_key):
+        for node in sorted(self._may_send(), key=mesh.order_key):
             self._plan_node(node, self.queues[node], plan.incoming.pop(node, []), plan)
         self._plan_records(plan)
         if self._horizon_by_backlog():
@@ -219,6 +219,15 @@ class PlannedEngine(Generic[Q, F, A]):
         else:
             self._cut_at_horizon(plan.events, plan.records, shares, present)
         self._end_plan()
+
+    def _may_send(self) -> Iterable[Node]:
+        """The nodes a plan goes through (in any order: :meth:`_plan` sorts them): every node on the mesh but the sink.
+
+        An engine whose :meth:`_plan_node` does nothing for a node with nothing queued that receives nothing
+        may leave such nodes out (:meth:`~spherex_des.comms.transport.engines.burst.BurstEngine._may_send`).
+        """
+        mesh = self.mesh
+        return [n for n in self.queues if n in mesh.positions and n != mesh.sink]
 
     def _commit(self, t_s: float) -> None:
         """Write the planned state at ``t_s`` back into the queues and the messages; the next plan starts at ``t_s``."""
