@@ -1,4 +1,9 @@
-"""``python -m benchmarks.plot_scaling [RESULTS.json]``: log-log plot of the ``scaling`` rows (docs/scaling.png)."""
+"""``python -m benchmarks.plot_scaling [RESULTS.json]``: log-log plot of the ``scaling`` rows (docs/scaling.png).
+
+Left: against the team size, the CPU time per SimPy event (the code before beside it when the rows have it,
+and the 2x bound over the 10-robot cost), the wall time and the peak RSS.  Right: against the tube length
+(10 robots), the wall time and the peak RSS.
+"""
 
 from __future__ import annotations
 
@@ -15,19 +20,34 @@ OUT = Path(__file__).resolve().parents[1] / "docs" / "scaling.png"
 
 
 def main(argv: list[str]) -> int:
-    """Read the rows, draw wall time and peak RSS against robots and tube length, write the PNG."""
+    """Read the rows, draw the two panels, write the PNG."""
     path = Path(argv[0]) if argv else Path(__file__).with_name("results") / "latest.json"
     rows = [r for r in json.loads(path.read_text(encoding="utf-8"))["rows"] if r["case"] == "scaling"]
-    fig, axes = plt.subplots(1, 2, figsize=(9, 3.6))
-    for ax, axis, key, label in ((axes[0], "robots", "robots", "robots (1 km tube)"),
-                                 (axes[1], "length", "length_m", "tube length, m (10 robots)")):
-        pts = sorted((r[key], r["wall_s"], r["peak_rss_mib"]) for r in rows if r["axis"] == axis)
-        xs = [p[0] for p in pts]
-        ax.loglog(xs, [p[1] for p in pts], "o-", label="wall time, s")
-        ax.loglog(xs, [p[2] for p in pts], "s--", label="peak RSS, MiB")
-        ax.set_xlabel(label)
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend()
+    team = sorted((r for r in rows if r["axis"] == "robots"), key=lambda r: r["robots"])
+    if not team:
+        sys.stderr.write(f"{path}: no scaling rows on the robots axis\n")
+        return 2
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    ax = axes[0]
+    xs = [r["robots"] for r in team]
+    ax.loglog(xs, [r["cpu_us_per_event"] for r in team], "o-", label="CPU per SimPy event, us")
+    if all("old_cpu_us_per_event" in r for r in team):
+        ax.loglog(xs, [r["old_cpu_us_per_event"] for r in team], "o:", color="grey",
+                  label="CPU per event, us (code before)")
+    ax.loglog(xs, [2.0 * team[0]["cpu_us_per_event"]] * len(xs), "k--", lw=0.8, label="2x the 10-robot cost")
+    ax.loglog(xs, [r["wall_s"] for r in team], "^-", label="wall time, s")
+    ax.loglog(xs, [r["peak_rss_mib"] for r in team], "s--", label="peak RSS, MiB")
+    ax.set_xlabel("robots (1 km tube; 1,000 robots: 1 iteration)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    ax = axes[1]
+    length = sorted((r["length_m"], r["wall_s"], r["peak_rss_mib"]) for r in rows if r["axis"] == "length")
+    if length:
+        ax.loglog([p[0] for p in length], [p[1] for p in length], "^-", label="wall time, s")
+        ax.loglog([p[0] for p in length], [p[2] for p in length], "s--", label="peak RSS, MiB")
+    ax.set_xlabel("tube length, m (10 robots)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
     fig.suptitle("deep_tube, 2 iterations, no mirrors or faults")
     fig.tight_layout()
     fig.savefig(OUT, dpi=100)

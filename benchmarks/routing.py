@@ -5,8 +5,10 @@ model (a 20 m disk, so the graph is nearly complete, as at the front of that sce
 time; after every move the mesh's graph comes from :class:`~spherex_des.comms.radio.radio_graph.RadioGraph`
 (not timed) and both :func:`~spherex_des.comms.radio.routing.next_hops` and
 :class:`~spherex_des.comms.radio.incremental_routes.IncrementalRoutes` route it to Base 0, in alternating
-order, their answers compared.  A round's figure is the full time over the incremental time of its moves;
-the row gives the median and spread of the rounds, and the share of moves the update answered itself.
+order, their answers compared; the update is given the radios that moved, as the mesh gives them
+(:meth:`~spherex_des.comms.radio.radio_graph.RadioGraph.touched_since`).  A round's figure is the full time
+over the incremental time of its moves; the row gives the median and spread of the rounds, and the share of
+moves the update answered itself.
 """
 
 from __future__ import annotations
@@ -40,6 +42,7 @@ def one_round(n: int, moves: int, seed: int) -> tuple[float, float, int]:
     router = IncrementalRoutes()
     radio.update(positions)
     router.next_hops(radio.graph(), "base0", comms.routing_weight)
+    version = radio.version
     full = incremental = 0.0
     for step in range(moves):
         robot = f"robot{int(rng.integers(1, n + 1))}"
@@ -47,9 +50,11 @@ def one_round(n: int, moves: int, seed: int) -> tuple[float, float, int]:
         positions[robot] = (float(np.clip(x + rng.uniform(-2, 6), 1, 40)), float(rng.uniform(-4, 4)), z)
         radio.update(positions)
         graph = radio.graph()
+        touched = radio.touched_since(version)
+        version = radio.version
         for side in ((0, 1) if step % 2 else (1, 0)):
             t0 = time.perf_counter()
-            got = router.next_hops(graph, "base0", comms.routing_weight) if side else next_hops(
+            got = router.next_hops(graph, "base0", comms.routing_weight, touched) if side else next_hops(
                 graph, "base0", comms.routing_weight)
             spent = time.perf_counter() - t0
             if side:

@@ -1,52 +1,110 @@
-"""Growth of wall time and peak memory with the team size and the tube length (``deep_tube`` shrunk).
+"""Growth of the time per SimPy event, wall time and peak memory with the team size (``deep_tube`` shrunk).
 
-Each point runs in a fresh interpreter (its own peak RSS), one round per point: the figures are for the
-growth order (slopes on a log-log plot), not for a target.  ``SPHEREX_BENCH_SCALING=quick`` runs the
-smaller points only.
+Each point is ``deep_tube`` on a 1 km tube with ``mission.max_iterations=2`` (1,000 robots: 1 iteration, which
+already takes minutes), no faults, no mirrors, one run in a fresh interpreter (its own peak RSS).  The cost per
+event is the run's CPU time over its SimPy events (CPU, not wall: the machine is shared); the ratio is that
+cost over the 10-robot point's.  The tube length axis (10 robots, 0.5 / 1 / 5 km) follows.
+
+Environment:
+
+- ``SPHEREX_BENCH_SCALING=quick``: 10 and 50 robots only (and the length axis).
+- ``SPHEREX_BENCH_SCALING_OLD=DIR``: a checkout of the code before (``git worktree add DIR main``); every
+  robots point then runs both, old and new alternating (the order swapped each round), and the row gives the
+  old figures beside the new and the old CPU time over the new.
+- ``--rounds N`` (``python -m benchmarks scaling --rounds N``): rounds per point (default 1); the row gives
+  medians.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import statistics
 import subprocess
 import sys
 from pathlib import Path
 
 from benchmarks import Row, case
+from benchmarks.rounds import rounds
 
 SCENARIO = str(Path(__file__).with_name("scenarios") / "deep_tube.yaml")
-COMMON = ["mission.max_iterations=2", "faults=[]", "relays.enabled=false"]
+COMMON = ["faults=[]", "relays.enabled=false"]
+NEW = Path(__file__).resolve().parents[1]
+#: robots, and the mission iterations of each point
+SIZES = ((10, 2), (50, 2), (200, 2), (1000, 1))
+QUICK_SIZES = ((10, 2), (50, 2))
 
 CHILD = """
 import json, resource, sys, time
+import spherex_des
 from spherex_des import load_scenario
 from spherex_des.simulation import Simulation
 s = load_scenario(sys.argv[1], sys.argv[2:])
-t0 = time.perf_counter()
+t0, c0 = time.perf_counter(), time.process_time()
 m = Simulation(s).run().metrics
-print(json.dumps({"wall_s": time.perf_counter() - t0, "events": m["events_processed"], "hops": m["hops"],
-                  "peak_rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0}))
+wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+print(json.dumps({"wall_s": wall, "cpu_s": cpu, "events": m["events_processed"], "hops": m["hops"],
+                  "peak_rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
+                  "source": spherex_des.__file__, "sha": m["event_log_sha256"]}))
 """
 
 
-def point(overrides: list[str]) -> Row:
-    """One run in a child interpreter: wall time, events, hops and peak RSS."""
+def point(overrides: list[str], tree: Path = NEW) -> Row:
+    """One run in a child interpreter on the code of ``tree``: wall and CPU time, events, hops, peak RSS."""
+    env = {**os.environ, "PYTHONPATH": str(tree)}
     out = subprocess.run([sys.executable, "-c", CHILD, SCENARIO, *COMMON, *overrides], check=True,
-                         capture_output=True, text=True)
+                         capture_output=True, text=True, cwd=tree, env=env)
     row: Row = json.loads(out.stdout.strip().splitlines()[-1])
+    if not Path(str(row.pop("source"))).resolve().is_relative_to(tree.resolve()):
+        raise RuntimeError(f"the child did not run the code of {tree}")
+    return row
+
+
+def _median(runs: list[Row], key: str) -> float:
+    return float(statistics.median(float(r[key]) for r in runs))
+
+
+def robots_point(robots: int, iterations: int, old: Path | None) -> Row:
+    """The point of ``robots`` robots: medians over the rounds, old and new alternating when ``old`` is given."""
+    overrides = [f"robots.count={robots}", "cave.length_m=1000", f"mission.max_iterations={iterations}"]
+    sides: dict[str, list[Row]] = {"new": [], "old": []}
+    for r in range(rounds(1)):
+        order = ["new"] if old is None else (["old", "new"] if r % 2 == 0 else ["new", "old"])
+        for side in order:
+            sides[side].append(point(overrides, NEW if side == "new" else old or NEW))
+    new = sides["new"]
+    row: Row = {"axis": "robots", "robots": robots, "length_m": 1000.0, "iterations": iterations,
+                "rounds": len(new), "wall_s": _median(new, "wall_s"), "cpu_s": _median(new, "cpu_s"),
+                "events": new[0]["events"], "hops": new[0]["hops"], "peak_rss_mib": _median(new, "peak_rss_mib")}
+    row["cpu_us_per_event"] = 1e6 * row["cpu_s"] / row["events"]
+    if sides["old"]:
+        was = sides["old"]
+        if was[0]["sha"] != new[0]["sha"]:
+            raise AssertionError(f"{robots} robots: the old and the new code wrote different event logs")
+        row.update({"old_wall_s": _median(was, "wall_s"), "old_cpu_s": _median(was, "cpu_s"),
+                    "old_peak_rss_mib": _median(was, "peak_rss_mib"),
+                    "old_cpu_us_per_event": 1e6 * _median(was, "cpu_s") / was[0]["events"],
+                    "old_over_new_cpu": statistics.median(o["cpu_s"] / n["cpu_s"] for o, n in zip(was, new,
+                                                                                                   strict=True))})
     return row
 
 
 @case("scaling")
 def scaling() -> list[Row]:
-    """Robots 10 / 50 (/ 200) on a 1 km tube; tube 0.5 / 1 / 5 km with 10 robots."""
+    """Robots 10 / 50 / 200 / 1,000 on a 1 km tube (cost per event and its ratio to 10 robots); tube 0.5 / 1 / 5 km."""
     quick = os.environ.get("SPHEREX_BENCH_SCALING") == "quick"
-    rows: list[Row] = []
-    for robots in (10, 50) if quick else (10, 50, 200):
-        rows.append({"axis": "robots", "robots": robots, "length_m": 1000.0,
-                     **point([f"robots.count={robots}", "cave.length_m=1000"])})
+    old_dir = os.environ.get("SPHEREX_BENCH_SCALING_OLD", "").strip()
+    old = Path(old_dir) if old_dir else None
+    rows = [robots_point(n, it, old) for n, it in (QUICK_SIZES if quick else SIZES)]
+    base = rows[0]["cpu_us_per_event"]
+    for row in rows:
+        row["cost_ratio_to_10"] = row["cpu_us_per_event"] / base
+        if "old_cpu_us_per_event" in row:
+            row["old_cost_ratio_to_10"] = row["old_cpu_us_per_event"] / rows[0]["old_cpu_us_per_event"]
     for length in (500.0, 1000.0, 5000.0):
         rows.append({"axis": "length", "robots": 10, "length_m": length,
-                     **point(["robots.count=10", f"cave.length_m={length}"])})
+                     **point(["robots.count=10", f"cave.length_m={length}", "mission.max_iterations=2"])})
+        rows[-1].pop("sha")
+    for row in rows:
+        row.pop("sha", None)
     return rows

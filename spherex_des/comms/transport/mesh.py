@@ -374,7 +374,7 @@ class Mesh:
         nxt = self.next_hop.get(node)
         if nxt is None or node not in self.positions:
             return None
-        return nxt, self.graph._adj[node][nxt]   # graph.edges[node, nxt], without the view (once per train)
+        return nxt, self.graph.edges[node, nxt]
 
     def order_key(self, node: Node) -> tuple[float, int]:
         """Processing order of simultaneous events: farthest from the destination first, then by rank."""

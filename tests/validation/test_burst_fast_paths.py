@@ -1,0 +1,63 @@
+"""The burst engine's shortcuts against the code they replace, on whole runs (the same event log, byte for byte).
+
+A plan goes through the nodes with packets and those downstream of them only
+(:meth:`~spherex_des.comms.transport.engines.burst.BurstEngine._may_send`), where the skeleton goes through
+every node (:meth:`~spherex_des.comms.transport.engines.planned.PlannedEngine._may_send`); the table of last
+packets is filled in one assignment (checked against the loop over the messages at every plan and commit).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pytest
+
+from spherex_des import load_scenario
+from spherex_des.comms.transport.engines.burst import BurstEngine
+from spherex_des.comms.transport.engines.planned import PlannedEngine
+from spherex_des.simulation import Simulation
+
+#: a brigade of 30 sending one band's worth of scans: many trains in flight at once, relays emptying and filling
+OVERRIDES = ["comms.fidelity=burst", "robots.count=30", "cave.length_m=400", "mission.max_iterations=2",
+             "faults=[]", "relays.enabled=false"]
+
+
+def digest() -> str:
+    scenario = load_scenario("benchmarks/scenarios/deep_tube.yaml", OVERRIDES)
+    return str(Simulation(scenario).run().metrics["event_log_sha256"])
+
+
+def test_plans_of_the_nodes_with_packets_give_the_same_log(monkeypatch: pytest.MonkeyPatch) -> None:
+    kept, every = [], []
+    fast_nodes = BurstEngine._may_send
+
+    def counted(self: BurstEngine) -> Any:
+        out = fast_nodes(self)
+        kept.append(len(out))
+        every.append(len(list(PlannedEngine._may_send(self))))
+        return out
+
+    monkeypatch.setattr(BurstEngine, "_may_send", counted)
+    fast = digest()
+    assert sum(kept) < sum(every) and max(kept) > 3   # nodes were left out, and plans had several trains
+    monkeypatch.setattr(BurstEngine, "_may_send", PlannedEngine._may_send)
+    assert digest() == fast
+
+
+def test_the_last_packet_table_equals_the_loop(monkeypatch: pytest.MonkeyPatch) -> None:
+    fast = BurstEngine._last_seq
+    calls = []
+
+    def checked(self: BurstEngine) -> Any:
+        got = fast(self)
+        want = np.full(self.mesh.last_id + 1, -1, dtype=np.int64)
+        for m, msg in self.mesh.in_flight.items():
+            want[m] = msg.packets - 1
+        assert np.array_equal(got, want)
+        calls.append(int(np.count_nonzero(want >= 0)))
+        return got
+
+    monkeypatch.setattr(BurstEngine, "_last_seq", checked)
+    digest()
+    assert len(calls) > 50 and max(calls) > 5   # many plans, several messages in flight at once
