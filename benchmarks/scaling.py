@@ -11,8 +11,9 @@ Environment:
 - ``SPHEREX_BENCH_SCALING_OLD=DIR``: a checkout of the code before (``git worktree add DIR main``); every
   robots point then runs both, old and new alternating (the order swapped each round), and the row gives the
   old figures beside the new and the old CPU time over the new.
-- ``--rounds N`` (``python -m benchmarks scaling --rounds N``): rounds per point (default 1); the row gives
-  medians.
+- ``SPHEREX_BENCH_SCALING_ROBOTS=10,50,200``: those points only.
+- ``--rounds N`` (``python -m benchmarks scaling --rounds N``): rounds per point (default 1; the 1,000-robot
+  point runs once); the row gives medians.
 """
 
 from __future__ import annotations
@@ -30,9 +31,9 @@ from benchmarks.rounds import rounds
 SCENARIO = str(Path(__file__).with_name("scenarios") / "deep_tube.yaml")
 COMMON = ["faults=[]", "relays.enabled=false"]
 NEW = Path(__file__).resolve().parents[1]
-#: robots, and the mission iterations of each point
-SIZES = ((10, 2), (50, 2), (200, 2), (1000, 1))
-QUICK_SIZES = ((10, 2), (50, 2))
+#: robots, the mission iterations and the most rounds of each point (1,000 robots: minutes per run)
+SIZES = ((10, 2, 99), (50, 2, 99), (200, 2, 99), (1000, 1, 1))
+QUICK_SIZES = ((10, 2, 99), (50, 2, 99))
 
 CHILD = """
 import json, resource, sys, time
@@ -64,11 +65,11 @@ def _median(runs: list[Row], key: str) -> float:
     return float(statistics.median(float(r[key]) for r in runs))
 
 
-def robots_point(robots: int, iterations: int, old: Path | None) -> Row:
+def robots_point(robots: int, iterations: int, old: Path | None, most_rounds: int = 99) -> Row:
     """The point of ``robots`` robots: medians over the rounds, old and new alternating when ``old`` is given."""
     overrides = [f"robots.count={robots}", "cave.length_m=1000", f"mission.max_iterations={iterations}"]
     sides: dict[str, list[Row]] = {"new": [], "old": []}
-    for r in range(rounds(1)):
+    for r in range(min(rounds(1), most_rounds)):
         order = ["new"] if old is None else (["old", "new"] if r % 2 == 0 else ["new", "old"])
         for side in order:
             sides[side].append(point(overrides, NEW if side == "new" else old or NEW))
@@ -95,7 +96,12 @@ def scaling() -> list[Row]:
     quick = os.environ.get("SPHEREX_BENCH_SCALING") == "quick"
     old_dir = os.environ.get("SPHEREX_BENCH_SCALING_OLD", "").strip()
     old = Path(old_dir) if old_dir else None
-    rows = [robots_point(n, it, old) for n, it in (QUICK_SIZES if quick else SIZES)]
+    only = os.environ.get("SPHEREX_BENCH_SCALING_ROBOTS", "").strip()
+    sizes = [size for size in (QUICK_SIZES if quick else SIZES) if not only or str(size[0]) in only.split(",")]
+    rows = []
+    for n, it, most in sizes:
+        rows.append(robots_point(n, it, old, most))
+        print(json.dumps({"point": rows[-1]}), file=sys.stderr, flush=True)   # a long run shows its progress
     base = rows[0]["cpu_us_per_event"]
     for row in rows:
         row["cost_ratio_to_10"] = row["cpu_us_per_event"] / base
@@ -105,6 +111,4 @@ def scaling() -> list[Row]:
         rows.append({"axis": "length", "robots": 10, "length_m": length,
                      **point(["robots.count=10", f"cave.length_m={length}", "mission.max_iterations=2"])})
         rows[-1].pop("sha")
-    for row in rows:
-        row.pop("sha", None)
     return rows
