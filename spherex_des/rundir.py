@@ -96,6 +96,28 @@ def atomic_write_text(path: Path, text: str) -> None:
 RUN_FILES: tuple[str, ...] = ("scenario.yaml", "events.jsonl", "metrics.json", "timeseries.csv")
 
 
+def append_whole(fd: int, data: bytes, start: int, path: Path) -> None:
+    """Write ``data`` to ``fd`` so that it lands whole at file offset ``start``, or not at all.
+
+    The write goes on from the file's offset, so a call that Ctrl-C cut short is finished by calling again
+    with the same ``data`` and ``start`` (no byte written twice).  A write the machine refuses cuts the
+    file back to ``start`` and raises :class:`~spherex_des.storage_error.StorageError` naming ``path``
+    (any other ``OSError`` is re-raised as it is, after the same cut).
+    """
+    view = memoryview(data)
+    try:
+        done = os.lseek(fd, 0, os.SEEK_CUR) - start
+        while done < len(data):
+            done += os.write(fd, view[done:])
+    except OSError as exc:
+        with contextlib.suppress(OSError):
+            os.ftruncate(fd, start)
+            os.lseek(fd, start, os.SEEK_SET)
+        if not is_storage_error(exc):
+            raise
+        raise StorageError.from_os_error(path, exc) from None
+
+
 def is_run_entry(name: str) -> bool:
     """Whether a directory entry is one a run or its report writes (files, marker, ``snapshots/``, pictures, page)."""
     return (name in RUN_FILES or name in (PARTIAL_MARKER, "snapshots", MAP_FOLDER, "report.html")
@@ -327,18 +349,7 @@ class RunWriter:
         fd = self._events_fd()
         if data is not self._batch:
             self._batch, self._batch_start = data, os.lseek(fd, 0, os.SEEK_CUR)
-        view = memoryview(data)
-        try:
-            done = os.lseek(fd, 0, os.SEEK_CUR) - self._batch_start
-            while done < len(data):
-                done += os.write(fd, view[done:])
-        except OSError as exc:
-            with contextlib.suppress(OSError):
-                os.ftruncate(fd, self._batch_start)
-                os.lseek(fd, self._batch_start, os.SEEK_SET)
-            if not is_storage_error(exc):
-                raise
-            raise StorageError.from_os_error(self._events, exc) from None
+        append_whole(fd, data, self._batch_start, self._events)
         self._write_series()
 
     def timeseries_row(self, row: dict[str, float]) -> None:
@@ -371,21 +382,11 @@ class RunWriter:
             self._series_pending += self._series_text.getvalue().encode("utf-8")
             self._series_text.seek(0)
             self._series_text.truncate()
-        data = self._series_pending
-        view = memoryview(data)
         try:
-            # from the file's offset: a write that Ctrl-C cut short goes on where it stopped, at the next call
-            done = os.lseek(fd, 0, os.SEEK_CUR) - self._series_start
-            while done < len(data):
-                done += os.write(fd, view[done:])
-        except OSError as exc:
-            self._series_pending = b""
-            with contextlib.suppress(OSError):
-                os.ftruncate(fd, self._series_start)
-                os.lseek(fd, self._series_start, os.SEEK_SET)
-            if not is_storage_error(exc):
-                raise
-            raise StorageError.from_os_error(self._series_path, exc) from None
+            append_whole(fd, self._series_pending, self._series_start, self._series_path)
+        except (OSError, StorageError):
+            self._series_pending = b""   # cut back: nothing is left to resume (Ctrl-C keeps them pending)
+            raise
         self._series_pending = b""
 
     def _close_series(self) -> None:
