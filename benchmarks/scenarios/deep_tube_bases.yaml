@@ -39,6 +39,8 @@ comms:
   # a 5 km tube is many collision domains: links whose radios are farther apart than 1.78 x 20 m (or behind
   # rock) reuse the band (docs/design-comms.md, "Spatial reuse")
   collision_domain: interference
+  # rock between two radios removes the link (and its interference), as in every bundled scenario
+  rock_model: block
   # whole messages: the 1 MiB scans of 200 robots keep thousands of messages in flight on the one shared band,
   # and the burst engine re-plans packet trains over all of them (62 ms of CPU a hop here, against 26 ms)
   fidelity: message
