@@ -11,7 +11,6 @@ from typing import Any
 
 import psutil
 import pytest
-import yaml
 
 from spherex_des.cli import main
 from spherex_des.sweep.process_pool import ProcessExecutor
@@ -22,22 +21,12 @@ from spherex_des.sweep.store import ResultStore
 from spherex_des.sweep.task import RunTask
 from spherex_des.sweep.worker import RunOutcome
 from tests.conftest import cli
+from tests.unit.test_sweep_cli import _rows, _spec
 
 #: 2 points x 6 replications of about 0.15 s each.
 SLOWER = {"scenario": "paper_case1", "parameters": {"planner.mode": ["connected", "swarm"]},
           "fixed": {"mission.max_iterations": 6, "cave.resolution_m": 0.05, "robots.count": 5},
           "replications": 6, "seed": 9}
-
-
-def _spec_file(tmp_path: Path, data: dict[str, Any]) -> Path:
-    path = tmp_path / "spec.yaml"
-    path.write_text(yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
-    return path
-
-
-def _rows(out: Path) -> list[tuple[int, str]]:
-    with sqlite3.connect(out / "results.sqlite") as db:
-        return db.execute("SELECT run_index, status FROM runs ORDER BY run_index").fetchall()
 
 
 def _stored(out: Path) -> list[tuple[int, int, str, dict[str, Any] | None]]:
@@ -52,7 +41,7 @@ def _start_sweep(tmp_path: Path, env: dict[str, str], rows: int = 2,
                  executor: str = "process") -> tuple[subprocess.Popen[bytes], Path]:
     """A sweep of 60 runs in a subprocess (process pool, or a Dask LocalCluster on the loopback), returned once
     ``rows`` runs are stored."""
-    spec = _spec_file(tmp_path, {**SLOWER, "replications": 30})
+    spec = _spec(tmp_path, {**SLOWER, "replications": 30})
     out = tmp_path / "out"
     proc = subprocess.Popen(cli("sweep", str(spec), "--executor", executor, "--workers", "2", "--out", str(out),
                                 "--quiet"), env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
@@ -197,7 +186,7 @@ def test_a_killed_worker_costs_only_its_own_run_and_resume_retries_it(
 
 def test_rerun_runs_one_run_again(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     data = {**SLOWER, "fixed": {"mission.max_iterations": 2, "cave.resolution_m": 0.1}, "replications": 2}
-    spec = _spec_file(tmp_path, data)
+    spec = _spec(tmp_path, data)
     out = tmp_path / "out"
     base = ["sweep", str(spec), "--executor", "serial", "--out", str(out), "--quiet"]
     assert main([*base, "--rerun", "1"]) == 2
@@ -220,7 +209,7 @@ def test_a_full_store_stops_the_sweep_with_one_line_and_resume_finishes(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
     """SQLite's own "database or disk is full", from a page limit on the store's connection."""
     data = {**SLOWER, "fixed": {"mission.max_iterations": 2, "cave.resolution_m": 0.1}, "replications": 5}
-    spec = _spec_file(tmp_path, data)
+    spec = _spec(tmp_path, data)
     out = tmp_path / "out"
     real_init = ResultStore.__init__
 
@@ -252,7 +241,7 @@ def test_a_full_disk_under_the_run_directories_stops_the_sweep_and_resume_finish
 
     data = {**SLOWER, "fixed": {"mission.max_iterations": 2, "cave.resolution_m": 0.1}, "replications": 3,
             "save_runs": True}
-    spec = _spec_file(tmp_path, data)
+    spec = _spec(tmp_path, data)
     out = tmp_path / "out"
     real = os.write
     written = [0]

@@ -5,26 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from spherex_des.cave.grid import CaveMap, GridGeometry
-from spherex_des.cave.known import KnownMap
-from spherex_des.cave.sensing import raycast_scan
-from spherex_des.planning.hop_planner import PlannerLimits
 from spherex_des.planning.transit import transit_hop
-
-LIMITS = PlannerLimits(hop_range_m=3.0, min_hop_m=0.2, step_m=0.05, footprint_m=0.2, separation_m=0.3, tries=40,
-                       robot_radius_m=0.15)
-NOBODY = np.zeros((0, 3))
-
-
-def _known() -> KnownMap:
-    g = GridGeometry(0.05, (0.0, 0.0), (120, 400))   # a 20 x 6 m corridor along x, walls at y < 0.15, y > 5.85
-    occ = np.zeros(g.shape, dtype=bool)
-    occ[:3, :] = occ[-3:, :] = True
-    known = KnownMap(CaveMap(g, occ, np.where(occ, 0.0, 5.0).astype(np.float32), (0.5, 3.0)))
-    for x in np.arange(1.0, 19.0, 1.0):
-        raycast_scan(known, float(x), 3.0, 2.5)
-    return known
-
+from tests.unit.test_trail_return import LIMITS, NOBODY, _known  # the same scanned 20 x 6 m corridor
 
 WAYPOINTS = np.asarray([(2.0, 3.0, 0.0), (4.0, 3.2, 0.0), (5.5, 2.8, 0.0), (6.9, 3.0, 0.0), (7.5, 3.0, 0.0)])
 
