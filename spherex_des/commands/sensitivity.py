@@ -20,13 +20,13 @@ from rich.table import Table
 
 from spherex_des.commands.context import EXIT_INTERNAL, EXIT_OK, Context, bad_input
 from spherex_des.commands.termination import interrupted_exit_code
+from spherex_des.sweep.choice import DASK_HINT, EXECUTORS
 
 if TYPE_CHECKING:
     from spherex_des.sensitivity.morris import MorrisEffect
     from spherex_des.sensitivity.oat import Effect
     from spherex_des.sensitivity.study import Plan
 
-EXECUTORS = ("serial", "process", "dask")
 
 
 def add_parser(sub: Any) -> None:
@@ -163,8 +163,6 @@ def handle(args: argparse.Namespace, ctx: Context) -> int:
         if not salib_available():
             raise bad_input("--method", SALIB_HINT)
     if args.executor == "dask" and not dask_available():
-        from spherex_des.sweep.choice import DASK_HINT
-
         raise bad_input("--executor", DASK_HINT)
     params = None if args.params is None else [p.strip() for p in args.params.split(",") if p.strip()]
     scenario = load_scenario(args.scenario, args.overrides)

@@ -17,19 +17,16 @@ from typing import TYPE_CHECKING, Any
 
 from spherex_des.commands.context import EXIT_INTERNAL, EXIT_OK, Context, bad_input
 from spherex_des.commands.termination import interrupted_exit_code, terminated
+from spherex_des.sweep.choice import DASK_HINT, EXECUTORS, dask_available
 
 if TYPE_CHECKING:   # the sweep machinery (scipy, dask) is imported when a sweep runs, not at start-up
     from rich.console import RenderableType
 
-    from spherex_des.sweep.executor import Executor
     from spherex_des.sweep.progress import SweepProgress
     from spherex_des.sweep.runner import SweepReport
     from spherex_des.sweep.spec import SweepSpec
     from spherex_des.sweep.task import RunTask
     from spherex_des.sweep.worker import RunOutcome
-
-EXECUTORS = ("serial", "process", "dask")
-
 
 def add_parser(sub: Any) -> None:
     """Register the subcommand."""
@@ -68,31 +65,6 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--validate", action="store_true",
                    help="check the spec (every point as a scenario) and print its size; run nothing")
     p.set_defaults(handler=handle)
-
-
-#: What to do when the Dask executor is asked for and dask.distributed is not installed.
-DASK_HINT = ("dask needs dask.distributed, which is not installed: pip install 'spherex-des[cluster]' "
-             "(or use --executor process)")
-
-
-def dask_available() -> bool:
-    """Whether ``dask.distributed`` can be imported (the ``cluster`` extra), without importing it."""
-    import importlib.util
-
-    return importlib.util.find_spec("distributed") is not None
-
-
-def make_executor(args: argparse.Namespace, spec: SweepSpec) -> Executor:
-    """The executor the arguments ask for."""
-    from spherex_des.sweep.dask_cluster import DaskExecutor
-    from spherex_des.sweep.process_pool import ProcessExecutor
-    from spherex_des.sweep.serial import SerialExecutor
-
-    if args.executor == "serial":
-        return SerialExecutor()
-    if args.executor == "process":
-        return ProcessExecutor(args.workers, args.retries)
-    return DaskExecutor(args.workers, args.scheduler, args.retries, label=spec.name)
 
 
 def aggregate_table(spec: SweepSpec, table: list[dict[str, Any]], metrics: Sequence[str] | None = None,
@@ -202,7 +174,9 @@ def handle(args: argparse.Namespace, ctx: Context) -> int:
         spec_text: str | None = resolve_spec_path(args.spec).read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError):
         spec_text = None
-    executor = make_executor(args, spec)
+    from spherex_des.sweep.choice import make_executor
+
+    executor = make_executor(args.executor, args.workers, args.retries, args.scheduler, spec.name)
     progress: SweepProgress | None = None
 
     def shown(task: RunTask, outcome: RunOutcome) -> None:

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import importlib.util
+from typing import TYPE_CHECKING
 
-from spherex_des.sweep.executor import Executor
+if TYPE_CHECKING:   # the command line reads the names at start-up; the executors load when one is made
+    from spherex_des.sweep.executor import Executor
 
 #: Executor names, in the order the command line lists them.
 EXECUTORS: tuple[str, ...] = ("serial", "process", "dask")

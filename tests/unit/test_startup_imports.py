@@ -15,6 +15,9 @@ from tests.conftest import REPO, SMALL
 #: Never needed by ``spherex-des run``: the report's pictures, the sweep machinery, the live panel.
 NOT_FOR_A_RUN = ("matplotlib", "dask", "distributed", "PIL", "rich.live", "rich.progress", "spherex_des.report",
                  "spherex_des.sweep")
+#: Allowed all the same: the executor names the sweep and sensitivity parsers list (the package file and
+#: ``sweep.choice`` import nothing of the machinery: the executors load when one is made).
+EXECUTOR_NAMES = ("spherex_des.sweep", "spherex_des.sweep.choice")
 #: Not needed to parse the command line (``--help``, ``--version``, ``list``, ``validate``).
 NOT_FOR_THE_START = (*NOT_FOR_A_RUN, "numpy", "scipy", "networkx", "simpy", "spherex_des.simulation")
 
@@ -27,7 +30,8 @@ def _modules_after(code: str) -> set[str]:
 
 
 def _offenders(modules: set[str], forbidden: tuple[str, ...]) -> list[str]:
-    return sorted(m for m in modules if any(m == f or m.startswith(f + ".") for f in forbidden))
+    return sorted(m for m in modules if m not in EXECUTOR_NAMES
+                  and any(m == f or m.startswith(f + ".") for f in forbidden))
 
 
 def test_importing_the_command_line_loads_no_simulator() -> None:
