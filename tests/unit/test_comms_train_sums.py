@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from spherex_des.comms.transport.kernels.attempts import retried_packets
-from spherex_des.comms.transport.kernels.train_sums import message_runs, message_sums
+from spherex_des.comms.transport.kernels.train_sums import message_runs, message_sums, one_run
 
 
 def reference(msg: np.ndarray, service: np.ndarray, n: int, retry: dict[int, int], lasts: list[int],
@@ -120,6 +120,9 @@ def test_runs() -> None:
     start, end = message_runs(np.array([4, 4, 1, 1, 1, 4], dtype=np.int64))
     assert start.tolist() == [0, 2, 5] and end.tolist() == [2, 5, 6]
     assert message_runs(np.empty(0, np.int64))[0].size == 0
+    for n in (1, 2, 977):   # one message: the same runs without comparing packets
+        got, want = one_run(n), message_runs(np.full(n, 5, dtype=np.int64))
+        assert [a.tolist() for a in got] == [a.tolist() for a in want] and got[0].dtype == want[0].dtype
 
 
 def test_sparse_attempts_follow_the_geometric_law() -> None:

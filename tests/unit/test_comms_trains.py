@@ -4,10 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from spherex_des.comms.transport.kernels.trains import (
     fifo_departures,
     fifo_departures_and_work,
+    fifo_departures_held,
     fifo_departures_loop,
     first_index_by_id,
 )
@@ -100,3 +103,12 @@ def test_a_tail_merged_up_to_a_time_is_the_prefix_of_the_whole_merge(seed: int) 
             assert np.array_equal(a, b[:k])
         assert tail.first_s() == (float(whole[3][0]) if whole[3].size else np.inf)
         assert all(np.array_equal(a, b) for a, b in zip(tail.arrays(), whole, strict=True))
+
+
+@given(st.lists(st.floats(0.0, 10.0), min_size=0, max_size=60), st.floats(0.0, 1e6))
+def test_a_train_of_held_packets_has_the_bits_of_the_general_form(service: list[float], t0: float) -> None:
+    """Every packet ready at the start: the short form gives the very floats of the general one."""
+    s = np.asarray(service, dtype=np.float64)
+    want = fifo_departures_and_work(np.full(s.size, t0), s, t0)
+    got = fifo_departures_held(s, t0)
+    assert got[0].tobytes() == want[0].tobytes() and got[1].tobytes() == want[1].tobytes()

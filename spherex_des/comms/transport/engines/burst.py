@@ -39,8 +39,12 @@ from spherex_des.comms.transport.kernels.packet_train import (
     arrivals_by_message,
     merge_parts,
 )
-from spherex_des.comms.transport.kernels.train_sums import message_runs
-from spherex_des.comms.transport.kernels.trains import fifo_departures_and_work, first_index_by_id
+from spherex_des.comms.transport.kernels.train_sums import message_runs, one_run
+from spherex_des.comms.transport.kernels.trains import (
+    fifo_departures_and_work,
+    fifo_departures_held,
+    first_index_by_id,
+)
 from spherex_des.comms.transport.presence import packet_arrives, presence_changes
 
 Node = Hashable
@@ -92,9 +96,10 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
     def _begin_plan(self) -> None:
         self._last_seq_now = self._last_seq()
         passed_at: dict[Node, set[int]] = {}
-        for m, msg in self.mesh.in_flight.items():
-            for node in msg.passed:
-                passed_at.setdefault(node, set()).add(m)
+        if not self._horizon_by_backlog():   # only the changes of presence need them (:meth:`_returning`)
+            for m, msg in self.mesh.in_flight.items():
+                for node in msg.passed:
+                    passed_at.setdefault(node, set()).add(m)
         self._passed_at = passed_at
 
     def _may_send(self) -> set[Node]:
@@ -179,8 +184,12 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
             service = work / rate
         else:
             service = bits / rate
-        depart, cum = fifo_departures_and_work(ready, service, t0)
-        run_start, run_end = message_runs(msg)
+        if parts:
+            depart, cum = fifo_departures_and_work(ready, service, t0)
+            run_start, run_end = message_runs(msg)
+        else:   # only what the node holds, every packet ready at t0
+            depart, cum = fifo_departures_held(service, t0)
+            run_start, run_end = one_run(n) if len(queue.counts) == 1 else message_runs(msg)
         run_msg = msg[run_start]
         if run_start.size == 1:   # one message: its last packet's number is one scalar
             lasts = np.flatnonzero(seq == self._last_seq_now[int(run_msg[0])])
@@ -262,9 +271,9 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
             if msg is None:
                 continue
             needed = msg.packets - msg.delivered_packets
-            times = np.concatenate([p[0] for p in parts])
-            if needed <= 0 or times.size < needed:
+            if needed <= 0 or sum(p[0].size for p in parts) < needed:   # not complete in this plan
                 continue
+            times = np.concatenate([p[0] for p in parts])
             owner = np.concatenate([np.full(p[0].size, i) for i, p in enumerate(parts)])
             order = np.argsort(times, kind="stable")
             at = int(order[needed - 1])
@@ -350,7 +359,8 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
             return
         if not busy:
             out.append((float(ready[0]), 1, node))
-        gaps = np.flatnonzero(ready[1:] > depart[:-1])
+        # a train of what the node held (all ready at the plan's start) has no gaps
+        gaps = np.flatnonzero(ready[1:] > depart[:-1]) if tr.n_own < ready.size else _NONE
         if gaps.size:
             for t_empty, t_fill in zip(depart[gaps].tolist(), ready[gaps + 1].tolist(), strict=True):
                 out.append((t_empty, -1, node))
@@ -390,7 +400,8 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
             queue.drop_front(n_drop, tr.counts(0, n_drop))
         else:
             queue.drop_front(int(np.count_nonzero(alive[:n_drop])))
-        hi = int(np.searchsorted(tr.ready, t_s, side="right"))   # arrived (own entries are ready at t0)
+        # arrived (own entries are ready at t0 <= t_s)
+        hi = tr.n_own if tr.n_own == tr.ready.size else int(np.searchsorted(tr.ready, t_s, side="right"))
         lo = max(n_gone, tr.n_own)
         if hi > lo:
             if all_alive:

@@ -35,6 +35,12 @@ def message_runs(msg: IntArray) -> tuple[IntArray, IntArray]:
     return edges[:-1], edges[1:]
 
 
+def one_run(n: int) -> tuple[IntArray, IntArray]:
+    """:func:`message_runs` of ``n >= 1`` packets of one message: the one run ``0..n-1`` (without comparing them)."""
+    edges = np.array([0, n], dtype=np.int64)
+    return edges[:-1], edges[1:]
+
+
 @dataclass(frozen=True)
 class Sums:
     """Per-message sums over the first ``n`` packets of a train (arrays over :attr:`ids`, ascending).

@@ -59,6 +59,22 @@ def fifo_departures_and_work(ready_s: FloatArray, service_s: FloatArray, free_at
     return out, cum
 
 
+def fifo_departures_held(service_s: FloatArray, free_at_s: float) -> tuple[FloatArray, FloatArray]:
+    """:func:`fifo_departures_and_work` for a train whose every packet is held at ``free_at_s`` (s).
+
+    A node sending only what it holds: every ``ready`` is ``free_at_s``, no packet waits for its arrival
+    (``free_at_s - S[k-1] <= free_at_s``), and the departures are ``S[k] + free_at_s`` -- the same floats as
+    the general form, without its slack and scan (``tests/unit/test_comms_burst_kernels.py`` compares them).
+    """
+    if service_s.size == 0:
+        return np.empty(0), np.zeros(1)
+    cum = np.empty(service_s.size + 1)
+    cum[0] = 0.0
+    np.cumsum(service_s, out=cum[1:])
+    out: FloatArray = cum[1:] + free_at_s
+    return out, cum
+
+
 def fifo_departures_loop(ready_s: list[float], service_s: list[float], free_at_s: float) -> list[float]:
     """The same recursion one packet at a time (the reference the closed form is tested against)."""
     out: list[float] = []
