@@ -3,7 +3,8 @@
 A plan goes through the nodes with packets and those downstream of them only
 (:meth:`~spherex_des.comms.transport.engines.burst.BurstEngine._may_send`), where the skeleton goes through
 every node (:meth:`~spherex_des.comms.transport.engines.planned.PlannedEngine._may_send`); the table of last
-packets is filled in one assignment (checked against the loop over the messages at every plan and commit).
+packets is filled in one assignment (checked against the loop over the messages at every plan and commit); a
+train of only what its node holds takes the short forms (``BurstEngine.held_short_forms``).
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ import numpy as np
 import pytest
 
 from spherex_des import load_scenario
+from spherex_des.comms.transport.engines import burst
 from spherex_des.comms.transport.engines.burst import BurstEngine
 from spherex_des.comms.transport.engines.planned import PlannedEngine
 from spherex_des.simulation import Simulation
@@ -61,3 +63,37 @@ def test_the_last_packet_table_equals_the_loop(monkeypatch: pytest.MonkeyPatch) 
     monkeypatch.setattr(BurstEngine, "_last_seq", checked)
     digest()
     assert len(calls) > 50 and max(calls) > 5   # many plans, several messages in flight at once
+
+
+def test_the_short_forms_of_held_trains_give_the_same_log(monkeypatch: pytest.MonkeyPatch) -> None:
+    held = []
+    plan_node = BurstEngine._plan_node
+
+    def counted(self: BurstEngine, node: Any, queue: Any, parts: Any, plan: Any) -> None:
+        n = len(self._flows)
+        plan_node(self, node, queue, parts, plan)
+        if len(self._flows) > n:
+            held.append(self._flows[-1].n_own == self._flows[-1].msg.size)
+
+    monkeypatch.setattr(BurstEngine, "_plan_node", counted)
+    fast = digest()
+    assert sum(held) > 100 and not all(held)   # many trains of held packets, and some that received
+    monkeypatch.setattr(BurstEngine, "held_short_forms", False)
+    assert digest() == fast
+
+
+def test_the_short_forms_give_the_same_log_with_retries(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Every attempt fails with probability 0.05: heads in progress carry retries across plans; the bytes agree."""
+    draws = burst.retried_packets
+    retried = []
+
+    def lossy(rng: np.random.Generator, _per: float, n: int) -> Any:
+        out = draws(rng, 0.05, n)
+        retried.append(out[0].size)
+        return out
+
+    monkeypatch.setattr(burst, "retried_packets", lossy)
+    fast = digest()
+    assert sum(retried) > 100
+    monkeypatch.setattr(BurstEngine, "held_short_forms", False)
+    assert digest() == fast

@@ -73,6 +73,13 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
         The state it advances.
     """
 
+    #: Whether a train of only what its node holds (every packet ready when the plan starts) takes the short
+    #: forms: departures without the slack scan (:func:`~.kernels.trains.fifo_departures_held`), one run
+    #: without comparing packets when the node holds one message (:func:`~.kernels.train_sums.one_run`), no
+    #: search for gaps or arrivals.  The same floats as the general forms (``False``, the reference
+    #: ``tests/validation/test_burst_fast_paths.py`` compares whole event logs against).
+    held_short_forms = True
+
     def __init__(self, mesh: EngineHost) -> None:
         self._last_seq_now: IntArray = np.empty(0, np.int64)
         #: the messages in flight that have passed each node, when the plan started
@@ -184,7 +191,7 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
             service = work / rate
         else:
             service = bits / rate
-        if parts:
+        if parts or not self.held_short_forms:
             depart, cum = fifo_departures_and_work(ready, service, t0)
             run_start, run_end = message_runs(msg)
         else:   # only what the node holds, every packet ready at t0
@@ -360,7 +367,8 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
         if not busy:
             out.append((float(ready[0]), 1, node))
         # a train of what the node held (all ready at the plan's start) has no gaps
-        gaps = np.flatnonzero(ready[1:] > depart[:-1]) if tr.n_own < ready.size else _NONE
+        held = tr.n_own == ready.size and self.held_short_forms
+        gaps = _NONE if held else np.flatnonzero(ready[1:] > depart[:-1])
         if gaps.size:
             for t_empty, t_fill in zip(depart[gaps].tolist(), ready[gaps + 1].tolist(), strict=True):
                 out.append((t_empty, -1, node))
@@ -401,7 +409,8 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
         else:
             queue.drop_front(int(np.count_nonzero(alive[:n_drop])))
         # arrived (own entries are ready at t0 <= t_s)
-        hi = tr.n_own if tr.n_own == tr.ready.size else int(np.searchsorted(tr.ready, t_s, side="right"))
+        held = tr.n_own == tr.ready.size and self.held_short_forms
+        hi = tr.n_own if held else int(np.searchsorted(tr.ready, t_s, side="right"))
         lo = max(n_gone, tr.n_own)
         if hi > lo:
             if all_alive:
