@@ -85,6 +85,9 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
         #: the messages in flight that have passed each node, when the plan started
         self._passed_at: dict[Node, set[int]] = {}
         self._alive_ids: BoolArray = np.empty(0, bool)
+        self._last_seq_version = (-1, -1)
+        self._alive_of: IntArray | None = None
+        self._last_seq_kept: IntArray = self._last_seq_now
         super().__init__(mesh, FIRST_WINDOW_S)
 
     def _new_queue(self) -> NodeQueue:
@@ -211,8 +214,11 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
             self._window_ends(float(depart[-1]))
         if nxt != mesh.sink:
             k = int(doom_index[0]) if doom_index.size else n
-            n_runs = int(np.searchsorted(run_start, k))
-            first_s = {m: float(depart[run_start[i]]) for m, i in first_index_by_id(run_msg[:n_runs]).items()}
+            if run_start.size == 1:   # one message, its first packet first (none if the first is lost)
+                first_s = {int(run_msg[0]): float(depart[0])} if k > 0 else {}
+            else:
+                n_runs = int(np.searchsorted(run_start, k))
+                first_s = {m: float(depart[run_start[i]]) for m, i in first_index_by_id(run_msg[:n_runs]).items()}
             plan.incoming.setdefault(nxt, []).append(Part(msg[:k], seq[:k], bits[:k], depart[:k], first_s))
 
     def _plan_records(self, plan: Plan[Part]) -> None:
@@ -376,18 +382,29 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
         out.append((float(depart[-1]), -1, node))
 
     def _last_seq(self) -> IntArray:
-        """``out[m]``: sequence number of message ``m``'s last packet (-1 for messages not in flight)."""
-        out = np.full(self.mesh.last_id + 1, -1, dtype=np.int64)
+        """``out[m]``: sequence number of message ``m``'s last packet (-1 for messages not in flight); read only.
+
+        Kept while no message was created (the last id is the same) and none ended (as many in flight): then
+        the messages in flight are the same ones, and a message's packets never change.
+        """
         in_flight = self.mesh.in_flight
+        version = (self.mesh.last_id, len(in_flight))
+        if version == self._last_seq_version:
+            return self._last_seq_kept
+        out = np.full(self.mesh.last_id + 1, -1, dtype=np.int64)
         n = len(in_flight)
         if n:   # one assignment, not one numpy item write per message
             ids = np.fromiter(in_flight, dtype=np.int64, count=n)
             out[ids] = np.fromiter((msg.packets for msg in in_flight.values()), dtype=np.int64, count=n) - 1
+        out.flags.writeable = False
+        self._last_seq_version, self._last_seq_kept = version, out
         return out
 
     # -- committing -------------------------------------------------------------------------------
     def _begin_commit(self, t_s: float) -> None:
-        self._alive_ids = self._last_seq() >= 0
+        last = self._last_seq()
+        if last is not self._alive_of:   # the same messages in flight as at the last commit: the same mask
+            self._alive_ids, self._alive_of = last >= 0, last
 
     def _commit_flow(self, tr: Train, queue: NodeQueue | None, t_s: float) -> None:
         """Write ``tr``'s state at ``t_s`` into its node's queue and the messages."""
