@@ -1,7 +1,8 @@
 """``python -m benchmarks.plot_scaling [RESULTS.json]``: log-log plot of the ``scaling`` rows (docs/scaling.png).
 
 Left: against the team size, the CPU time per SimPy event (the code before beside it when the rows have it,
-and the 2x bound over the 10-robot cost), the wall time and the peak RSS.  Right: against the tube length
+and the 2x bound over the 10-robot cost), the wall time and the peak RSS; a point run with overrides of its own
+(the 1,000-robot one, cut short) says so under the axis.  Right: against the tube length
 (10 robots), the wall time and the peak RSS.
 """
 
@@ -37,7 +38,9 @@ def main(argv: list[str]) -> int:
     ax.loglog(xs, [2.0 * team[0]["cpu_us_per_event"]] * len(xs), "k--", lw=0.8, label="2x the 10-robot cost")
     ax.loglog(xs, [r["wall_s"] for r in team], "^-", label="wall time, s")
     ax.loglog(xs, [r["peak_rss_mib"] for r in team], "s--", label="peak RSS, MiB")
-    ax.set_xlabel("robots (1 km tube; 1,000 robots: 1 iteration)")
+    cut = [f"{r['robots']:,} robots: {r['iterations']} iteration(s), {', '.join(r['overrides'])}"
+           for r in team if r.get("overrides")]
+    ax.set_xlabel("robots (1 km tube" + "".join(f"; {c}" for c in cut) + ")", fontsize=8)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)
     ax = axes[1]

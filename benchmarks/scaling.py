@@ -1,7 +1,8 @@
 """Growth of the time per SimPy event, wall time and peak memory with the team size (``deep_tube`` shrunk).
 
-Each point is ``deep_tube`` on a 1 km tube with ``mission.max_iterations=2`` (1,000 robots: 1 iteration, which
-already takes minutes), no faults, no mirrors, one run in a fresh interpreter (its own peak RSS).  The cost per
+Each point is ``deep_tube`` on a 1 km tube with ``mission.max_iterations=2`` (1,000 robots: 1 iteration cut at
+``THOUSAND_DURATION_S`` of mission time, since the whole iteration takes well over a quarter of an hour of CPU), no
+faults, no mirrors, one run in a fresh interpreter (its own peak RSS).  The cost per
 event is the run's CPU time over its SimPy events (CPU, not wall: the machine is shared); the ratio is that
 cost over the 10-robot point's.  The tube length axis (10 robots, 0.5 / 1 / 5 km) follows.
 
@@ -31,9 +32,15 @@ from benchmarks.rounds import rounds
 SCENARIO = str(Path(__file__).with_name("scenarios") / "deep_tube.yaml")
 COMMON = ["faults=[]", "relays.enabled=false"]
 NEW = Path(__file__).resolve().parents[1]
-#: robots, the mission iterations and the most rounds of each point (1,000 robots: minutes per run)
-SIZES = ((10, 2, 99), (50, 2, 99), (200, 2, 99), (1000, 1, 1))
-QUICK_SIZES = ((10, 2, 99), (50, 2, 99))
+#: Mission time the 1,000-robot point is cut at, s: robots hop one at a time (a hop and a 30 s scan each), so
+#: that is the start of the iteration: every robot's first scan queued at once, all 1,000 radios on the mesh.
+THOUSAND_DURATION_S = 600.0
+#: robots, the mission iterations, the most rounds of each point (1,000 robots: minutes per run) and its own
+#: overrides
+SIZES: tuple[tuple[int, int, int, tuple[str, ...]], ...] = (
+    (10, 2, 99, ()), (50, 2, 99, ()), (200, 2, 99, ()),
+    (1000, 1, 1, (f"mission.duration_s={THOUSAND_DURATION_S}",)))
+QUICK_SIZES = SIZES[:2]
 
 CHILD = """
 import json, resource, sys, time
@@ -65,9 +72,10 @@ def _median(runs: list[Row], key: str) -> float:
     return float(statistics.median(float(r[key]) for r in runs))
 
 
-def robots_point(robots: int, iterations: int, old: Path | None, most_rounds: int = 99) -> Row:
+def robots_point(robots: int, iterations: int, old: Path | None, most_rounds: int = 99,
+                 extra: tuple[str, ...] = ()) -> Row:
     """The point of ``robots`` robots: medians over the rounds, old and new alternating when ``old`` is given."""
-    overrides = [f"robots.count={robots}", "cave.length_m=1000", f"mission.max_iterations={iterations}"]
+    overrides = [f"robots.count={robots}", "cave.length_m=1000", f"mission.max_iterations={iterations}", *extra]
     sides: dict[str, list[Row]] = {"new": [], "old": []}
     for r in range(min(rounds(1), most_rounds)):
         order = ["new"] if old is None else (["old", "new"] if r % 2 == 0 else ["new", "old"])
@@ -75,7 +83,8 @@ def robots_point(robots: int, iterations: int, old: Path | None, most_rounds: in
             sides[side].append(point(overrides, NEW if side == "new" else old or NEW))
     new = sides["new"]
     row: Row = {"axis": "robots", "robots": robots, "length_m": 1000.0, "iterations": iterations,
-                "rounds": len(new), "wall_s": _median(new, "wall_s"), "cpu_s": _median(new, "cpu_s"),
+                "overrides": list(extra), "rounds": len(new), "wall_s": _median(new, "wall_s"),
+                "cpu_s": _median(new, "cpu_s"),
                 "events": new[0]["events"], "hops": new[0]["hops"], "peak_rss_mib": _median(new, "peak_rss_mib")}
     row["cpu_us_per_event"] = 1e6 * row["cpu_s"] / row["events"]
     if sides["old"]:
@@ -99,8 +108,8 @@ def scaling() -> list[Row]:
     only = os.environ.get("SPHEREX_BENCH_SCALING_ROBOTS", "").strip()
     sizes = [size for size in (QUICK_SIZES if quick else SIZES) if not only or str(size[0]) in only.split(",")]
     rows = []
-    for n, it, most in sizes:
-        rows.append(robots_point(n, it, old, most))
+    for n, it, most, extra in sizes:
+        rows.append(robots_point(n, it, old, most, extra))
         print(json.dumps({"point": rows[-1]}), file=sys.stderr, flush=True)   # a long run shows its progress
     base = rows[0]["cpu_us_per_event"]
     for row in rows:
