@@ -39,8 +39,12 @@ from spherex_des.comms.transport.kernels.packet_train import (
     arrivals_by_message,
     merge_parts,
 )
-from spherex_des.comms.transport.kernels.train_sums import message_runs
-from spherex_des.comms.transport.kernels.trains import fifo_departures_and_work, first_index_by_id
+from spherex_des.comms.transport.kernels.train_sums import message_runs, one_run
+from spherex_des.comms.transport.kernels.trains import (
+    fifo_departures_and_work,
+    fifo_departures_held,
+    first_index_by_id,
+)
 from spherex_des.comms.transport.presence import packet_arrives, presence_changes
 
 Node = Hashable
@@ -69,11 +73,21 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
         The state it advances.
     """
 
+    #: Whether a train of only what its node holds (every packet ready when the plan starts) takes the short
+    #: forms: departures without the slack scan (:func:`~.kernels.trains.fifo_departures_held`), one run
+    #: without comparing packets when the node holds one message (:func:`~.kernels.train_sums.one_run`), no
+    #: search for gaps or arrivals.  The same floats as the general forms (``False``, the reference
+    #: ``tests/validation/test_burst_fast_paths.py`` compares whole event logs against).
+    held_short_forms = True
+
     def __init__(self, mesh: EngineHost) -> None:
         self._last_seq_now: IntArray = np.empty(0, np.int64)
         #: the messages in flight that have passed each node, when the plan started
         self._passed_at: dict[Node, set[int]] = {}
         self._alive_ids: BoolArray = np.empty(0, bool)
+        self._last_seq_version = (-1, -1)
+        self._alive_of: IntArray | None = None
+        self._last_seq_kept: IntArray = self._last_seq_now
         super().__init__(mesh, FIRST_WINDOW_S)
 
     def _new_queue(self) -> NodeQueue:
@@ -92,9 +106,10 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
     def _begin_plan(self) -> None:
         self._last_seq_now = self._last_seq()
         passed_at: dict[Node, set[int]] = {}
-        for m, msg in self.mesh.in_flight.items():
-            for node in msg.passed:
-                passed_at.setdefault(node, set()).add(m)
+        if not self._horizon_by_backlog():   # only the changes of presence need them (:meth:`_returning`)
+            for m, msg in self.mesh.in_flight.items():
+                for node in msg.passed:
+                    passed_at.setdefault(node, set()).add(m)
         self._passed_at = passed_at
 
     def _may_send(self) -> set[Node]:
@@ -179,8 +194,12 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
             service = work / rate
         else:
             service = bits / rate
-        depart, cum = fifo_departures_and_work(ready, service, t0)
-        run_start, run_end = message_runs(msg)
+        if parts or not self.held_short_forms:
+            depart, cum = fifo_departures_and_work(ready, service, t0)
+            run_start, run_end = message_runs(msg)
+        else:   # only what the node holds, every packet ready at t0
+            depart, cum = fifo_departures_held(service, t0)
+            run_start, run_end = one_run(n) if len(queue.counts) == 1 else message_runs(msg)
         run_msg = msg[run_start]
         if run_start.size == 1:   # one message: its last packet's number is one scalar
             lasts = np.flatnonzero(seq == self._last_seq_now[int(run_msg[0])])
@@ -195,8 +214,11 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
             self._window_ends(float(depart[-1]))
         if nxt != mesh.sink:
             k = int(doom_index[0]) if doom_index.size else n
-            n_runs = int(np.searchsorted(run_start, k))
-            first_s = {m: float(depart[run_start[i]]) for m, i in first_index_by_id(run_msg[:n_runs]).items()}
+            if run_start.size == 1:   # one message, its first packet first (none if the first is lost)
+                first_s = {int(run_msg[0]): float(depart[0])} if k > 0 else {}
+            else:
+                n_runs = int(np.searchsorted(run_start, k))
+                first_s = {m: float(depart[run_start[i]]) for m, i in first_index_by_id(run_msg[:n_runs]).items()}
             plan.incoming.setdefault(nxt, []).append(Part(msg[:k], seq[:k], bits[:k], depart[:k], first_s))
 
     def _plan_records(self, plan: Plan[Part]) -> None:
@@ -262,9 +284,9 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
             if msg is None:
                 continue
             needed = msg.packets - msg.delivered_packets
-            times = np.concatenate([p[0] for p in parts])
-            if needed <= 0 or times.size < needed:
+            if needed <= 0 or sum(p[0].size for p in parts) < needed:   # not complete in this plan
                 continue
+            times = np.concatenate([p[0] for p in parts])
             owner = np.concatenate([np.full(p[0].size, i) for i, p in enumerate(parts)])
             order = np.argsort(times, kind="stable")
             at = int(order[needed - 1])
@@ -350,7 +372,9 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
             return
         if not busy:
             out.append((float(ready[0]), 1, node))
-        gaps = np.flatnonzero(ready[1:] > depart[:-1])
+        # a train of what the node held (all ready at the plan's start) has no gaps
+        held = tr.n_own == ready.size and self.held_short_forms
+        gaps = _NONE if held else np.flatnonzero(ready[1:] > depart[:-1])
         if gaps.size:
             for t_empty, t_fill in zip(depart[gaps].tolist(), ready[gaps + 1].tolist(), strict=True):
                 out.append((t_empty, -1, node))
@@ -358,18 +382,29 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
         out.append((float(depart[-1]), -1, node))
 
     def _last_seq(self) -> IntArray:
-        """``out[m]``: sequence number of message ``m``'s last packet (-1 for messages not in flight)."""
-        out = np.full(self.mesh.last_id + 1, -1, dtype=np.int64)
+        """``out[m]``: sequence number of message ``m``'s last packet (-1 for messages not in flight); read only.
+
+        Kept while no message was created (the last id is the same) and none ended (as many in flight): then
+        the messages in flight are the same ones, and a message's packets never change.
+        """
         in_flight = self.mesh.in_flight
+        version = (self.mesh.last_id, len(in_flight))
+        if version == self._last_seq_version:
+            return self._last_seq_kept
+        out = np.full(self.mesh.last_id + 1, -1, dtype=np.int64)
         n = len(in_flight)
         if n:   # one assignment, not one numpy item write per message
             ids = np.fromiter(in_flight, dtype=np.int64, count=n)
             out[ids] = np.fromiter((msg.packets for msg in in_flight.values()), dtype=np.int64, count=n) - 1
+        out.flags.writeable = False
+        self._last_seq_version, self._last_seq_kept = version, out
         return out
 
     # -- committing -------------------------------------------------------------------------------
     def _begin_commit(self, t_s: float) -> None:
-        self._alive_ids = self._last_seq() >= 0
+        last = self._last_seq()
+        if last is not self._alive_of:   # the same messages in flight as at the last commit: the same mask
+            self._alive_ids, self._alive_of = last >= 0, last
 
     def _commit_flow(self, tr: Train, queue: NodeQueue | None, t_s: float) -> None:
         """Write ``tr``'s state at ``t_s`` into its node's queue and the messages."""
@@ -390,7 +425,9 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
             queue.drop_front(n_drop, tr.counts(0, n_drop))
         else:
             queue.drop_front(int(np.count_nonzero(alive[:n_drop])))
-        hi = int(np.searchsorted(tr.ready, t_s, side="right"))   # arrived (own entries are ready at t0)
+        # arrived (own entries are ready at t0 <= t_s)
+        held = tr.n_own == tr.ready.size and self.held_short_forms
+        hi = tr.n_own if held else int(np.searchsorted(tr.ready, t_s, side="right"))
         lo = max(n_gone, tr.n_own)
         if hi > lo:
             if all_alive:
