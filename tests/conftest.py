@@ -68,3 +68,19 @@ def cli_env() -> dict[str, str]:
 def cli(*args: str) -> list[str]:
     """Command line that runs ``spherex-des`` with this interpreter."""
     return [sys.executable, "-m", "spherex_des", *args]
+
+
+#: Puts SIGINT back to its default action, then becomes ``python -m spherex_des ARGS`` (the same process).
+_SIGINT_DEFAULT = ("import os, signal, sys; signal.signal(signal.SIGINT, signal.SIG_DFL); "
+                   "os.execv(sys.executable, [sys.executable, '-m', 'spherex_des', *sys.argv[1:]])")
+
+
+def cli_taking_ctrl_c(*args: str) -> list[str]:
+    """:func:`cli` for a test that sends the command SIGINT: it starts with SIGINT at its default action.
+
+    A process started with SIGINT ignored (a background job of a shell without job control, ``make test &``)
+    hands the ignore down to every child, and an interpreter that starts with SIGINT ignored installs no
+    ``KeyboardInterrupt`` handler: the command would run on as if no Ctrl-C had come.  The command line
+    resets it and then executes the command in the same process (its pid is the one the test signals).
+    """
+    return [sys.executable, "-c", _SIGINT_DEFAULT, *args]

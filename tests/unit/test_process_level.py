@@ -11,7 +11,7 @@ import time
 import zipfile
 from pathlib import Path
 
-from tests.conftest import REPO, SMALL, cli
+from tests.conftest import REPO, SMALL, cli, cli_taking_ctrl_c
 
 SMALL_ARGS = [a for o in SMALL for a in ("--set", o)]
 
@@ -34,16 +34,24 @@ def test_same_seed_same_bytes_across_processes(tmp_path: Path, cli_env: dict[str
 def test_ctrl_c_leaves_a_consistent_partial_run(tmp_path: Path, cli_env: dict[str, str]) -> None:
     out = tmp_path / "interrupted"
     # a run far longer than the test: 60 robots in the 420 m tube
-    args = cli("run", "lunar_pit", "--quiet", "--out", str(out), "--set", "mission.max_iterations=10000",
-               "--set", "robots.count=60")
-    proc = subprocess.Popen(args, env=cli_env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    # SIGINT at its default action whatever this suite inherited (a suite run in the background ignores it)
+    args = cli_taking_ctrl_c("run", "lunar_pit", "--quiet", "--out", str(out), "--set",
+                             "mission.max_iterations=10000", "--set", "robots.count=60")
+    # PYTHONFAULTHANDLER: a run that does not stop is made to print where it is (SIGABRT below)
+    proc = subprocess.Popen(args, env={**cli_env, "PYTHONFAULTHANDLER": "1"}, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE)
     events = out / "events.jsonl"
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and not (events.exists() and events.stat().st_size > 20_000):
         time.sleep(0.05)
     assert proc.poll() is None, "the run ended before it could be interrupted"
     proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=60)
+    try:
+        _, err = proc.communicate(timeout=60)
+    except subprocess.TimeoutExpired:
+        proc.send_signal(signal.SIGABRT)   # the fault handler prints every thread's stack
+        _, err = proc.communicate(timeout=30)
+        raise AssertionError(f"the run had not stopped 60 s after SIGINT:\n{err.decode()}") from None
     assert proc.returncode == 130, err.decode()
     assert (out / "PARTIAL").exists()
     metrics = json.loads((out / "metrics.json").read_text())

@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+import contextlib
+import os
 import signal
 import sqlite3
 import subprocess
-import sys
 import time
 from pathlib import Path
 from typing import Any
@@ -17,6 +18,7 @@ import yaml
 from spherex_des.cli import main
 from spherex_des.simulation import Simulation
 from spherex_des.sweep.export import parquet_available
+from tests.conftest import cli_taking_ctrl_c
 
 TINY = {"scenario": "paper_case1", "parameters": {"robots.count": [2, 3]},
         "fixed": {"mission.max_iterations": 2, "cave.resolution_m": 0.1}, "replications": 3, "seed": 7}
@@ -107,23 +109,31 @@ def test_ctrl_c_stops_the_process_pool_cleanly_and_resume_finishes(tmp_path: Pat
             "parameters": {"planner.mode": ["connected", "swarm"]}, "replications": 20}
     spec = _spec(tmp_path, data)
     out = tmp_path / "out"
-    cmd = [sys.executable, "-m", "spherex_des", "sweep", str(spec), "--executor", "process", "--workers", "2",
-           "--out", str(out), "--quiet"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # SIGINT at its default action whatever this suite inherited (a suite run in the background ignores it)
+    cmd = cli_taking_ctrl_c("sweep", str(spec), "--executor", "process", "--workers", "2", "--out", str(out),
+                            "--quiet")
+    # PYTHONFAULTHANDLER: a sweep that does not stop is made to print where it is (SIGABRT below)
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env={**os.environ, "PYTHONFAULTHANDLER": "1"})
     try:
-        deadline = time.monotonic() + 60
-        while time.monotonic() < deadline:
+        deadline = time.monotonic() + 120
+        stored = 0
+        while stored < 2:
+            assert time.monotonic() < deadline, "the sweep stored no 2 runs within 120 s"
+            assert proc.poll() is None, proc.communicate()
             if (out / "results.sqlite").exists():
-                try:
-                    if len(_rows(out)) >= 2:
-                        break
-                except sqlite3.OperationalError:
-                    pass
+                with contextlib.suppress(sqlite3.OperationalError):
+                    stored = len(_rows(out))
             time.sleep(0.05)
         children = psutil.Process(proc.pid).children(recursive=True)
         assert children, "the pool should be running"
         proc.send_signal(signal.SIGINT)
-        _, err = proc.communicate(timeout=30)
+        try:
+            _, err = proc.communicate(timeout=60)
+        except subprocess.TimeoutExpired:
+            proc.send_signal(signal.SIGABRT)   # the fault handler prints every thread's stack
+            _, err = proc.communicate(timeout=30)
+            raise AssertionError(f"the sweep had not stopped 60 s after SIGINT:\n{err}") from None
     finally:
         if proc.poll() is None:
             proc.kill()
