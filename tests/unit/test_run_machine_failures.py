@@ -22,7 +22,7 @@ from pathlib import Path
 import pytest
 
 from spherex_des.cli import main
-from tests.conftest import cli
+from tests.conftest import cli, cli_taking_ctrl_c
 
 #: A run far longer than the tests (60 robots in the 420 m tube).
 LONG = ("run", "lunar_pit", "--quiet", "--set", "mission.max_iterations=10000", "--set", "robots.count=60")
@@ -33,7 +33,7 @@ BUSY = ("run", "paper_case2", "--quiet", "--set", "cave.resolution_m=0.05", "--s
 
 def _start_long_run(out: Path, env: dict[str, str], min_bytes: int = 20_000, *extra: str) -> subprocess.Popen[bytes]:
     """Start the long run (with ``extra`` arguments) into ``out``; return once its event log holds ``min_bytes``."""
-    proc = subprocess.Popen(cli(*LONG, *extra, "--out", str(out)), env=env, stdout=subprocess.PIPE,
+    proc = subprocess.Popen(cli_taking_ctrl_c(*LONG, *extra, "--out", str(out)), env=env, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE)
     events = out / "events.jsonl"
     deadline = time.monotonic() + 90
