@@ -61,7 +61,9 @@ METRIC_REFERENCE: Final[dict[str, tuple[str, str]]] = {
     "messages_rerouted": ("", "Times a message was sent along a new route after the topology changed."),
     "messages_held": ("", "Times a message waited at a node for a link."),
     "packet_retransmissions": ("", "Packet retransmissions over all forwards."),
-    "radio_airtime_s": ("s", "Total radio transmit time, all nodes."),
+    "radio_airtime_s": ("s", "Total time the messages took at their senders' shares of the channel (the "
+                             "`msg_forwarded` `duration_s`), all nodes; with `comms.tx_energy_model: on_air` a sender "
+                             "is on the air for part of it (the records' `on_air_s`)."),
     "bytes_generated": ("bytes", "Bytes of every message created."),
     "bytes_delivered": ("bytes", "Bytes that reached Base 0."),
     "bytes_dropped": ("bytes", "Bytes of the dropped messages."),

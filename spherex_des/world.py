@@ -24,6 +24,7 @@ from spherex_des.cave.generators import build_cave
 from spherex_des.cave.grid import CaveMap
 from spherex_des.cave.known import KnownMap
 from spherex_des.cave.start import start_positions
+from spherex_des.comms.radio.tx_power import RadioDraw, RadioPower
 from spherex_des.comms.transport import Mesh
 from spherex_des.comms.transport.cable import Backbone
 from spherex_des.counting_env import CountingEnvironment
@@ -75,19 +76,21 @@ def build_world(scenario: Scenario, seed: int, log: EventLog) -> World:
     base0 = (ex, ey, cave.skylight_depth_m)
     robots_by_node: dict[Hashable, Robot] = {}
 
-    def draw_radio_energy(node: Hashable, duration_s: float) -> float:
+    def draw_radio_energy(node: Hashable, draw: RadioDraw) -> float:
+        """A sender's radio energy (its power and duration from the mesh's :class:`RadioPower`), Wh; 0 for bases."""
         robot = robots_by_node.get(node)
-        return robot.draw_state("radio_tx", duration_s) if robot and robot.alive else 0.0
+        return robot.draw_energy(draw.power_w, draw.duration_s, "radio_tx") if robot and robot.alive else 0.0
 
-    def draw_receive_energy(node: Hashable, duration_s: float) -> float:
+    def draw_receive_energy(node: Hashable, draw: RadioDraw) -> float:
+        """A receiver's radio energy, Wh; 0 for bases."""
         robot = robots_by_node.get(node)
-        return robot.draw_state("radio_rx", duration_s) if robot and robot.alive else 0.0
+        return robot.draw_energy(draw.power_w, draw.duration_s, "radio_rx") if robot and robot.alive else 0.0
 
     fixed = (("base0", "base1"),) if scenario.comms.skylight_link else ()
     # relay bases: their cables end at Base 1, and the mesh delivers at any of them (merged into Base 0)
     backbone = Backbone(env, log, "base0", "base1") if scenario.relays.bases.enabled else None
     mesh = Mesh(env, log, scenario.comms, fixed, draw_radio_energy, cave, streams["comms"],
-                draw_rx_energy=draw_receive_energy, backbone=backbone)
+                draw_rx_energy=draw_receive_energy, backbone=backbone, radio_power=radio_power_of(scenario))
     mesh.add_node("base0", base0)
     mesh.add_node("base1", base1)
     ctx = RunContext(env, log, scenario, cave, known, mesh, streams)
@@ -143,6 +146,12 @@ def build_world(scenario: Scenario, seed: int, log: EventLog) -> World:
     cycles = [TurnCycle(ctx, robot, team, navigator, trail, faults, bases) for robot in team.robots]
     mission = MissionControl(ctx, team, cycles, trail, beam, faults, seed, bases)
     return World(env, scenario, streams, log, cave, known, mesh, team, mission, faults, snapshots, mirrors, bases)
+
+
+def radio_power_of(scenario: Scenario) -> RadioPower:
+    """The robots' radio power draws and the energy model that charges them (``comms.tx_energy_model``)."""
+    r = scenario.robots
+    return RadioPower(scenario.comms.tx_energy_model, r.radio_tx_power_w, r.radio_tx_fixed_power_w, r.radio_rx_power_w)
 
 
 def optical_adjacency(trail: MirrorTrail, mesh: Mesh, team: Team, radio: Adjacency,

@@ -69,9 +69,17 @@ class Robots(StrictModel):
     camera_exposure_s: float = field(2.0, "Time the strobes are on during each scan (panorama exposures)", "s",
                                      ge=0.0, source="assumed: a few panorama exposures per scan",
                                      le=86400.0, bounds="an Earth day")
-    radio_tx_power_w: float = field(1.5, "Electrical power drawn while transmitting", "W", ge=0.0,
+    radio_tx_power_w: float = field(1.5, "Electrical power drawn while transmitting over the whole band at full "
+                                    "output (comms.tx_power_dbm); comms.tx_energy_model: elapsed charges it for "
+                                    "all the time a message takes", "W", ge=0.0,
                                     source="assumed: 25 dBm (0.32 W) out at ~20 % PA efficiency",
                                     le=1e4, bounds="10 kW: beyond the bus of any 100 kg robot")
+    radio_tx_fixed_power_w: float = field(
+        0.3, "The part of radio_tx_power_w drawn while on the air whatever the bandwidth held (transceiver, "
+        "synthesizer, baseband, amplifier bias); the rest scales with the band held (comms.tx_energy_model: "
+        "on_air)", "W", ge=0.0,
+        source="assumed: a fifth of the full-band draw; linear model P_0 + k P_out of Auer et al. 2011",
+        le=1e4, bounds="10 kW: beyond the bus of any 100 kg robot; at most radio_tx_power_w")
     radio_rx_power_w: float = field(0.5, "Electrical power drawn while receiving", "W", ge=0.0,
                                     source="assumed: a 2.4 GHz receiver and baseband",
                                     le=1e4, bounds="10 kW: beyond the bus of any 100 kg robot")
@@ -113,6 +121,13 @@ class Robots(StrictModel):
     start_spacing_m: float = field(0.4, "Spacing of the robots' start grid around Base 1", "m", gt=0.0,
                                    source="assumed: a 30 cm robot plus a 10 cm gap",
                                    le=100.0, bounds="a start grid wider than 100 m stands around no entrance")
+
+    @model_validator(mode="after")
+    def _fixed_part_of_transmit_power(self) -> Robots:
+        if self.radio_tx_fixed_power_w > self.radio_tx_power_w:
+            raise ValueError(f"robots.radio_tx_fixed_power_w ({self.radio_tx_fixed_power_w} W) is part of "
+                             f"robots.radio_tx_power_w ({self.radio_tx_power_w} W) and cannot exceed it")
+        return self
 
     @model_validator(mode="after")
     def _resolve_battery(self) -> Robots:

@@ -76,7 +76,7 @@ def simulate_chain(hops: int, size_bytes: int, config: Comms, all_send: bool = F
     """
     env = CountingEnvironment()
     log = EventLog()
-    mesh = Mesh(env, log, config, (), lambda node, duration_s: 0.0, None, np.random.default_rng(seed))
+    mesh = Mesh(env, log, config, (), lambda node, draw: 0.0, None, np.random.default_rng(seed))
     mesh.add_node("base", (0.0, 0.0, 0.0))
     for i in range(1, hops + 1):
         mesh.add_node(i, (float(i), 0.0, 0.0))

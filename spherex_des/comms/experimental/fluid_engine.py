@@ -391,3 +391,4 @@ class FluidEngine(PlannedEngine[FluidQueue, _Flow, list[Segment]]):
                 add = b + a
             if add > 0.0 and fl.rate_bps > 0.0:
                 msg.airtime_s[fl.node] = msg.airtime_s.get(fl.node, 0.0) + add * at.factor / fl.rate_bps
+                mesh.book_on_air(msg, fl.node, add * at.factor / fl.rate_bps, self._shares.get(fl.node, 0.0))

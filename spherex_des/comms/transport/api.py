@@ -178,6 +178,14 @@ class EngineHost(Protocol):
         """Bring the state to now, apply ``action``, let the engine re-plan (an engine's wake-up)."""
         ...
 
+    def book_on_air(self, msg: Message, node: Node, elapsed_s: float, share: float) -> None:
+        """``node`` sent ``msg`` for ``elapsed_s`` (s) at one ``share`` of the channel (its time on the air follows).
+
+        An engine calls it for every stretch of airtime it books or hands back in a record, with the share of
+        that stretch.
+        """
+        ...
+
     def forwarded(self, msg: Message, node: Node, nxt: Node | None, extra_airtime_s: float = 0.0,
                   extra_retx: int = 0, partial: bool = False) -> None:
         """The last packet of ``msg`` has crossed ``node -> nxt``."""

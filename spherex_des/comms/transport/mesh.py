@@ -41,6 +41,7 @@ from spherex_des.comms.radio.interference_map import HearingMap
 from spherex_des.comms.radio.radio_graph import RadioGraph
 from spherex_des.comms.radio.routing import OpticalEdge, add_optical_edges, is_optical
 from spherex_des.comms.radio.scheduler import allocate_shares
+from spherex_des.comms.radio.tx_power import RadioDraw, RadioPower, air_units, on_air_fraction
 from spherex_des.comms.transport.api import Engine, EngineHost, Queue, Transport
 from spherex_des.comms.transport.cable import Backbone
 from spherex_des.comms.transport.delivery_points import merge_delivery_points, via_of
@@ -50,6 +51,7 @@ from spherex_des.comms.transport.registry import ENGINES
 from spherex_des.comms.transport.topology import relevant_nodes, silence, transport_signature
 from spherex_des.events import EventLog
 from spherex_des.scenario.comms import Comms
+from spherex_des.scenario.robots import Robots
 
 Node = Hashable
 
@@ -75,8 +77,9 @@ class Mesh:
     fixed_links : tuple of (Node, Node)
         Links that exist whatever the link model says (the skylight link).
     draw_energy : callable
-        ``draw_energy(node, duration_s) -> energy_wh`` charges a transmitter's battery and returns
-        the energy used (0 for bases).
+        ``draw_energy(node, draw) -> energy_wh`` charges a transmitter's battery with a
+        :class:`~spherex_des.comms.radio.tx_power.RadioDraw` (power for a duration, from ``radio_power``) and
+        returns the energy used (0 for bases).
     cave : CaveMap, optional
         Ground truth for the rock models of the link budget.
     rng : numpy.random.Generator, optional
@@ -89,21 +92,31 @@ class Mesh:
         The relay bases' cables: each relay base is a delivery point merged into the destination
         (:func:`~spherex_des.comms.transport.delivery_points.merge_delivery_points`); a message whose last
         hop reached one goes down the cable and is taken up again at the backbone's exit (Base 1).
+    draw_rx_energy : callable, optional
+        ``draw_rx_energy(node, draw) -> energy_wh`` charges a receiver's battery, as ``draw_energy``.
+    radio_power : RadioPower, optional
+        The radios' power draws and ``comms.tx_energy_model``
+        (:mod:`~spherex_des.comms.radio.tx_power`); default the ``robots`` defaults under ``config``'s model.
     """
 
     def __init__(self, env: simpy.Environment, log: EventLog, config: Comms,
                  fixed_links: tuple[tuple[Node, Node], ...],
-                 draw_energy: Callable[[Node, float], float], cave: CaveMap | None = None,
+                 draw_energy: Callable[[Node, RadioDraw], float], cave: CaveMap | None = None,
                  rng: np.random.Generator | None = None,
-                 draw_rx_energy: Callable[[Node, float], float] | None = None,
+                 draw_rx_energy: Callable[[Node, RadioDraw], float] | None = None,
                  optical: Callable[[Mapping[Node, tuple[float, float, float]]], Sequence[OpticalEdge]] | None = None,
-                 backbone: Backbone | None = None) -> None:
+                 backbone: Backbone | None = None, radio_power: RadioPower | None = None) -> None:
         self.env = env
         self.log = log
         self.config = config
         self.fixed_links = fixed_links
         self.draw_energy = draw_energy
         self.draw_rx_energy = draw_rx_energy
+        if radio_power is None:
+            robots = Robots()
+            radio_power = RadioPower(config.tx_energy_model, robots.radio_tx_power_w, robots.radio_tx_fixed_power_w,
+                                     robots.radio_rx_power_w)
+        self.radio_power = radio_power
         self.optical = optical
         self.backbone = backbone
         #: the relay base each message's last packet reached (the cable takes it from there)
@@ -515,22 +528,44 @@ class Mesh:
         return msg
 
     # -- what the engines report ------------------------------------------------------------------
+    def book_on_air(self, msg: Message, node: Node, elapsed_s: float, share: float) -> None:
+        """``node`` sent ``msg`` for ``elapsed_s`` (s) at one ``share`` of the channel: book its time on the air.
+
+        The engines report every stretch of airtime they book, each at the share it was sent at; the time on the
+        air and the band-seconds follow (:mod:`~spherex_des.comms.radio.tx_power`) on the medium of the node's
+        route (the units of the OFDMA band, or a channel time-shared whole: ``per_link``, optical).
+        """
+        if elapsed_s <= 0.0 or share <= 0.0:
+            return
+        cfg = self.config
+        nxt = self.next_hop.get(node)
+        units = air_units(cfg.channel, cfg.resource_units, nxt is not None and is_optical(nxt))
+        msg.on_air_s[node] = msg.on_air_s.get(node, 0.0) + elapsed_s * on_air_fraction(share, units)
+        msg.band_s[node] = msg.band_s.get(node, 0.0) + elapsed_s * share
+
     def forwarded(self, msg: Message, node: Node, nxt: Node | None, extra_airtime_s: float = 0.0,
                   extra_retx: int = 0, partial: bool = False) -> None:
-        """The last packet of ``msg`` has crossed ``node -> nxt``: log it and charge the sender.
+        """The last packet of ``msg`` has crossed ``node -> nxt``: log it and charge the sender (and the receiver).
 
         ``partial`` records a node that sent part of the message only (its route changed before the
-        last packet came); it does not count as a hop.
+        last packet came); it does not count as a hop.  ``duration_s`` is the airtime the message took at the
+        node's shares of the channel; the energy is charged as ``comms.tx_energy_model`` says
+        (:class:`~spherex_des.comms.radio.tx_power.RadioPower`), from the time on the air and band-seconds the
+        engine booked (:meth:`book_on_air`); under ``on_air`` the record has the time on the air (``on_air_s``).
         """
         if msg.msg_id not in self.in_flight:
             return
         duration_s = msg.airtime_s.pop(node, 0.0) + extra_airtime_s
         retx = msg.retransmissions.pop(node, 0) + extra_retx
-        energy_wh = self.draw_energy(node, duration_s)
+        on_air_s = msg.on_air_s.pop(node, 0.0)
+        power = self.radio_power
+        energy_wh = self.draw_energy(node, power.tx_draw(duration_s, on_air_s, msg.band_s.pop(node, 0.0)))
         if not partial:
             msg.holder = nxt if nxt is not None else msg.holder
             msg.hops += 1
-        fields = {"partial": True} if partial else {}
+        fields: dict[str, Any] = {"partial": True} if partial else {}
+        if power.model == "on_air":
+            fields["on_air_s"] = on_air_s
         via = via_of(self.graph, node, nxt) if self.backbone is not None and nxt is not None else None
         if via is not None and not partial:
             self._via[msg.msg_id] = via
@@ -539,11 +574,13 @@ class Mesh:
                       energy_wh=energy_wh,
                       retransmissions=retx, medium="optical" if is_optical(nxt) else "rf", **fields)
         receiver = robot_of(nxt) if nxt is not None else None
-        if receiver is not None and self.draw_rx_energy is not None and duration_s > 0.0:
-            rx_wh = self.draw_rx_energy(nxt, duration_s)
-            if rx_wh > 0.0:  # the receiver listened for as long as the sender sent
-                self.log.emit(self.env.now, "radio_rx", receiver, msg=msg.msg_id, node=str(nxt),
-                              duration_s=duration_s, energy_wh=rx_wh)
+        if receiver is not None and self.draw_rx_energy is not None:
+            rx = power.rx_draw(duration_s, on_air_s)
+            if rx.duration_s > 0.0:   # the receiver listened while the sender was on the air
+                rx_wh = self.draw_rx_energy(nxt, rx)
+                if rx_wh > 0.0:
+                    self.log.emit(self.env.now, "radio_rx", receiver, msg=msg.msg_id, node=str(nxt),
+                                  duration_s=rx.duration_s, energy_wh=rx_wh)
 
     def _flush_partial(self, msg: Message, extra: dict[Node, tuple[float, int, Node]] | None = None) -> None:
         """Log (and charge) the airtime of nodes that sent part of ``msg`` and no longer will."""

@@ -44,7 +44,12 @@ class Message:
         Nodes where the message is *present* (its first packet has arrived, its last has not left);
         a node transmits (holds a share of the channel) while some message is present there.
     airtime_s : dict
-        Time spent transmitting the message's packets, per sender, s.
+        Time spent transmitting the message's packets, per sender, s (elapsed, at the sender's shares of the
+        channel).
+    on_air_s : dict
+        Of that, the time the sender was on the air, per sender, s (:mod:`~spherex_des.comms.radio.tx_power`).
+    band_s : dict
+        Band-seconds of that airtime (each stretch times the share it was sent at), per sender, s.
     retransmissions : dict
         Failed attempts per sender.
     next_of : dict
@@ -68,6 +73,8 @@ class Message:
     delivered_packets: int = 0
     present: set[Node] = field(default_factory=set)
     airtime_s: dict[Node, float] = field(default_factory=dict)
+    on_air_s: dict[Node, float] = field(default_factory=dict)
+    band_s: dict[Node, float] = field(default_factory=dict)
     retransmissions: dict[Node, int] = field(default_factory=dict)
     next_of: dict[Node, Node] = field(default_factory=dict)
     passed: set[Node] = field(default_factory=set)

@@ -433,6 +433,7 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
             msg = mesh.in_flight.get(int(tr.msg[k]))
             if msg is not None:
                 msg.airtime_s[tr.node] = msg.airtime_s.get(tr.node, 0.0) + (t_s - start_k)
+                mesh.book_on_air(msg, tr.node, t_s - start_k, self._shares.get(tr.node, 0.0))
                 msg.retransmissions[tr.node] = msg.retransmissions.get(tr.node, 0) + (attempts - a0)
             queue.work_left = work_left
             queue.attempts = attempts
@@ -483,5 +484,6 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
                 add_air, add_retx = sums.airtime_after_s[j], sums.retx_after[j]
             if add_air > 0.0 or add_retx > 0.0:
                 msg.airtime_s[tr.node] = msg.airtime_s.get(tr.node, 0.0) + add_air
+                mesh.book_on_air(msg, tr.node, add_air, self._shares.get(tr.node, 0.0))
                 msg.retransmissions[tr.node] = msg.retransmissions.get(tr.node, 0) + int(round(add_retx))
         return sums.ids

@@ -32,12 +32,20 @@ class HeadQueue(Queue, Protocol):
     def reset_head(self) -> None: ...
 
 
-def abandon_head(host: EngineHost, node: Node, queue: HeadQueue) -> None:
-    """Abandon the attempt in progress at ``node`` (its route changed): book its airtime so far (s), reset the head."""
+def abandon_head(host: EngineHost, node: Node, queue: HeadQueue, share: float = 0.0,
+                 on_air_since_s: float | None = None) -> None:
+    """Abandon the attempt in progress at ``node`` (its route changed): book its airtime so far (s), reset the head.
+
+    The time since ``on_air_since_s`` (s; default ``mark_s``), sent at ``share``, is booked on the air
+    (:meth:`~spherex_des.comms.transport.api.EngineHost.book_on_air`).
+    """
     if queue.work_left is None:
         return
     if queue:
         msg = host.messages.get(queue.head()[0])
         if msg is not None:   # (its message may have finished at this instant: nothing left to book)
-            msg.airtime_s[node] = msg.airtime_s.get(node, 0.0) + max(0.0, host.env.now - queue.mark_s)
+            now = host.env.now
+            msg.airtime_s[node] = msg.airtime_s.get(node, 0.0) + max(0.0, now - queue.mark_s)
+            since = queue.mark_s if on_air_since_s is None else on_air_since_s
+            host.book_on_air(msg, node, now - since, share)
     queue.reset_head()

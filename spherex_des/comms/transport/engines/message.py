@@ -215,7 +215,7 @@ class MessageEngine(PlannedEngine[MessageQueue, _Flow, _Item]):
                 continue
             d = it.end_s = free = s + work / rate
             events.append((d, -1, m, node))
-            records.append(Record(d, key, 0, m, node, nxt, d - mark, at.retx))
+            records.append(Record(d, key, 0, m, node, nxt, d - mark, at.retx, None, d - max(mark, t0)))
             if out is None:
                 records.append(Record(d, key, 1, m, node, nxt, 0.0, 0, None))
                 events.append((d, 0, m, node))
@@ -271,6 +271,8 @@ class MessageEngine(PlannedEngine[MessageQueue, _Flow, _Item]):
             if it.start_s < t_s:   # on the air: the rest of it is left to send
                 work_left = it.work_bits - (t_s - it.start_s) * fl.rate_bps
                 mark_s = it.mark_s
+                # its airtime is booked when it has left (from mark_s); its time on the air, plan by plan
+                self.mesh.book_on_air(msg, node, t_s - max(it.mark_s, self._t0), self._shares.get(node, 0.0))
             entries.append(m)
             bits[m] = it.bits
         own_rest = fl.own[fl.n_own_served:]

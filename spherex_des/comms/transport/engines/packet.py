@@ -42,6 +42,8 @@ class PacketEngine:
         self._links: list[tuple[Node, Node]] | None = None
         self._force = True
         self.attempts = 0
+        #: per node, the share its head is sent at and since when that share's time on the air is unbooked, s
+        self._air: dict[Node, tuple[float, float]] = {}
 
     # -- engine interface -------------------------------------------------------------------------
     def open_queue(self, node: Node) -> None:
@@ -50,7 +52,8 @@ class PacketEngine:
 
     def abandon_head(self, node: Node) -> None:
         """The route of ``node`` changed: book the attempt in progress and reset the head."""
-        abandon_head(self.mesh, node, self.queues[node])
+        share, since = self._air.get(node, (0.0, self.env.now))
+        abandon_head(self.mesh, node, self.queues[node], share, since)
 
     def sync(self, full: bool = True) -> None:
         """Settle the completions of the current instant (if any are pending).
@@ -88,11 +91,15 @@ class PacketEngine:
         for node in sorted(self.queues, key=mesh.rank.__getitem__):
             queue = self.queues[node]
             link = mesh.link(node)
-            rate = 0.0
+            rate = share = 0.0
             if link is not None and len(queue) and node in shares:
-                rate = shares[node] * float(link[1]["rate_bps"])
+                share = shares[node]
+                rate = share * float(link[1]["rate_bps"])
             if queue.work_left is not None:
                 if rate == queue.rate_bps:
+                    if share != self._air.get(node, (share, now))[0]:   # the same rate at another share
+                        self._book_on_air(node)
+                        self._air[node] = (share, now)
                     continue
                 if queue.rate_bps > 0.0:
                     elapsed = now - queue.mark_s
@@ -101,6 +108,7 @@ class PacketEngine:
                 queue.mark_s = now
                 queue.token += 1
                 queue.rate_bps = rate
+                self._air[node] = (share, now)
                 if rate > 0.0:
                     self._schedule(node)
             elif len(queue) and rate > 0.0:
@@ -108,6 +116,7 @@ class PacketEngine:
                 queue.attempts = 1
                 queue.mark_s = now
                 queue.rate_bps = rate
+                self._air[node] = (share, now)
                 queue.token += 1
                 self._schedule(node)
 
@@ -140,6 +149,17 @@ class PacketEngine:
         msg = self.mesh.messages.get(queue.head()[0]) if queue else None
         if msg is not None:
             msg.airtime_s[node] = msg.airtime_s.get(node, 0.0) + elapsed_s
+        self._book_on_air(node)
+
+    def _book_on_air(self, node: Node) -> None:
+        """Book the head's time on the air since the last booking, at its share (:attr:`_air`)."""
+        now = self.env.now
+        share, since = self._air.get(node, (0.0, now))
+        queue = self.queues[node]
+        msg = self.mesh.messages.get(queue.head()[0]) if queue else None
+        if msg is not None:
+            self.mesh.book_on_air(msg, node, now - since, share)
+        self._air[node] = (share, now)
 
     def _settle(self) -> None:
         """End every attempt completing now: success moves the packet on, failure retries or drops."""

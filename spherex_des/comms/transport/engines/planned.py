@@ -67,6 +67,8 @@ class Record:
     airtime_s: float
     retx: int
     extra: dict[Node, tuple[float, int, Node]] | None = None
+    #: the part of ``airtime_s`` spent in the plan that made the record, at its share (``None``: all of it), s
+    plan_airtime_s: float | None = None
 
 
 #: A change of presence in a plan: ``(t_s, +1 arrives / -1 leaves / 0 delivered, msg, node)``.
@@ -136,6 +138,8 @@ class PlannedEngine(Generic[Q, F, A]):
         #: nodes a message may be queued at without a re-plan (:meth:`absorbs`), set by each plan
         self._behind: set[Node] = set()
         self._equal_memo: dict[tuple[int, tuple[tuple[Node, Node], ...]], dict[Node, float]] = {}
+        #: the shares the current plan was made with (its records' and commit's airtime is sent at them)
+        self._shares: dict[Node, float] = {}
         self.proc = self.env.process(self.transmit())
 
     # -- the process ------------------------------------------------------------------------------
@@ -196,8 +200,12 @@ class PlannedEngine(Generic[Q, F, A]):
         self.queues.setdefault(node, self._new_queue())
 
     def abandon_head(self, node: Node) -> None:
-        """The route of ``node`` changed: book the attempt in progress and reset the head."""
-        abandon_head(self.mesh, node, self.queues[node])
+        """The route of ``node`` changed: book the attempt in progress and reset the head.
+
+        Its time on the air before the plan was booked when the last plan was committed.
+        """
+        queue = self.queues[node]
+        abandon_head(self.mesh, node, queue, self._shares.get(node, 0.0), max(queue.mark_s, self._t0))
 
     # -- the skeleton -----------------------------------------------------------------------------
     def _plan(self) -> None:
@@ -208,6 +216,7 @@ class PlannedEngine(Generic[Q, F, A]):
         if planned is None:
             return
         shares, present = planned
+        self._shares = shares
         mesh = self.mesh
         self._begin_plan()
         plan: Plan[A] = Plan(shares)
@@ -312,9 +321,14 @@ class PlannedEngine(Generic[Q, F, A]):
             msg = self.mesh.in_flight.get(rec.msg_id)
             if msg is None:
                 continue
+            shares = self._shares
             if rec.kind == 0:
+                in_plan_s = rec.airtime_s if rec.plan_airtime_s is None else rec.plan_airtime_s
+                self.mesh.book_on_air(msg, rec.node, in_plan_s, shares.get(rec.node, 0.0))
                 self.mesh.forwarded(msg, rec.node, rec.nxt, rec.airtime_s, rec.retx)
             else:
+                for node, (air_s, _, _) in (rec.extra or {}).items():
+                    self.mesh.book_on_air(msg, node, air_s, shares.get(node, 0.0))
                 self.mesh.delivered(msg, rec.extra)
 
     # -- shares -----------------------------------------------------------------------------------
