@@ -34,6 +34,9 @@ PUBLIC_SOURCES: Final[dict[str, str]] = {
     "Gupta and Kumar 2000": "P. Gupta and P. R. Kumar, The capacity of wireless networks, IEEE Transactions on "
                             "Information Theory 46(2), 388-404 (2000): the protocol model of interference",
     "Corning SMF-28": "Corning SMF-28 single-mode fibre data sheet: effective group index 1.4676 at 1310 nm",
+    "3GPP TS 36.213": "3GPP TS 36.213, E-UTRA Physical layer procedures, section 5.1.1.1: PUSCH transmit power "
+                      "min(P_CMAX, 10 log10(M_PUSCH) + P_O_PUSCH + alpha PL + Delta_TF + f) dBm, M_PUSCH the "
+                      "resource blocks held: constant power per block, output in proportion to the band held",
 }
 
 #: How a paper citation names the place it cites (after ``paper ``).

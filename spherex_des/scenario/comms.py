@@ -169,12 +169,12 @@ class Comms(StrictModel):
         "and forward of whole messages (a relay sends a message once all of it has arrived; fastest)",
         source="assumed: same delivery times as packet, faster")
     tx_energy_model: TxEnergyModel = field(
-        "elapsed", "How a radio's energy is charged: on_air: for the time the sender is on the air (holding units; "
+        "on_air", "How a radio's energy is charged: on_air: for the time the sender is on the air (holding units; "
         "with more links than units it holds one for part of the time), at robots.radio_tx_fixed_power_w plus a "
         "radiated part that scales with the bandwidth held (constant power spectral density), and the receiver "
         "for the same time; elapsed: robots.radio_tx_power_w for all the time the message takes at its share, "
         "whether on the air or not (the earlier model, which overbooks a shared band)",
-        source="3GPP TS 36.213 5.1.1.1: PUSCH power scales with 10 log10 of the resource blocks held")
+        source="3GPP TS 36.213: PUSCH power grows 10 log10(M) with M resource blocks")
     # -- routing ----------------------------------------------------------------------------------
     routing_weight: RoutingWeight = field(
         "signal", "Dijkstra edge cost: path loss in dB (the paper's signal-strength cost), expected "

@@ -78,7 +78,7 @@ class Robots(StrictModel):
         0.3, "The part of radio_tx_power_w drawn while on the air whatever the bandwidth held (transceiver, "
         "synthesizer, baseband, amplifier bias); the rest scales with the band held (comms.tx_energy_model: "
         "on_air)", "W", ge=0.0,
-        source="assumed: a fifth of the full-band draw; linear model P_0 + k P_out of Auer et al. 2011",
+        source="assumed: a fifth of the full-band draw (transceiver, PA bias)",
         le=1e4, bounds="10 kW: beyond the bus of any 100 kg robot; at most radio_tx_power_w")
     radio_rx_power_w: float = field(0.5, "Electrical power drawn while receiving", "W", ge=0.0,
                                     source="assumed: a 2.4 GHz receiver and baseband",
