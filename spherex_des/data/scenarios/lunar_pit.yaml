@@ -39,6 +39,11 @@ comms:
   # two packets leaves its units to the others). --set comms.scheduler=equal gives every link where a
   # message is present an equal share, used or not.
   scheduler: work_conserving
+  # Whole messages hop by hop (store and forward of each 1 MiB scan, as a DTN bundle relay does; paper_case1
+  # and lunar_pit_mirrors do the same). Case I never waits for a message, so exploration is the same under
+  # any fidelity; --set comms.fidelity=burst pipelines the packets (the whole backlog of 15 relays re-planned
+  # at every packet on the one band: about 14x the CPU here).
+  fidelity: message
   data_product_bytes: 1048576
 planner:
   mode: connected
