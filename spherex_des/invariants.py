@@ -36,7 +36,7 @@ _RADIO_FAILURE: Final = event_of("radio_failure")
 _BASE1_OUTAGE: Final = event_of("base1_outage")
 
 #: Kinds with a check or bookkeeping of their own (every other kind only has the sign checks).
-_WATCHED_KINDS: Final[frozenset[str]] = frozenset({
+WATCHED_KINDS: Final[frozenset[str]] = frozenset({
     _LOST, _STUCK, "hop", "roll", _RADIO_FAILURE, _BASE1_OUTAGE, "radio_restored", "msg_created",
     "msg_delivered", "msg_dropped", "msg_forwarded", "msg_held"})
 
@@ -79,7 +79,7 @@ class InvariantMonitor:
             lost_at = self.lost.get(robot)
             if lost_at is not None and event.t > lost_at:
                 self._fail(event, "a lost robot acted")
-        if kind in _WATCHED_KINDS:
+        if kind in WATCHED_KINDS:
             self._watch(event, kind)
         if kind == "msg_forwarded" and (self.lost or self.outages) and not fields.get("partial"):
             # a partial hop is booked when its message completes or is dropped: a record of airtime spent
@@ -96,7 +96,7 @@ class InvariantMonitor:
             self._fail(event, "more bytes delivered or dropped than generated")
 
     def _watch(self, event: Event, kind: str) -> None:
-        """The checks and bookkeeping of the kinds in :data:`_WATCHED_KINDS`."""
+        """The checks and bookkeeping of the kinds in :data:`WATCHED_KINDS`."""
         if kind == _LOST and event.robot is not None:
             self.lost.setdefault(event.robot, event.t)
         elif kind == _STUCK and event.robot is not None:

@@ -402,7 +402,7 @@ _FOLDS: dict[str, Callable[[_Tally, Event], bool]] = {
 }
 
 #: The kinds that end the mission or its exploration (their ``reason`` goes into the metrics).
-_END_KINDS: frozenset[str] = frozenset({"mission_end", "exploration_end"})
+END_KINDS: frozenset[str] = frozenset({"mission_end", "exploration_end"})
 
 #: Kinds without a fold of their own whose energy (when they carry one) is a time-series change.
 _ENERGY_ONLY_KINDS: frozenset[str] = frozenset({"survival_power", "radio_rx"})
@@ -438,15 +438,19 @@ class MetricsObserver:
         changed = tally.add(ev)
         self.sim_time_s = t
         kind = ev.kind
-        if kind in _END_KINDS:
-            if kind == "mission_end":
-                self.stop_reason = ev["reason"]
-                self.drain_end_s = t
-            else:
-                self.exploration_end = ev["reason"]
-                self.exploration_end_s = t
+        if kind in END_KINDS:
+            self.end(ev)
         if changed:
             self._open_t = t
+
+    def end(self, ev: Event) -> None:
+        """Book a record of :data:`END_KINDS`: the reason and time the mission or its exploration ended."""
+        if ev.kind == "mission_end":
+            self.stop_reason = ev["reason"]
+            self.drain_end_s = ev.t
+        else:
+            self.exploration_end = ev["reason"]
+            self.exploration_end_s = ev.t
 
     def _row(self, t: float) -> dict[str, float]:
         """The time-series row of the figures now, at time ``t``."""

@@ -12,6 +12,7 @@ from spherex_des._version import __version__
 from spherex_des.events import Event, EventLog, JsonlHasher, Observer
 from spherex_des.invariants import InvariantMonitor
 from spherex_des.metrics import MetricsObserver
+from spherex_des.run_observers import RunObservers
 from spherex_des.scenario.schema import Scenario
 from spherex_des.world import World, build_world
 
@@ -118,11 +119,10 @@ class Simulation:
         self.scenario = scenario.model_copy(update={"seed": self.seed})
         self.log = EventLog(keep=keep_events)
         self.hasher = JsonlHasher()
-        self.log.subscribe(self.hasher)
         self.invariants = InvariantMonitor()
-        self.log.subscribe(self.invariants)
         self.tally = MetricsObserver(timeseries_sink)
-        self.log.subscribe(self.tally)
+        # the three in one call per record (subscribing them one by one, in this order, is the reference)
+        self.log.subscribe(RunObservers(self.hasher, self.invariants, self.tally))
         self.world: World | None = None
         self._snapshot_sink = snapshot_sink
         self._snapshots_passed = 0

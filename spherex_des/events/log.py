@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator
+from types import MethodType
 from typing import Any
 
 from spherex_des.events.kinds import EVENT_KINDS
-from spherex_des.events.record import Event, new_event
+from spherex_des.events.record import _NEW, _SET_FIELDS, _SET_KIND, _SET_ROBOT, _SET_T, Event
 from spherex_des.events.values import _jsonable
 
 Observer = Callable[[Event], None]
@@ -35,7 +36,15 @@ class EventLog:
         self._last_t = 0.0
 
     def subscribe(self, observer: Observer) -> None:
-        """Call ``observer(event)`` for every record appended from now on."""
+        """Call ``observer(event)`` for every record appended from now on.
+
+        An instance with a ``__call__`` method of its own is kept as that bound method: a call of it is a
+        plain method call, where calling the instance goes through its type's call slot (a lookup of
+        ``__call__`` and a second frame of the interpreter at every record).
+        """
+        bound = getattr(observer, "__call__", None)  # noqa: B004 (the bound method itself, not a callable test)
+        if bound.__class__ is MethodType:   # a plain function's or a bound method's ``__call__`` is a wrapper
+            observer = bound
         self._observers.append(observer)
 
     def emit(self, t: float, kind: str, robot: int | None = None, /, **fields: Any) -> Event:
@@ -71,17 +80,27 @@ class EventLog:
                 raise ValueError(f"event {kind!r} at non-finite time t={t}")
             raise ValueError(f"event {kind!r} at t={t} is earlier than the last record t={self._last_t}")
         self._last_t = t
-        # ``fields`` is this call's own dict: plain finite floats, ints and strings stay, the rest is converted
+        # ``fields`` is this call's own dict: plain finite floats, ints and strings stay, the rest is converted.
+        # ``x - x`` is 0.0 (false) for a finite float and nan (true) for inf and nan.
         for name, value in fields.items():
             cls = value.__class__
             if cls is float:
-                if value - value != 0.0:
+                if value - value:
                     _jsonable(value)   # raises the non-finite error
-            elif cls is list or cls is tuple:   # the list branch of ``_jsonable``, without its call
-                fields[name] = [v if v.__class__ is float and v - v == 0.0 else _jsonable(v) for v in value]
+            elif cls is list or cls is tuple:   # the list branch of ``_jsonable``: a copy, in this frame
+                for v in value:
+                    if v.__class__ is not float or v - v:
+                        fields[name] = _jsonable(value)
+                        break
+                else:
+                    fields[name] = list(value)
             elif cls is not int and cls is not str and value is not None:
                 fields[name] = _jsonable(value)
-        event = new_event(t, kind, robot if robot is None or robot.__class__ is int else int(robot), fields)
+        event = _NEW(Event)   # :func:`new_event`, in this frame
+        _SET_T(event, t)
+        _SET_KIND(event, kind)
+        _SET_ROBOT(event, robot if robot is None or robot.__class__ is int else int(robot))
+        _SET_FIELDS(event, fields)
         if self._keep:
             self._records.append(event)
         self._count += 1

@@ -87,8 +87,8 @@ _SET_T, _SET_KIND, _SET_ROBOT, _SET_FIELDS = (Event.__dict__[name].__set__ for n
 def new_event(t: float, kind: str, robot: int | None, fields: dict[str, Any]) -> Event:
     """``Event(t, kind, robot, fields)``, made by setting its four slots (the same record, still frozen).
 
-    For :meth:`EventLog.emit <spherex_des.events.log.EventLog.emit>`, which has checked the values; a test
-    compares the two ways of making a record.
+    The way :meth:`EventLog.emit <spherex_des.events.log.EventLog.emit>` makes its record once it has checked
+    the values (in its own frame, without this call); tests compare the ways of making a record.
     """
     event = _NEW(Event)
     _SET_T(event, t)
