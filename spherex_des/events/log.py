@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator
-from types import MethodType
 from typing import Any
 
 from spherex_des.events.kinds import EVENT_KINDS
@@ -36,15 +35,7 @@ class EventLog:
         self._last_t = 0.0
 
     def subscribe(self, observer: Observer) -> None:
-        """Call ``observer(event)`` for every record appended from now on.
-
-        An instance with a ``__call__`` method of its own is kept as that bound method: a call of it is a
-        plain method call, where calling the instance goes through its type's call slot (a lookup of
-        ``__call__`` and a second frame of the interpreter at every record).
-        """
-        bound = getattr(observer, "__call__", None)  # noqa: B004 (the bound method itself, not a callable test)
-        if bound.__class__ is MethodType:   # a plain function's or a bound method's ``__call__`` is a wrapper
-            observer = bound
+        """Call ``observer(event)`` for every record appended from now on."""
         self._observers.append(observer)
 
     def emit(self, t: float, kind: str, robot: int | None = None, /, **fields: Any) -> Event:
