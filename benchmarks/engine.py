@@ -7,7 +7,7 @@ and scans (a timeout, a ``scan`` record).  No planner, sensing or transport runs
 the engine itself -- our :class:`~spherex_des.world.CountingEnvironment`, the turn token, and every
 record going through :meth:`~spherex_des.events.EventLog.emit` to the observers a
 :class:`~spherex_des.simulation.Simulation` subscribes (the ``events.jsonl`` hasher, the invariant
-monitor and the metrics tally).  The ``events.jsonl`` lines are encoded in batches
+monitor and the metrics tally, in one call per record).  The ``events.jsonl`` lines are encoded in batches
 (:class:`~spherex_des.events.JsonlBatch`): the timed region ends after the run's hash is taken and, when
 streaming, after the writer has written its last batch, so the records still waiting at the end of
 ``env.run()`` are counted too.
@@ -36,6 +36,8 @@ from benchmarks import Row, case
 from benchmarks.headline import bare_simpy_per_event_s
 from benchmarks.rounds import rounds
 from spherex_des.events import EventLog, JsonlHasher
+from spherex_des.invariants import InvariantMonitor
+from spherex_des.metrics import MetricsObserver
 from spherex_des.rundir import RunWriter
 from spherex_des.simulation import Simulation
 from spherex_des.world import CountingEnvironment
@@ -96,31 +98,38 @@ def robot_cycles(robots: int = 10, turns: int = 400, records: bool = True, strea
     return observed_cycles(robots, turns, ("run+writer" if stream else "run") if records else "none")
 
 
-#: What records go to in :func:`observed_cycles`, from nothing to everything a ``spherex-des run`` has.
-OBSERVER_LEVELS: tuple[str, ...] = ("none", "log", "log+hash", "run", "run+writer")
+#: What records go to in :func:`observed_cycles`, from nothing to everything a ``spherex-des run`` has
+#: (``chain``: the reference of ``run``, its three observers subscribed one by one).
+OBSERVER_LEVELS: tuple[str, ...] = ("none", "log", "log+hash", "chain", "run", "run+writer")
 
 
 def observed_cycles(robots: int, turns: int, level: str) -> CycleRun:
     """:func:`robot_cycles` with the records going to the observers of ``level``.
 
     ``none``: no records; ``log``: an :class:`~spherex_des.events.EventLog` without observers (records kept);
-    ``log+hash``: the log and the run hasher; ``run``: a :class:`~spherex_des.simulation.Simulation`'s log and
-    observers (hasher, invariant monitor, metrics tally and time-series rows); ``run+writer``: those and a
+    ``log+hash``: the log and the run hasher; ``chain``: the log, the run hasher, an invariant monitor and a
+    metrics tally, each subscribed on its own (the reference of ``run``); ``run``: a
+    :class:`~spherex_des.simulation.Simulation`'s log and its observers (the same three in one call per record,
+    :class:`~spherex_des.run_observers.RunObservers`); ``run+writer``: those and a
     :class:`~spherex_des.rundir.RunWriter` streaming ``events.jsonl`` to a temporary run directory.
     """
     if level not in OBSERVER_LEVELS:
         raise ValueError(f"unknown observer level {level!r}; one of {OBSERVER_LEVELS}")
     with tempfile.TemporaryDirectory() as folder:
         writer = RunWriter(Path(folder) / "run") if level == "run+writer" else None
-        if level in ("none", "log", "log+hash"):
+        if level in ("none", "log", "log+hash", "chain"):
             log = EventLog()
-            hasher = JsonlHasher() if level == "log+hash" else None
-            if hasher is not None:
-                log.subscribe(hasher)
+            hasher = JsonlHasher() if level in ("log+hash", "chain") else None
+            tally = MetricsObserver() if level == "chain" else None
+            for observer in (hasher, InvariantMonitor() if level == "chain" else None, tally):
+                if observer is not None:
+                    log.subscribe(observer)
 
             def finish() -> None:
                 if hasher is not None:
                     hasher.hexdigest()
+                if tally is not None:
+                    tally.finish()
         else:
             sim = engine_simulation()
             log = sim.log
@@ -238,5 +247,6 @@ def observer_overhead(rounds: int = 5, robots: int = 10, turns: int = 400) -> Ro
 
 @case("engine.observers")
 def observers_case() -> list[Row]:
-    """The robot-cycle workload with no records, the log alone, log and hash, the run's observers, and a writer."""
+    """The robot-cycle workload with no records, the log alone, log and hash, the run's observers one by one and
+    fused, and a writer."""
     return [observer_overhead(rounds(5))]
