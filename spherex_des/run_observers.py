@@ -33,9 +33,18 @@ class RunObservers:
         The run's invariant monitor.
     tally : MetricsObserver
         The run's metrics tally and time series.
+
+    Raises
+    ------
+    TypeError
+        If one of them is not of exactly that class: the call does their work itself, so a subclass that
+        changes it would be passed by.
     """
 
     def __init__(self, hasher: JsonlHasher, invariants: InvariantMonitor, tally: MetricsObserver) -> None:
+        for given, cls in ((hasher, JsonlHasher), (invariants, InvariantMonitor), (tally, MetricsObserver)):
+            if type(given) is not cls:
+                raise TypeError(f"RunObservers takes a {cls.__name__} itself, not a {type(given).__name__}")
         self.hasher = hasher
         self.invariants = invariants
         self.tally = tally

@@ -164,3 +164,11 @@ def test_an_observer_of_any_form_sees_every_record() -> None:
         log.subscribe(observer)
     log.emit(1.0, "plan", 1, energy_wh=0.1)
     assert seen == [("instance", 1.0), ("instance", 1.0), ("method", 1.0), ("function", 1.0)]
+
+
+def test_the_fused_observers_take_the_three_classes_only() -> None:
+    class Tally(MetricsObserver):
+        pass
+
+    with pytest.raises(TypeError, match="takes a MetricsObserver itself, not a Tally"):
+        RunObservers(JsonlHasher(), InvariantMonitor(), Tally())
