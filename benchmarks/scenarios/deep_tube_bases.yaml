@@ -31,6 +31,7 @@ robots:
   vision_radius_m: 6.0
   scan_duration_s: 30.0
   start_spacing_m: 0.8
+  battery_kind: rechargeable
 comms:
   link_model: disk
   range_m: 20.0
@@ -57,6 +58,10 @@ relays:
     spacing_m: 300.0
     delivery: carried
     strategy: reserve
+    power: cable
+    power_feed_v: 1000.0
+    reserve_follow: true
+    retire_energy_wh: 15.0
 faults:
   - {kind: robot_loss, robot: 17, t_s: 3600.0}
   - {kind: robot_loss, robot: 90, t_s: 7200.0}

@@ -72,6 +72,8 @@ class Battery:
         self.on_empty = on_empty
         self.drawn_wh: dict[str, float] = {}
         self.charged_wh = 0.0
+        #: power an outside supply (a relay base's charger) gives the survival loads, W (the cells draw the rest)
+        self.supplied_w = 0.0
         self.running = True
         self.exhausted = False
         self._settled_s = env.now
@@ -115,9 +117,10 @@ class Battery:
             return
         dt = self.env.now - self._settled_s
         self._settled_s = self.env.now
-        if dt <= 0.0 or self.survival_power_w <= 0.0:
+        draw_w = self.survival_power_w - self.supplied_w
+        if dt <= 0.0 or draw_w <= 0.0:
             return
-        need = activity_energy_wh(self.survival_power_w, dt)
+        need = activity_energy_wh(draw_w, dt)
         self._unbooked_wh += self._take("survival", need)
         if self.level_wh <= EMPTY_WH:
             self._empty()
@@ -152,6 +155,20 @@ class Battery:
                 self._notify()
             return amount
         return 0.0
+
+    def supply_loads(self, power_w: float) -> None:
+        """From now on an outside supply gives the survival loads ``power_w`` (W; 0: none), the cells the rest.
+
+        The cells draw ``max(0, survival_power_w - power_w)`` for survival (a primary pack on a charger stops
+        draining; a rechargeable one takes what the supply has over the loads through :meth:`charge`).  The draw
+        up to now is settled first.
+        """
+        self.settle()
+        if power_w == self.supplied_w:
+            return
+        self.supplied_w = power_w
+        if self.proc is not None and self.running:
+            self._notify()
 
     def lose_cells(self, fraction: float) -> float:
         """Lose ``fraction`` of the cells: the capacity and the charge they held go; return the energy lost, Wh.
@@ -219,7 +236,8 @@ class Battery:
         """The survival power state: book it every ``log_interval_s``; catch the moment it empties the battery."""
         next_book = self.env.now + self.log_interval_s
         while self.running:
-            wait = min(next_book - self.env.now, time_to_empty_s(self.level_wh, self.survival_power_w))
+            draw_w = max(0.0, self.survival_power_w - self.supplied_w)
+            wait = min(next_book - self.env.now, time_to_empty_s(self.level_wh, draw_w))
             yield self._wake(max(wait, 0.0))
             if not self.running:
                 return

@@ -36,6 +36,7 @@ import networkx as nx
 import numpy as np
 import simpy
 
+from spherex_des.agents.base_power import BasePower
 from spherex_des.agents.context import RunContext
 from spherex_des.agents.reserve import Reserve
 from spherex_des.agents.robot import Robot
@@ -152,7 +153,7 @@ class RelayBases:
         self.bases: list[tuple[str, XYZ]] = [("base1", base1_xyz)]
         self.released = released
         self.refused_after: str | None = None
-        self.kit_kg = self.cfg.base_mass_kg + self.cfg.cable_reel_m * self.cfg.cable_mass_kg_per_m
+        self.kit_kg = self.cfg.kit_kg
         self.kits: set[int] = set()
         if self.cfg.delivery == "carried":
             for robot in team.robots:
@@ -179,8 +180,12 @@ class RelayBases:
         self.benched: set[int] = benched if benched is not None else set()
         self.reserve: Reserve | None = None
         self.front_size = self.front_max = 0
+        #: the chargers of the powered bases (``power: cable``)
+        self.power = BasePower(ctx.env, ctx.log, self.cfg, base1_xyz) if self.cfg.power == "cable" else None
+        #: cable laid from Base 1 to the newest base, m
+        self.cable_total_m = 0.0
         if self.cfg.strategy == "reserve":
-            self.reserve = Reserve(ctx, self, limits, self.benched, released)
+            self.reserve = Reserve(ctx, self, limits, self.benched, released, self.power)
             self.front_size = front_team_size(self.cfg.front_robots, self.cfg.trigger, self.cfg.spacing_m,
                                               self.cfg.spacing_hops, self.join_m)
             self.front_max = self.cfg.front_robots_max or 2 * self.front_size
@@ -309,6 +314,7 @@ class RelayBases:
         res = self.reserve
         if res is None:
             return None
+        self._retire_low()
         if res.in_transit():
             return res.arrived
         spare = self.spare_relay()
@@ -354,6 +360,19 @@ class RelayBases:
         if short > 0:
             res.call(short, why)
 
+    def _retire_low(self) -> None:
+        """``reserve_follow``: front-team robots below ``retire_energy_wh`` go back to the newest base to charge
+        once ``front_robots`` fresh ones are in the front team (their places are taken)."""
+        res = self.reserve
+        if res is None or not self.cfg.reserve_follow or self.cfg.retire_energy_wh <= 0.0 or self.laid == 0:
+            return
+        team = res.front_team()
+        low = [rb for rb in team if rb.energy_wh <= self.cfg.retire_energy_wh and not rb.moving]
+        if not low or len(team) - len(low) < self.front_size:
+            return
+        for rb in sorted(low, key=lambda rb: (rb.energy_wh, rb.id)):
+            res.retire(rb)
+
     def frontier_min_x_m(self) -> float | None:
         """With ``explore_behind: false``, the last relay base's x, m: the segment behind it is closed."""
         if self.cfg.explore_behind or self.laid == 0:
@@ -387,6 +406,7 @@ class RelayBases:
             self._add_waypoint(robot.xyz)
         if self.reserve is not None:
             self.moved(robot)
+            self._retire_low()
         elif robot.id in self.released and robot.xyz[0] >= self.anchor_xyz()[0]:
             chain = [rb.xyz[0] for rb in self.team.working() if rb.id not in self.released]
             if not chain or robot.xyz[0] >= max(chain) - self.join_m:
@@ -446,6 +466,11 @@ class RelayBases:
                                   cable_m * cfg.cable_latency_s_per_m + cfg.cable_base_latency_s)
         self.mesh.add_node(name, site)
         self.bases.append((name, site))
+        self.cable_total_m += cable_m
+        powered = {}
+        if self.power is not None:
+            powered = {"charger_power_w": self.power.base_laid(name, site, self.cable_total_m, self.laid),
+                       "cable_total_m": self.cable_total_m}
         freed = [rb for rb in self.team.working()
                  if rb.xyz[0] < site[0] and rb is not layer and rb.id not in self.benched]
         released = sorted(rb.id for rb in freed)
@@ -459,9 +484,12 @@ class RelayBases:
                       depth_m=self.cave.depth_m(site[0], site[1]), previous=last_name, cable_length_m=cable_m,
                       cable_route=route, delivery=cfg.delivery, released=released, duration_s=cfg.lay_duration_s,
                       energy_wh=energy_wh, kit_kg=self.kit_kg if cfg.delivery == "carried" else 0.0,
-                      robot_mass_kg=layer.mass_kg, **({"cable_along": along} if self.reserve is not None else {}))
+                      robot_mass_kg=layer.mass_kg, **({"cable_along": along} if self.reserve is not None else {}),
+                      **powered)
         self.refused_after = None
         self.team.check_link("base_laid")
+        if self.reserve is not None:
+            self.reserve.base_laid()
         self._top_up("base laid")
 
     def _end_transit(self, robot: Robot) -> None:

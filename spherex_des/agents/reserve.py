@@ -24,11 +24,12 @@ from typing import Any, Protocol
 import numpy as np
 import simpy
 
+from spherex_des.agents.base_power import BasePower
 from spherex_des.agents.context import RunContext
 from spherex_des.agents.robot import Robot
 from spherex_des.physics.hop import InfeasibleHopError
 from spherex_des.planning.hop_planner import PlannerLimits
-from spherex_des.planning.transit_leg import clear_end, leg_cost, transit_route
+from spherex_des.planning.transit_leg import LegCost, clear_end, leg_cost, transit_route
 
 XYZ = tuple[float, float, float]
 
@@ -61,6 +62,10 @@ class Front(Protocol):
     def check_link(self, cause: str) -> None:
         """Recompute which working robots are cut off."""
 
+    @property
+    def laid(self) -> int:
+        """Relay bases laid so far."""
+
 
 def wake_time_s(parked_s: float, called_s: float, interval_s: float) -> tuple[float, int]:
     """When a robot parked at ``parked_s`` hears a call made at ``called_s`` (s), and its wake-ups till then.
@@ -89,7 +94,7 @@ class Reserve:
     """
 
     def __init__(self, ctx: RunContext, front: Front, limits: PlannerLimits, benched: set[int],
-                 released: set[int]) -> None:
+                 released: set[int], power: BasePower | None = None) -> None:
         self.env = ctx.env
         self.log = ctx.log
         self.mesh = ctx.mesh
@@ -114,6 +119,13 @@ class Reserve:
         self.claimed: dict[int, XYZ] = {}
         #: robots a call found unable to reach the front (never called again)
         self.stranded: set[int] = set()
+        #: the chargers of the powered bases (``power: cable``), else ``None``
+        self.power = power
+        #: ``reserve_follow``: robots bound for the newest base (moving up to it or parked next to it)
+        self.depot: set[int] = set()
+        #: robots woken to move up to the newest base, and robots to go there when they next park
+        self.following: set[int] = set()
+        self.to_depot: set[int] = set()
 
     # -- the bench --------------------------------------------------------------------------------
     def bench(self, robots: Sequence[Robot]) -> None:
@@ -132,8 +144,10 @@ class Reserve:
 
     def callable(self) -> list[Robot]:
         """Benched robots that may be called: alive, not called yet, able to hop; deepest first (ties: lower id)."""
-        out = [self.front.robots[i - 1] for i in sorted(self.benched - self.called - self.stranded)]
-        out = [rb for rb in out if rb.alive and rb.can_hop and not rb.stuck]
+        out = [self.front.robots[i - 1] for i in sorted(self.benched - self.called - self.stranded
+                                                                 - self.following)]
+        low = self.cfg.retire_energy_wh if self.cfg.reserve_follow else -math.inf   # those charge first
+        out = [rb for rb in out if rb.alive and rb.can_hop and not rb.stuck and rb.energy_wh > low]
         return sorted(out, key=lambda rb: (-rb.xyz[0], rb.id))
 
     def call(self, count: int, why: str) -> int:
@@ -146,12 +160,15 @@ class Reserve:
             if front_x is not None and not self._affords(rb, front_x):
                 continue
             self.called.add(rb.id)
+            self.depot.discard(rb.id)
             self.log.emit(self.env.now, "reserve_called", rb.id, at=list(rb.xyz), reason=why,
                           front_x_m=front_x, energy_left_wh=rb.energy_wh, propellant_left_kg=rb.propellant_kg)
             ev = self.calls.get(rb.id)
             if ev is not None and not ev.triggered:
                 ev.succeed()
             n += 1
+        if n:
+            self.refill()
         return n
 
     def _affords(self, rb: Robot, front_x_m: float) -> bool:
@@ -168,6 +185,8 @@ class Reserve:
         if not robots:
             return
         self.bench(robots)
+        if self.cfg.reserve_follow:
+            self.to_depot.update(rb.id for rb in robots)
         batch = self.env.event()
         for rb in robots:
             self.batch_of[rb.id] = batch
@@ -180,6 +199,82 @@ class Reserve:
                       front_x_m=self.front.front_x_m(), energy_left_wh=robot.energy_wh,
                       propellant_left_kg=robot.propellant_kg)
         self.release([robot])
+
+    def retire(self, robot: Robot) -> None:
+        """Send a front-team robot low on energy back to the newest base to charge (it hands its data on first)."""
+        self.log.emit(self.env.now, "reserve_called", robot.id, at=list(robot.xyz), reason="retire to charge",
+                      front_x_m=self.front.front_x_m(), energy_left_wh=robot.energy_wh,
+                      propellant_left_kg=robot.propellant_kg)
+        self.release([robot])
+
+    # -- the reserve that follows the bases (``reserve_follow``) ----------------------------------------
+    def base_laid(self) -> None:
+        """A base was laid: the depot is now next to it; parked robots are woken to move up to it."""
+        self.depot = set()
+        self.refill()
+
+    def refill(self) -> None:
+        """Wake parked robots, deepest first, to move up to the newest base until its depot is full."""
+        if not self.cfg.reserve_follow or self.front.laid == 0:
+            return
+        base = self.front.anchor_xyz()
+        self.depot = {rid for rid in self.depot if self.front.robots[rid - 1].alive}
+        for rb in self.callable():
+            if len(self.depot) >= self.cfg.charge_slots:
+                return
+            rid = rb.id
+            if rid not in self.parked_at or rid in self.depot or rid in self.following or self._near(rb, base):
+                continue
+            if not self._affords(rb, base[0]):
+                continue
+            self.depot.add(rid)
+            self.following.add(rid)
+            ev = self.calls.get(rid)
+            if ev is not None and not ev.triggered:
+                ev.succeed()
+
+    def _near(self, robot: Robot, xyz: XYZ) -> bool:
+        return math.hypot(robot.xyz[0] - xyz[0], robot.xyz[1] - xyz[1]) <= self.cfg.charge_reach_m
+
+    def _goes_to_depot(self, robot: Robot) -> bool:
+        """Whether ``robot``, about to park, first moves up to the newest base (``reserve_follow``)."""
+        rid = robot.id
+        if rid in self.following:
+            return True
+        if rid not in self.to_depot:
+            return False
+        self.to_depot.discard(rid)
+        base = self.front.anchor_xyz()
+        self.depot = {i for i in self.depot if self.front.robots[i - 1].alive}
+        if self.front.laid == 0 or self._near(robot, base) or len(self.depot) >= self.cfg.charge_slots:
+            return False
+        if not (robot.alive and robot.can_hop and not robot.stuck and self._affords(robot, base[0])):
+            return False
+        self.depot.add(rid)
+        self.following.add(rid)
+        return True
+
+    def move_up(self, robot: Robot) -> Generator[simpy.Event, Any, None]:
+        """One transit leg to the newest base, ending clear of the others (``transit`` with ``reason: depot``)."""
+        base = self.front.anchor_xyz()
+        start = robot.xyz
+        route = transit_route(self.known, self.front.way_forward(robot, base[0]), self.limits)
+        bodies = np.asarray([*(rb.xyz for rb in self.front.robots if rb is not robot),
+                             *(xyz for rid, xyz in self.claimed.items() if rid != robot.id)], dtype=float)
+        route = clear_end(self.known, route, start, bodies, self.limits)
+        try:
+            yield from self._go(robot, start, route, "depot")
+        finally:
+            self.following.discard(robot.id)
+
+    def wait_parked(self, robot: Robot, call: simpy.Event) -> Generator[simpy.Event, Any, None]:
+        """Wait for ``call``; on a powered base's charger (``power: cable``) while it lasts."""
+        while not call.triggered and robot.alive:
+            charger = self.power.charger_near(robot.xyz) if self.power is not None else None
+            if charger is None:
+                yield call
+                return
+            yield from self.power.charge_session(robot, charger, call)
 
     def hand_on(self, ids: list[int], batch: simpy.Event) -> Generator[simpy.Event, Any, None]:
         """Wait until no robot of ``ids`` holds data (at most ``handoff_timeout_s``), then fire ``batch``."""
@@ -196,6 +291,14 @@ class Reserve:
         A robot the call finds unable to reach the front (no route over the mapped floor, or not propellant
         enough for the steps it must hop) parks again and is not called again.
         """
+        try:
+            yield from self._sit_out(robot)
+        finally:
+            if not robot.alive and robot.id in self.called:   # lost on its way: the front waits no more for it
+                self.called.discard(robot.id)
+                self._fire_arrival()
+
+    def _sit_out(self, robot: Robot) -> Generator[simpy.Event, Any, None]:
         rid = robot.id
         batch = self.batch_of.pop(rid, None)
         if batch is not None:
@@ -211,12 +314,16 @@ class Reserve:
                 self.mesh.set_radio(rid, False, False)   # what it still holds waits with it
                 self.log.emit(self.env.now, "radio_off", rid, held_bytes=held, on_mesh=True)
             if rid not in self.called:
+                if self.cfg.reserve_follow and self._goes_to_depot(robot):
+                    yield from self.move_up(robot)
+                    if not robot.alive:
+                        return
                 self.parked_at[rid] = self.env.now
                 self.booked_wakes[rid] = 0
                 self.log.emit(self.env.now, "parked", rid, at=list(robot.xyz), held_bytes=held,
                               base=self.front.last_base())
                 ev = self.calls[rid] = self.env.event()
-                yield ev
+                yield from self.wait_parked(robot, ev)
                 wake_s, wakes = wake_time_s(self.parked_at[rid], self.env.now, self.cfg.reserve_wake_interval_s)
                 if wake_s > self.env.now:
                     yield self.env.timeout(wake_s - self.env.now)
@@ -225,6 +332,8 @@ class Reserve:
                 self.calls.pop(rid, None)
                 if not robot.alive:
                     return
+                if rid in self.following:   # woken to move up to the newest base, not called forward
+                    continue
             try:
                 joined = yield from self.transit(robot, on_mesh)
             finally:
@@ -259,10 +368,67 @@ class Reserve:
                 continue
             wakes = int((self.env.now - self.parked_at[rid]) // self.cfg.reserve_wake_interval_s)
             self._book_listening(robot, wakes)
+        if self.power is not None:
+            self.power.settle(list(self.front.robots))
 
     def _fire_arrival(self) -> None:
         ev, self.arrived = self.arrived, self.env.event()
         ev.succeed()
+
+    def _price(self, robot: Robot, start: XYZ, route: list[XYZ]) -> tuple[list[XYZ], LegCost | None]:
+        """``route`` and its cost (:func:`leg_cost`), or ``([], None)`` when a hop is infeasible or the propellant
+        would fall below the reserve."""
+        r = self.scenario.robots
+        hop_of: Callable[[XYZ, XYZ], Any] = robot.hop_trajectory
+        try:
+            cost = leg_cost(start, route, robot.mass_kg, roll_speed_mps=r.roll_speed_mps, roll_power_w=r.roll_power_w,
+                            roll_max_step_m=r.roll_max_step_m, attitude_time_s=r.attitude_time_s,
+                            reaction_wheel_power_w=r.reaction_wheel_power_w, avionics_power_w=r.avionics_power_w,
+                            isp_s=r.isp_s, hop_of=hop_of)
+        except InfeasibleHopError as exc:
+            self.log.emit(self.env.now, "hop_refused", robot.id, reason=exc.reason, target=list(start),
+                          **{"from": list(start)})
+            return [], None
+        if robot.propellant_kg - cost.propellant_kg < r.propellant_reserve_kg:
+            return [], None
+        return route, cost
+
+    def _leg(self, robot: Robot, start: XYZ, route: list[XYZ], cost: LegCost,
+             **extra: Any) -> Generator[simpy.Event, Any, bool]:
+        """Go along ``route`` in one SimPy timeout of ``cost.duration_s``; draw and burn what it costs; book the
+        ``transit`` record.  Return whether the robot is still alive."""
+        r = self.scenario.robots
+        robot.moving = True
+        self.claimed[robot.id] = route[-1]
+        try:
+            yield self.env.timeout(cost.duration_s)
+        finally:
+            robot.moving = False
+            self.claimed.pop(robot.id, None)
+        split = {"roll": robot.draw_energy(r.roll_power_w, cost.roll_s, "roll"),
+                 "reaction_wheels": robot.draw_energy(r.reaction_wheel_power_w, cost.attitude_s,
+                                                      "reaction_wheels"),
+                 "avionics": robot.draw_energy(r.avionics_power_w, cost.flight_s, "avionics")}
+        if not robot.alive:
+            return False
+        robot.propellant_kg -= cost.propellant_kg
+        robot.mass_kg -= cost.propellant_kg
+        robot.xyz = route[-1]
+        self.front.moved(robot, route[:-1])
+        self.log.emit(self.env.now, "transit", robot.id, **{"from": list(start), "to": list(robot.xyz)},
+                      steps=len(route), roll_m=cost.roll_m, hops=cost.hops, hop_m=cost.hop_m,
+                      duration_s=cost.duration_s, propellant_kg=cost.propellant_kg,
+                      propellant_left_kg=robot.propellant_kg, energy_wh=sum(split.values()),
+                      energy_split_wh=split, depth_m=self.cave.depth_m(robot.xyz[0], robot.xyz[1]), **extra)
+        return True
+
+    def _go(self, robot: Robot, start: XYZ, route: list[XYZ], reason: str) -> Generator[simpy.Event, Any, None]:
+        """A leg that ends parked (a move up to the newest base): priced, then gone (nothing if infeasible)."""
+        route, cost = self._price(robot, start, route)
+        if route and cost is not None:
+            moved = yield from self._leg(robot, start, route, cost, reason=reason)
+            if moved:
+                robot.arrive()
 
     def transit(self, robot: Robot, on_mesh: bool) -> Generator[simpy.Event, Any, str]:
         """Go to the front in one leg over the mapped floor, come back on the mesh and rejoin the front team.
@@ -271,7 +437,6 @@ class Reserve:
         the front (it stays benched and is not called again); ``"behind"`` for one whose leg ended behind the
         last base, laid while it was on its way (it parks there, back in the reserve).
         """
-        r = self.scenario.robots
         goal = self.front.goal_x_m()
         start = robot.xyz
         route: list[XYZ] = []
@@ -280,45 +445,15 @@ class Reserve:
             bodies = np.asarray([*(rb.xyz for rb in self.front.robots if rb is not robot),
                                  *(xyz for rid, xyz in self.claimed.items() if rid != robot.id)], dtype=float)
             route = clear_end(self.known, route, start, bodies, self.limits)
-        hop_of: Callable[[XYZ, XYZ], Any] = robot.hop_trajectory
-        try:
-            cost = leg_cost(start, route, robot.mass_kg, roll_speed_mps=r.roll_speed_mps, roll_power_w=r.roll_power_w,
-                            roll_max_step_m=r.roll_max_step_m, attitude_time_s=r.attitude_time_s,
-                            reaction_wheel_power_w=r.reaction_wheel_power_w, avionics_power_w=r.avionics_power_w,
-                            isp_s=r.isp_s, hop_of=hop_of)
-        except InfeasibleHopError as exc:
-            route, cost = [], None
-            self.log.emit(self.env.now, "hop_refused", robot.id, reason=exc.reason, target=list(start),
-                          **{"from": list(start)})
-        if cost is not None and robot.propellant_kg - cost.propellant_kg < r.propellant_reserve_kg:
-            route, cost = [], None
+        route, cost = self._price(robot, start, route)
         end_x = route[-1][0] if route else start[0]
         if goal is not None and end_x < goal - 1.5 * self.join_m:
             self.log.emit(self.env.now, "no_hop", robot.id, reason="no transit leg to the front")
             return "no leg"
         if route and cost is not None:
-            robot.moving = True
-            self.claimed[robot.id] = route[-1]
-            try:
-                yield self.env.timeout(cost.duration_s)
-            finally:
-                robot.moving = False
-                self.claimed.pop(robot.id, None)
-            split = {"roll": robot.draw_energy(r.roll_power_w, cost.roll_s, "roll"),
-                     "reaction_wheels": robot.draw_energy(r.reaction_wheel_power_w, cost.attitude_s,
-                                                          "reaction_wheels"),
-                     "avionics": robot.draw_energy(r.avionics_power_w, cost.flight_s, "avionics")}
-            if not robot.alive:
+            moved = yield from self._leg(robot, start, route, cost)
+            if not moved:
                 return "lost"
-            robot.propellant_kg -= cost.propellant_kg
-            robot.mass_kg -= cost.propellant_kg
-            robot.xyz = route[-1]
-            self.front.moved(robot, route[:-1])
-            self.log.emit(self.env.now, "transit", robot.id, **{"from": list(start), "to": list(robot.xyz)},
-                          steps=len(route), roll_m=cost.roll_m, hops=cost.hops, hop_m=cost.hop_m,
-                          duration_s=cost.duration_s, propellant_kg=cost.propellant_kg,
-                          propellant_left_kg=robot.propellant_kg, energy_wh=sum(split.values()),
-                          energy_split_wh=split, depth_m=self.cave.depth_m(robot.xyz[0], robot.xyz[1]))
             robot.arrive()
             if robot.xyz[0] < self.front.anchor_xyz()[0]:
                 return "behind"

@@ -263,14 +263,17 @@ def _base_issues(s: Scenario, mirrors_kg: float) -> list[tuple[str, str]]:
     if s.planner.mode != "connected":
         out.append(("relays.bases.enabled", "relay bases need planner.mode: connected (the chain ends at a base)"))
     if b.delivery == "carried":
-        kit_kg = b.base_mass_kg + b.cable_reel_m * b.cable_mass_kg_per_m
+        kit_kg = b.kit_kg
         if mirrors_kg + kit_kg > s.relays.payload_bay_kg + 1e-12:
             out.append(("relays.bases.base_mass_kg",
-                        f"a base kit of {kit_kg:.3g} kg (base_mass_kg + cable_reel_m x cable_mass_kg_per_m) and "
+                        f"a base kit of {kit_kg:.3g} kg (base_mass_kg + cable_reel_m x the cable's kg/m, the "
+                        f"copper pair's included with power: cable) and "
                         f"{mirrors_kg:.3g} kg of mirrors exceed the payload bay's {s.relays.payload_bay_kg} kg "
                         f"(relays.payload_bay_kg)"))
         if b.trigger == "distance" and b.cable_reel_m < b.spacing_m:
             out.append(("relays.bases.cable_reel_m",
                         f"a reel of {b.cable_reel_m} m cannot reach a base {b.spacing_m} m on "
                         f"(relays.bases.spacing_m)"))
+    if b.reserve_follow and b.strategy != "reserve":
+        out.append(("relays.bases.reserve_follow", "a reserve that follows the bases needs strategy: reserve"))
     return out

@@ -112,3 +112,54 @@ class RelayBases(StrictModel):
         "team's strength, so a fresh robot is called forward before it runs empty", "Wh", ge=0.0, le=1e5,
         bounds="none to far beyond any robot's battery",
         source="assumed: off; 20 Wh cut the 1 km, 40-robot run (design-relays.md)")
+    power: Literal["none", "cable"] = field(
+        "none", "none: the bases carry no power (their own batteries, not modelled); cable: a copper pair beside "
+        "the fibre carries power from Base 1 (surface power at the skylight) to the newest base, whose charger "
+        "carries the loads of the robots parked next to it and charges rechargeable packs "
+        "(relays/cable_power.py: P = V I - I^2 R_loop, at most V^2 / 4 R_loop)",
+        source="paper §V: bases connected by wire; power down it is this model's (design-relays.md)")
+    power_feed_v: float = field(
+        400.0, "cable: feed voltage of the pair at Base 1", "V", gt=0.0, le=100_000.0,
+        bounds="up to 100 kV: submarine-cable feeding",
+        source="IEC 60950-21 (remote power feeding, RFT-V): up to 400 V DC between conductors")
+    power_ohm_per_m: float = field(
+        0.3386, "cable: resistance of one conductor of the pair per metre (the loop is twice the cable)", "ohm/m",
+        gt=0.0, le=100.0, bounds="up to 100 ohm/m: a resistance wire",
+        source="AWG 30 annealed copper (0.255 mm), 338.6 ohm/km at 20 C (ASTM B258 / AWG tables)")
+    power_mass_kg_per_m: float = field(
+        0.001, "cable: mass of the copper pair per metre, added to cable_mass_kg_per_m (the fibre)", "kg/m",
+        ge=0.0, le=1.0, bounds="up to 1 kg/m: a heavy power cable",
+        source="AWG 30: 0.0507 mm2 x 8.96 g/cm3 = 0.454 g/m a conductor, 0.91 g/m the pair, plus enamel")
+    power_max_current_a: float = field(
+        0.5, "cable: current rating of the pair (caps the current the line is worked at)", "A", gt=0.0, le=1000.0,
+        bounds="up to 1 kA", source="assumed: 0.5 A heats AWG 30 by 0.085 W/m, shed by conduction and radiation")
+    base_load_w: float = field(
+        0.0, "cable: power each relay base's own electronics take from the line", "W", ge=0.0, le=1000.0,
+        bounds="none to 1 kW",
+        source="assumed: 0, the bases' own batteries carry them as with power: none (design-relays.md)")
+    charge_power_w: float = field(
+        10.0, "cable: most power a robot on a base's charger takes (its loads and its pack)", "W", gt=0.0,
+        le=10_000.0, bounds="up to 10 kW", source="assumed: 0.2 C for a 50 Wh lithium-ion pack")
+    charge_slots: int = field(
+        20, "cable: robots a base's charger serves at once (the charger's power is split evenly between them)",
+        ge=1, le=10_000, bounds="at least one; 10,000 is beyond any team",
+        source="assumed: a front team's worth of spares")
+    charge_reach_m: float = field(
+        25.0, "cable: a robot parked within this of a powered base (in the plane) is on its charger", "m", gt=0.0,
+        le=1000.0, bounds="up to 1 km of charging lead",
+        source="assumed: charging leads strung along the floor beside the base")
+    reserve_follow: bool = field(
+        False, "reserve: when a base is laid, up to charge_slots parked robots move up to it (one transit leg each) "
+        "and park next to it; a front-team robot below retire_energy_wh, once a fresh one has taken its place, "
+        "goes back to the newest base to charge; false: the reserve stays where it parked",
+        source="assumed: off, the reserve as first modelled (design-relays.md)")
+
+    @property
+    def cable_kg_per_m(self) -> float:
+        """Mass of the cable per metre: the fibre, and the copper pair with ``power: cable``, kg/m."""
+        return self.cable_mass_kg_per_m + (self.power_mass_kg_per_m if self.power == "cable" else 0.0)
+
+    @property
+    def kit_kg(self) -> float:
+        """Mass of one base kit: ``base_mass_kg`` plus ``cable_reel_m`` of cable, kg."""
+        return self.base_mass_kg + self.cable_reel_m * self.cable_kg_per_m
