@@ -46,7 +46,8 @@ METRIC_REFERENCE: Final[dict[str, tuple[str, str]]] = {
     "energy_used_wh": ("Wh", "Battery energy drawn by every robot event carrying `energy_wh`."),
     "energy_by_activity_wh.<activity>": ("Wh", "`energy_used_wh` split by activity (`hop`, `roll`, `hover`, "
                                                "`scan`, `camera`, `compute`, `radio_tx`, `radio_rx`, `survival`)."),
-    "energy_recharged_wh": ("Wh", "Energy put back into batteries by beamed light (`recharge`)."),
+    "energy_recharged_wh": ("Wh", "Energy put back into batteries by beamed light or at a powered relay base "
+                                  "(`recharge`)."),
     "recharge_time_s": ("s", "Time spent recharging, all sessions."),
     "recharge_sessions": ("", "Recharge sessions."),
     # messages

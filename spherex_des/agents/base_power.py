@@ -2,9 +2,10 @@
 
 Base 1 stands on the pit floor below the skylight, fed from the surface: its charger gives every robot parked
 within ``charge_reach_m`` of it ``charge_power_w`` (surface power is not the limit).  The cable's copper pair
-feeds the newest relay base only (each base switches the line on to the next when it is laid, and its own
-charger off): its charger has :func:`~spherex_des.relays.cable_power.charger_power_w` for up to
-``charge_slots`` robots, split evenly between the robots on it, each at most ``charge_power_w``.
+runs on from base to base; every relay base has a charger on it.  The line delivers
+:func:`~spherex_des.relays.cable_power.charger_power_w` at the newest base's cable length (every load counted
+as if at the far end, where the line loses the most) and that is split evenly between every robot on any
+relay base's charger, each at most ``charge_power_w``.
 
 A session (:func:`charge_session`) is a SimPy generator a parked robot yields from while it waits for a call:
 the charger carries its survival loads (up to the power it gets) and a rechargeable pack takes what is left,
@@ -34,14 +35,14 @@ FULL_WH = 1e-9
 
 
 class Charger:
-    """One base's charger: its power, the robots on it and the events its sessions wait on.
+    """A pool of charging power: Base 1's, or the line's (shared by every relay base's charger).
 
     Parameters
     ----------
     env : simpy.Environment
         The run's clock.
     name, xyz : str, tuple of float
-        The base's name and position, m.
+        The base's name and position, m (the line's: the newest base's).
     total_w : float or None
         Power for all the robots on it, W (``None``: surface power, each robot gets ``each_max_w``).
     slots : int or None
@@ -91,10 +92,16 @@ class Charger:
         self._changed(before)
 
     def switch_off(self) -> None:
-        """The line is switched on to the next base: every session here ends."""
+        """The charger is off: every session on it ends."""
         if self.powered:
             self.powered = False
             self.off.succeed()
+
+    def set_total(self, total_w: float) -> None:
+        """The pool now has ``total_w`` (a longer line), W: the sessions are re-rated if their share changes."""
+        before = self.power_each_w()
+        self.total_w = total_w
+        self._changed(before)
 
     def _changed(self, before_w: float) -> None:
         if self.power_each_w() != before_w:
@@ -122,38 +129,46 @@ class BasePower:
         self.log = log
         self.cfg = cfg
         self.base1 = Charger(env, "base1", base1_xyz, None, None, cfg.charge_power_w)
-        self.newest: Charger | None = None
+        #: the line's pool, shared by the chargers of every relay base (``None`` before the first)
+        self.line: Charger | None = None
+        #: the relay bases with a charger on the line: (name, position, m)
+        self.relay_bases: list[tuple[str, XYZ]] = []
         #: the robots in a charging session now
         self.sessions: dict[int, Session] = {}
 
     def base_laid(self, name: str, xyz: XYZ, cable_total_m: float, bases: int) -> float:
-        """A relay base was laid ``cable_total_m`` of cable from Base 1 (the ``bases``-th): feed its charger.
-
-        The previous relay base's charger is switched off.  Return the new charger's power, W.
-        """
+        """A relay base was laid ``cable_total_m`` of cable from Base 1 (the ``bases``-th): its charger joins the
+        line, whose power is now what it delivers that far.  Return that power, W."""
         c = self.cfg
-        if self.newest is not None:
-            self.newest.switch_off()
         total = charger_power_w(c.power_feed_v, cable_total_m, c.power_ohm_per_m, c.power_max_current_a, bases,
                                 c.base_load_w)
-        self.newest = Charger(self.env, name, xyz, total, c.charge_slots, c.charge_power_w)
+        self.relay_bases.append((name, xyz))
+        if self.line is None:
+            self.line = Charger(self.env, "line", xyz, total, c.charge_slots, c.charge_power_w)
+        else:
+            self.line.xyz = xyz
+            self.line.set_total(total)
         return total
 
-    def charger_near(self, xyz: XYZ) -> Charger | None:
-        """The powered charger with room whose base is within ``charge_reach_m`` of ``xyz`` (in the plane)."""
-        for ch in (self.newest, self.base1):
-            if ch is not None and ch.has_room() and math.hypot(xyz[0] - ch.xyz[0],
-                                                               xyz[1] - ch.xyz[1]) <= self.cfg.charge_reach_m:
-                return ch
+    def charger_near(self, xyz: XYZ) -> tuple[Charger, str] | None:
+        """The charger with room of a base within ``charge_reach_m`` of ``xyz`` (in the plane), and the base."""
+        reach = self.cfg.charge_reach_m
+        if self.line is not None and self.line.has_room():
+            for name, at in reversed(self.relay_bases):
+                if math.hypot(xyz[0] - at[0], xyz[1] - at[1]) <= reach:
+                    return self.line, name
+        b1 = self.base1
+        if math.hypot(xyz[0] - b1.xyz[0], xyz[1] - b1.xyz[1]) <= reach:
+            return b1, b1.name
         return None
 
-    def charge_session(self, robot: Robot, charger: Charger, until: simpy.Event
+    def charge_session(self, robot: Robot, charger: Charger, base: str, until: simpy.Event
                        ) -> Generator[simpy.Event, Any, None]:
-        """``robot`` on ``charger`` until ``until`` fires or the charger is switched off (see the module)."""
+        """``robot`` on ``charger`` (at ``base``) until ``until`` fires (see the module)."""
         battery = robot.battery
         load_w = battery.survival_power_w
         charger.join(robot.id)
-        session = self.sessions[robot.id] = Session(charger, self.env.now)
+        session = self.sessions[robot.id] = Session(charger, base, self.env.now)
         try:
             while robot.alive and not until.triggered and charger.powered:
                 power_w = charger.power_each_w()
@@ -184,7 +199,7 @@ class BasePower:
             robot.battery.supply_loads(0.0)
         self.log.emit(self.env.now, "recharge", robot.id, at=list(robot.xyz),
                       duration_s=self.env.now - session.start_s, power_w=session.power_w,
-                      recharged_wh=session.pack_wh, energy_left_wh=robot.energy_wh, base=session.charger.name,
+                      recharged_wh=session.pack_wh, energy_left_wh=robot.energy_wh, base=session.base,
                       loads_wh=session.loads_wh, source="surface" if session.charger is self.base1 else "cable")
 
     def settle(self, robots: list[Robot]) -> None:
@@ -202,12 +217,15 @@ class Session:
     ----------
     charger : Charger
         The charger the robot is on.
+    base : str
+        The base it is at.
     start_s : float
         When the session began, s.
     """
 
-    def __init__(self, charger: Charger, start_s: float) -> None:
+    def __init__(self, charger: Charger, base: str, start_s: float) -> None:
         self.charger = charger
+        self.base = base
         self.start_s = start_s
         self.seg_s = start_s
         self.power_w = self.pack_w = self.loads_w = 0.0

@@ -220,7 +220,7 @@ class Reserve:
         base = self.front.anchor_xyz()
         self.depot = {rid for rid in self.depot if self.front.robots[rid - 1].alive}
         for rb in self.callable():
-            if len(self.depot) >= self.cfg.charge_slots:
+            if len(self.depot) >= self.cfg.depot_robots:
                 return
             rid = rb.id
             if rid not in self.parked_at or rid in self.depot or rid in self.following or self._near(rb, base):
@@ -245,12 +245,10 @@ class Reserve:
             return False
         self.to_depot.discard(rid)
         base = self.front.anchor_xyz()
-        self.depot = {i for i in self.depot if self.front.robots[i - 1].alive}
-        if self.front.laid == 0 or self._near(robot, base) or len(self.depot) >= self.cfg.charge_slots:
+        if self.front.laid == 0 or self._near(robot, base):
             return False
         if not (robot.alive and robot.can_hop and not robot.stuck and self._affords(robot, base[0])):
             return False
-        self.depot.add(rid)
         self.following.add(rid)
         return True
 
@@ -270,11 +268,11 @@ class Reserve:
     def wait_parked(self, robot: Robot, call: simpy.Event) -> Generator[simpy.Event, Any, None]:
         """Wait for ``call``; on a powered base's charger (``power: cable``) while it lasts."""
         while not call.triggered and robot.alive:
-            charger = self.power.charger_near(robot.xyz) if self.power is not None else None
-            if charger is None:
+            near = self.power.charger_near(robot.xyz) if self.power is not None else None
+            if near is None or self.power is None:
                 yield call
                 return
-            yield from self.power.charge_session(robot, charger, call)
+            yield from self.power.charge_session(robot, near[0], near[1], call)
 
     def hand_on(self, ids: list[int], batch: simpy.Event) -> Generator[simpy.Event, Any, None]:
         """Wait until no robot of ``ids`` holds data (at most ``handoff_timeout_s``), then fire ``batch``."""

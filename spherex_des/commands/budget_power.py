@@ -39,8 +39,14 @@ def add_parser(sub: Any) -> None:
 def power_rows(cfg: Any, lengths_m: list[float], bases: int | None, robots: int | None, capacity_wh: float,
                survival_w: float, from_wh: float) -> list[dict[str, Any]]:
     """One row of figures per cable length (see the command's description); ``from_wh``: the pack's level."""
-    from spherex_des.relays.cable_power import (charge_time_s, charger_power_w, line_current_a, line_power_w,
-                                                loop_resistance_ohm, robot_charge_power_w)
+    from spherex_des.relays.cable_power import (
+        charge_time_s,
+        charger_power_w,
+        line_current_a,
+        line_power_w,
+        loop_resistance_ohm,
+        robot_charge_power_w,
+    )
 
     rows = []
     for length in lengths_m:

@@ -141,17 +141,21 @@ class RelayBases(StrictModel):
         10.0, "cable: most power a robot on a base's charger takes (its loads and its pack)", "W", gt=0.0,
         le=10_000.0, bounds="up to 10 kW", source="assumed: 0.2 C for a 50 Wh lithium-ion pack")
     charge_slots: int = field(
-        20, "cable: robots a base's charger serves at once (the charger's power is split evenly between them)",
-        ge=1, le=10_000, bounds="at least one; 10,000 is beyond any team",
-        source="assumed: a front team's worth of spares")
+        200, "cable: most robots on the relay bases' chargers at once (all of them together); the power the line "
+        "delivers is split evenly between the robots on them", ge=1, le=10_000,
+        bounds="at least one; 10,000 is beyond any team", source="assumed: a charging lead for every robot")
+    depot_robots: int = field(
+        20, "reserve_follow: most parked robots moved up from farther back to the newest base (the robots a base "
+        "frees and those that retire go to it besides)", ge=0, le=10_000,
+        bounds="none to beyond any team", source="assumed: about a front team's worth of spares")
     charge_reach_m: float = field(
         25.0, "cable: a robot parked within this of a powered base (in the plane) is on its charger", "m", gt=0.0,
         le=1000.0, bounds="up to 1 km of charging lead",
         source="assumed: charging leads strung along the floor beside the base")
     reserve_follow: bool = field(
-        False, "reserve: when a base is laid, up to charge_slots parked robots move up to it (one transit leg each) "
-        "and park next to it; a front-team robot below retire_energy_wh, once a fresh one has taken its place, "
-        "goes back to the newest base to charge; false: the reserve stays where it parked",
+        False, "reserve: the robots a new base frees park next to it (one transit leg each), and up to depot_robots "
+        "parked robots farther back move up to it; a front-team robot below retire_energy_wh, once a fresh one has "
+        "taken its place, goes back to the newest base to charge; false: the reserve stays where it parked",
         source="assumed: off, the reserve as first modelled (design-relays.md)")
 
     @property

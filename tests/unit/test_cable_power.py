@@ -8,8 +8,15 @@ import pytest
 import simpy
 
 from spherex_des.agents.battery import Battery
-from spherex_des.relays.cable_power import (charge_time_s, charger_power_w, delivered_power_w, line_current_a,
-                                            line_power_w, loop_resistance_ohm, robot_charge_power_w)
+from spherex_des.relays.cable_power import (
+    charge_time_s,
+    charger_power_w,
+    delivered_power_w,
+    line_current_a,
+    line_power_w,
+    loop_resistance_ohm,
+    robot_charge_power_w,
+)
 
 #: AWG 30 copper, one conductor, ohm/m
 AWG30 = 0.3386
