@@ -3,6 +3,14 @@
 # wait parked in reserve, the robots behind each new base hand their data on and join it, and parked robots
 # roll forward over the mapped floor when the front needs them (relays.bases.strategy: reserve; the earlier
 # strategy, every robot exploring and the released ones hopping forward, is strategy: fly_forward).
+# The cable is powered (relays.bases.power: cable): a copper pair beside the fibre feeds every relay base's
+# charger from the surface at Base 1, the reserve follows the bases (reserve_follow: the robots a base frees and
+# up to 20 more park next to the newest base and charge there) and front robots at 15 Wh or less go back to it
+# to charge. The robots carry rechargeable lithium-ion cells (0.2 kg at 250 Wh/kg: 50 Wh) instead of the
+# primary 100 Wh: a robot that ends at the far end rolls most of 5 km (83 Wh at 16.7 Wh/km), more than a
+# primary cell can spare. The pair is fed at 1 kV: at 5 km of AWG 30 (3,386 ohm of loop) 400 V delivers at most
+# 11.8 W (V^2 / 4R), less than the survival draw of the front team alone (17 x 0.5 W); 1 kV delivers 73.8 W
+# (`spherex-des budget power --scenario benchmarks/scenarios/deep_tube_bases.yaml --length-m 5000`).
 # No iteration limit that matters: the run ends when the tube is mapped, when no robot can move any more or at
 # the time limit.
 name: deep_tube_bases
@@ -31,7 +39,7 @@ robots:
   vision_radius_m: 6.0
   scan_duration_s: 30.0
   start_spacing_m: 0.8
-  battery_kind: rechargeable
+  battery_kind: rechargeable   # lithium-ion, 250 Wh/kg x 0.2 kg = 50 Wh (docs/design-relays.md, "Which cell")
 comms:
   link_model: disk
   range_m: 20.0
@@ -59,7 +67,7 @@ relays:
     delivery: carried
     strategy: reserve
     power: cable
-    power_feed_v: 1000.0
+    power_feed_v: 1000.0   # assumed: 1 kV DC (in vacuum the enamel, not the air, insulates the pair)
     reserve_follow: true
     retire_energy_wh: 15.0
 faults:
