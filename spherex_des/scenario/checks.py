@@ -276,4 +276,7 @@ def _base_issues(s: Scenario, mirrors_kg: float) -> list[tuple[str, str]]:
                         f"(relays.bases.spacing_m)"))
     if b.reserve_follow and b.strategy != "reserve":
         out.append(("relays.bases.reserve_follow", "a reserve that follows the bases needs strategy: reserve"))
+    if b.power == "cable" and b.strategy != "reserve":
+        out.append(("relays.bases.power", "the bases' chargers serve parked robots: power: cable needs strategy: "
+                                          "reserve"))
     return out

@@ -136,3 +136,14 @@ def test_the_robots_a_base_frees_park_next_to_the_newest_base(powered: RunResult
     for ev in legs:
         newest = [at for t, at in laid if t <= ev.t][-1]
         assert abs(ev.fields["to"][0] - newest[0]) < abs(ev.fields["from"][0] - newest[0]) + 1e-9
+
+
+@pytest.mark.parametrize(("sets", "key"), [
+    (["relays.bases.strategy=fly_forward", "relays.bases.reserve_follow=false", *POWERED], "relays.bases.power"),
+    (["relays.bases.strategy=fly_forward"], "relays.bases.reserve_follow"),
+])
+def test_power_and_a_following_reserve_need_the_reserve_strategy(tube: Path, sets: list[str], key: str) -> None:
+    from spherex_des.scenario.errors import ScenarioError
+
+    with pytest.raises(ScenarioError, match=key.replace(".", r"\.")):
+        load_scenario(tube, sets)
