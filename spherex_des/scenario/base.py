@@ -34,6 +34,11 @@ PUBLIC_SOURCES: Final[dict[str, str]] = {
     "Gupta and Kumar 2000": "P. Gupta and P. R. Kumar, The capacity of wireless networks, IEEE Transactions on "
                             "Information Theory 46(2), 388-404 (2000): the protocol model of interference",
     "Corning SMF-28": "Corning SMF-28 single-mode fibre data sheet: effective group index 1.4676 at 1310 nm",
+    "IEC 60950-21": "IEC 60950-21, Information technology equipment - Safety - Part 21: Remote power feeding "
+                    "(RFT-V circuits: up to 400 V DC between conductors)",
+    "ASTM B258": "ASTM B258, Standard Specification for Standard Nominal Diameters and Cross-Sectional Areas of "
+                 "AWG Sizes of Solid Round Wires Used as Electrical Conductors: AWG 30 is 0.2546 mm, 0.0509 "
+                 "mm^2, so 0.3386 ohm/m with annealed copper's 1.7241e-8 ohm m at 20 C (IACS)",
 }
 
 #: How a paper citation names the place it cites (after ``paper ``).

@@ -117,26 +117,26 @@ class RelayBases(StrictModel):
         "the fibre carries power from Base 1 (surface power at the skylight) to the newest base, whose charger "
         "carries the loads of the robots parked next to it and charges rechargeable packs "
         "(relays/cable_power.py: P = V I - I^2 R_loop, at most V^2 / 4 R_loop)",
-        source="paper §V: bases connected by wire; power down it is this model's (design-relays.md)")
+        source="paper §V: bases connected by wire; power down it assumed")
     power_feed_v: float = field(
         400.0, "cable: feed voltage of the pair at Base 1", "V", gt=0.0, le=100_000.0,
         bounds="up to 100 kV: submarine-cable feeding",
-        source="IEC 60950-21 (remote power feeding, RFT-V): up to 400 V DC between conductors")
+        source="IEC 60950-21: remote power feeding (RFT-V) up to 400 V DC")
     power_ohm_per_m: float = field(
         0.3386, "cable: resistance of one conductor of the pair per metre (the loop is twice the cable)", "ohm/m",
         gt=0.0, le=100.0, bounds="up to 100 ohm/m: a resistance wire",
-        source="AWG 30 annealed copper (0.255 mm), 338.6 ohm/km at 20 C (ASTM B258 / AWG tables)")
+        source="ASTM B258: AWG 30 copper (0.0509 mm2), 0.3386 ohm/m at 20 C")
     power_mass_kg_per_m: float = field(
         0.001, "cable: mass of the copper pair per metre, added to cable_mass_kg_per_m (the fibre)", "kg/m",
         ge=0.0, le=1.0, bounds="up to 1 kg/m: a heavy power cable",
-        source="AWG 30: 0.0507 mm2 x 8.96 g/cm3 = 0.454 g/m a conductor, 0.91 g/m the pair, plus enamel")
+        source="assumed: AWG 30 pair, 2 x 0.454 g/m of copper plus enamel")
     power_max_current_a: float = field(
         0.5, "cable: current rating of the pair (caps the current the line is worked at)", "A", gt=0.0, le=1000.0,
-        bounds="up to 1 kA", source="assumed: 0.5 A heats AWG 30 by 0.085 W/m, shed by conduction and radiation")
+        bounds="up to 1 kA", source="assumed: 0.5 A heats AWG 30 by 0.085 W/m, shed by conduction")
     base_load_w: float = field(
         0.0, "cable: power each relay base's own electronics take from the line", "W", ge=0.0, le=1000.0,
         bounds="none to 1 kW",
-        source="assumed: 0, the bases' own batteries carry them as with power: none (design-relays.md)")
+        source="assumed: 0, their own batteries carry them as with power: none")
     charge_power_w: float = field(
         10.0, "cable: most power a robot on a base's charger takes (its loads and its pack)", "W", gt=0.0,
         le=10_000.0, bounds="up to 10 kW", source="assumed: 0.2 C for a 50 Wh lithium-ion pack")
