@@ -37,6 +37,11 @@ PUBLIC_SOURCES: Final[dict[str, str]] = {
     "3GPP TS 36.213": "3GPP TS 36.213, E-UTRA Physical layer procedures, section 5.1.1.1: PUSCH transmit power "
                       "min(P_CMAX, 10 log10(M_PUSCH) + P_O_PUSCH + alpha PL + Delta_TF + f) dBm, M_PUSCH the "
                       "resource blocks held: constant power per block, output in proportion to the band held",
+    "IEC 60950-21": "IEC 60950-21, Information technology equipment - Safety - Part 21: Remote power feeding "
+                    "(RFT-V circuits: up to 400 V DC between conductors)",
+    "ASTM B258": "ASTM B258, Standard Specification for Standard Nominal Diameters and Cross-Sectional Areas of "
+                 "AWG Sizes of Solid Round Wires Used as Electrical Conductors: AWG 30 is 0.2546 mm, 0.0509 "
+                 "mm^2, so 0.3386 ohm/m with annealed copper's 1.7241e-8 ohm m at 20 C (IACS)",
 }
 
 #: How a paper citation names the place it cites (after ``paper ``).
