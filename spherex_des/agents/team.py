@@ -57,7 +57,8 @@ class Team:
         scatter = ctx.streams["hop_scatter"]
         for rid, xyz in enumerate(starts, start=1):
             self.robots.append(Robot(ctx, rid, xyz, self, scatter_rng=scatter))
-            ctx.mesh.add_node(rid, xyz)
+        # their radios come online together: one rebuild of the links, not one per robot (quadratic)
+        ctx.mesh.add_nodes([(rb.id, rb.xyz) for rb in self.robots])
         self.returns = UploadReturn(ctx, self, base1_xyz, limits, poses)
         self.brigade = Brigade(self, self.returns, in_transit)
         self.iteration = 0

@@ -69,6 +69,10 @@ class Transport(Protocol):
         """Bring a radio online at a position (m)."""
         ...
 
+    def add_nodes(self, nodes: Sequence[tuple[Node, XYZ]]) -> None:
+        """Bring radios online at their positions (m), in the given order, with one rebuild of the links."""
+        ...
+
     def move_node(self, node: Node, xyz: XYZ) -> None:
         """Update a node's position after it moved (m)."""
         ...

@@ -215,10 +215,23 @@ class Mesh:
 
     def add_node(self, node: Node, xyz: tuple[float, float, float]) -> None:
         """Bring a radio online at a position (m)."""
+        self.add_nodes([(node, xyz)])
+
+    def add_nodes(self, nodes: Sequence[tuple[Node, tuple[float, float, float]]]) -> None:
+        """Bring radios online at their positions (m), in the given order, with one rebuild of the links.
+
+        The same state as :meth:`add_node` of each in turn when nothing is in flight (a team deployed at the
+        start): the ranks and queues in that order, the graph and routes of all the positions at once.  Each
+        :meth:`add_node` builds its graph and plans anew, which is quadratic in the team.
+        """
+        if not nodes:
+            return
+
         def action() -> None:
-            self.positions[node] = xyz
-            self.engine.open_queue(node)
-            self.rank.setdefault(node, len(self.rank))
+            for node, xyz in nodes:
+                self.positions[node] = xyz
+                self.engine.open_queue(node)
+                self.rank.setdefault(node, len(self.rank))
             self._topology_changed()
         self.run_guarded(action)
 
