@@ -20,7 +20,7 @@ from spherex_des.comms.radio.interference import (
 )
 from spherex_des.comms.radio.interference_map import HearingMap
 from spherex_des.comms.radio.ofdma import first_fit, largest_remainder, one_domain_shares, reuse_shares
-from spherex_des.comms.radio.reuse_matrix import reuse_shares_matrix
+from spherex_des.comms.radio.reuse_matrix import reuse_shares_matrix, reuse_shares_matrix_dense
 from spherex_des.comms.radio.scheduler import allocate_shares
 from spherex_des.scenario import load_scenario
 from spherex_des.scenario.comms import Comms
@@ -141,6 +141,24 @@ def test_the_matrix_shares_are_the_reference_bit_for_bit(n: int, p: float, units
     weights = [rnd.choice([1.0, 3.0, 1e6]) if weighted else 2.0 for _ in range(n)]
     want = reuse_shares(weights, [np.flatnonzero(row).tolist() for row in conflict], units)
     assert reuse_shares_matrix(weights, conflict, units) == want
+    assert reuse_shares_matrix_dense(weights, conflict, units) == want
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(1, 300), st.integers(1, 120), st.sampled_from([1, 7, 64, 4096]), st.randoms(use_true_random=False))
+def test_the_pairwise_matrix_shares_are_the_dense_ones_bit_for_bit(n: int, reach: int, units: int,
+                                                                   rnd: random.Random) -> None:
+    """Links along a line conflicting within ``reach`` places (neighbourhoods of many sizes, some over ``units``)."""
+    at = np.sort(np.asarray([rnd.uniform(0.0, 3.0 * n) for _ in range(n)]))
+    conflict = np.abs(at[:, None] - at[None, :]) < reach
+    conflict[np.arange(n), np.arange(n)] = False
+    conflict[rnd.randrange(n), :] = False   # a link that conflicts with none
+    conflict = conflict & conflict.T
+    weights = [1.0] * n
+    got = reuse_shares_matrix(weights, conflict, units)
+    assert got == reuse_shares_matrix_dense(weights, conflict, units)
+    if n <= 60:
+        assert got == reuse_shares(weights, [np.flatnonzero(row).tolist() for row in conflict], units)
 
 
 # -- shares: closed forms ----------------------------------------------------------------------------------

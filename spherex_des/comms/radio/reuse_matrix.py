@@ -19,11 +19,56 @@ import numpy.typing as npt
 
 from spherex_des.comms.radio.ofdma import one_domain_shares, reuse_shares
 
-__all__ = ["reuse_shares_matrix"]
+__all__ = ["reuse_shares_matrix", "reuse_shares_matrix_dense"]
 
 
 def reuse_shares_matrix(weights: Sequence[float], conflict: npt.NDArray[np.bool_], units: int) -> list[float]:
     """:func:`~spherex_des.comms.radio.ofdma.reuse_shares` of the links of a conflict matrix.
+
+    The pairs of the closed neighbourhoods are listed row by row (``np.nonzero``: row ``j``'s members in
+    ascending order), so the place of link ``i`` in the neighbourhood of ``j`` is the pair's offset from the
+    start of row ``j``: no running count over the whole ``n x n`` matrix (:func:`reuse_shares_matrix_dense`,
+    the form it replaces, takes one), only O(pairs) work.  The same table entries and the same minima, so the
+    same floats (tested against both).
+
+    Parameters
+    ----------
+    weights : sequence of float
+        Weight of each link (positive).
+    conflict : ndarray of bool, shape (n, n)
+        Whether links ``i`` and ``j`` conflict (symmetric, ``False`` on the diagonal).
+    units : int
+        Resource units of the band.
+    """
+    n = len(weights)
+    if n == 0:
+        return []
+    if any(w != weights[0] for w in weights):
+        return reuse_shares(weights, [np.flatnonzero(row).tolist() for row in conflict], units)
+    hood = conflict.copy()
+    hood[np.arange(n), np.arange(n)] = True
+    j_idx, i_idx = np.nonzero(hood)              # row j's members i in ascending order, row after row
+    size = hood.sum(axis=1)                      # size of each closed neighbourhood (at least 1: itself)
+    # the one-domain splits of the sizes that occur, end to end, and where each size's split starts
+    sizes = np.unique(size)
+    splits = np.concatenate([_equal_split_array(m, units, float(weights[0])) for m in sizes.tolist()])
+    split_at = np.zeros(int(sizes[-1]) + 1, dtype=np.int64)
+    split_at[sizes] = np.cumsum(sizes) - sizes
+    # pair k of row j is link i at place k - start_j of j's neighbourhood: its share there is entry
+    # split_at[size_j] + k - start_j of the splits
+    row_start = np.cumsum(size) - size
+    entry = np.arange(j_idx.size) + np.repeat(split_at[size] - row_start, size)
+    best_arr = np.full(n, np.inf)
+    np.minimum.at(best_arr, i_idx, splits[entry])
+    best: list[float] = best_arr.tolist()
+    return best
+
+
+def reuse_shares_matrix_dense(weights: Sequence[float], conflict: npt.NDArray[np.bool_], units: int) -> list[float]:
+    """:func:`reuse_shares_matrix` by a running count over the whole ``n x n`` matrix (the reference it replaces).
+
+    The place of link ``i`` in the neighbourhood of ``j`` is ``cumsum(hood, axis=1)[j, i] - 1``: O(n^2) work
+    and memory per allocation whatever the number of conflicts.
 
     Parameters
     ----------
@@ -58,3 +103,11 @@ def reuse_shares_matrix(weights: Sequence[float], conflict: npt.NDArray[np.bool_
 def _equal_split(links: int, units: int, weight: float) -> tuple[float, ...]:
     """:func:`~spherex_des.comms.radio.ofdma.one_domain_shares` of ``links`` equal weights (kept)."""
     return tuple(one_domain_shares([weight] * links, units))
+
+
+@functools.lru_cache(maxsize=4096)
+def _equal_split_array(links: int, units: int, weight: float) -> npt.NDArray[np.float64]:
+    """:func:`_equal_split` as a read-only array (kept)."""
+    split = np.asarray(_equal_split(links, units, weight), dtype=float)
+    split.flags.writeable = False
+    return split
