@@ -7,6 +7,9 @@ neighbourhood's size and the link's place in it, so :func:`reuse_shares_matrix` 
 once in a table of the one-domain splits of the sizes that occur (each row
 :func:`~spherex_des.comms.radio.ofdma.one_domain_shares`' own values) and takes the column minima: the
 same floats, bit for bit (tested).  With unequal weights it hands the neighbourhoods to the reference.
+It finds each link's place in a neighbourhood from its pair's offset in the row-by-row list of pairs, O(pairs);
+:func:`reuse_shares_matrix_dense`, the form it replaces (kept, and tested against it), counts over the whole
+``n x n`` matrix.
 """
 
 from __future__ import annotations
