@@ -22,10 +22,9 @@ def issues(overrides: list[str]) -> list[tuple[str, str]]:
 def test_bundled_mirror_scenario_matches_lunar_pit_but_for_relays() -> None:
     a = load_scenario("lunar_pit")
     b = load_scenario("lunar_pit_mirrors")
-    # but for the fidelity: the mirror scenario relays whole messages (docs/design-comms.md)
-    assert a.comms.fidelity == "burst" and b.comms.fidelity == "message"
-    same_radio = a.comms.model_copy(update={"fidelity": "message"})
-    assert a.cave == b.cave and a.robots == b.robots and same_radio == b.comms and a.planner == b.planner
+    # both relay whole messages (docs/design-comms.md)
+    assert a.comms.fidelity == b.comms.fidelity == "message"
+    assert a.cave == b.cave and a.robots == b.robots and a.comms == b.comms and a.planner == b.planner
     assert b.relays.enabled and b.relays.mirrors_per_robot * b.relays.mirror_mass_kg <= b.relays.payload_bay_kg
 
 
