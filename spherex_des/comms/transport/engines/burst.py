@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Hashable
-from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
@@ -65,24 +64,6 @@ _NONE: IntArray = np.empty(0, np.int64)
 _ALL: BoolArray = np.ones(0, bool)   # stands for "every entry alive" (never indexed)
 
 
-@dataclass
-class _Kept:
-    """A node's train of the last plan and what it was planned from (:attr:`BurstEngine.reuse_same_trains`)."""
-
-    #: the plan's start (s), the queue, its packets' version and head state, next hop, rate (bit/s), ``per``, lookahead
-    key: tuple[float, NodeQueue, int, float | None, int, Node, float, float, int]
-    #: what reached the node from upstream (the very objects)
-    parts: list[Part]
-    #: the table of last packets the train's ``lasts`` came from
-    last_seq: IntArray
-    #: the draws of its retries (before the retry limit)
-    draws: IntArray
-    train: Train
-    #: what it passed to its next hop (``None``: the next hop is the sink)
-    part: Part | None
-    truncated: bool
-
-
 class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
     """Advances the mesh train by train (see the module docstring).
 
@@ -98,21 +79,8 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
     #: search for gaps or arrivals.  The same floats as the general forms (``False``, the reference
     #: ``tests/validation/test_burst_fast_paths.py`` compares whole event logs against).
     held_short_forms = True
-    #: Whether a node planned again with what it was last planned from -- the same start time, queued packets,
-    #: head, next hop, rate, loss rate, lookahead, the very parts from upstream and the same last packets --
-    #: takes its last train over when its retries draw the same (with ``per == 0`` nothing is drawn).  A plan made
-    #: at the instant of the one before it (a full sync commits nothing when no time has passed) replans those
-    #: nodes so.  The draws are made as without it, so the run's stream moves the same; ``False`` plans every
-    #: train (the reference ``tests/validation/test_burst_same_instant.py`` compares event logs against).
-    reuse_same_trains = True
 
     def __init__(self, mesh: EngineHost) -> None:
-        #: every planned node's train of the last plan and its inputs, and the same for the plan being made
-        self._kept: dict[Node, _Kept] = {}
-        self._kept_now: dict[Node, _Kept] = {}
-        #: trains taken over, of those planned (counters for the benchmarks)
-        self.trains_reused = 0
-        self.trains_planned = 0
         self._last_seq_now: IntArray = np.empty(0, np.int64)
         #: the messages in flight that have passed each node, when the plan started
         self._passed_at: dict[Node, set[int]] = {}
@@ -137,7 +105,6 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
     # -- planning ---------------------------------------------------------------------------------
     def _begin_plan(self) -> None:
         self._last_seq_now = self._last_seq()
-        self._kept, self._kept_now = self._kept_now, {}
         passed_at: dict[Node, set[int]] = {}
         if not self._horizon_by_backlog():   # only the changes of presence need them (:meth:`_returning`)
             for m, msg in self.mesh.in_flight.items():
@@ -188,18 +155,6 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
                                       head_ip, work0, queue.attempts, came_tail, arrive_s))
             return
         limit = self._lookahead(rate, float(mesh.config.packet_bits))
-        nxt, edge = link
-        per = float(edge["per"])
-        self.trains_planned += 1
-        drawn: tuple[IntArray, IntArray] | None = None
-        key = (t0, queue, queue.changes, queue.work_left, queue.attempts, nxt, rate, per, limit)
-        if self.reuse_same_trains:
-            kept = self._kept.get(node)
-            if kept is not None and self._same_inputs(kept, key, parts):
-                drawn = retried_packets(mesh.rng, per, kept.train.msg.size)
-                if np.array_equal(drawn[0], kept.train.retry_index) and np.array_equal(drawn[1], kept.draws):
-                    self._take_over(kept, n_queued, parts, plan)
-                    return
         n_own = min(n_queued, limit)
         msg, seq, bits = queue.expand(n_own)
         ready = np.full(n_own, t0)
@@ -219,11 +174,8 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
                 tail = Tail([(msg[cut:], seq[cut:], bits[cut:], ready[cut:])])
                 msg, seq, bits, ready = msg[:cut], seq[:cut], bits[:cut], ready[:cut]
         n = len(msg)
-        if drawn is None:
-            drawn = retried_packets(mesh.rng, per, n)
-        elif drawn[0].size and int(drawn[0][-1]) >= n:   # drawn for the kept train, which had n packets too
-            raise RuntimeError(f"node {node!r}: retries drawn for a train of another length")
-        retry_index, draws = drawn
+        nxt, edge = link
+        retry_index, draws = retried_packets(mesh.rng, float(edge["per"]), n)
         if retry_index.size:
             allowed = np.full(retry_index.size, max_attempts, dtype=np.int64)
             if head_ip and retry_index[0] == 0:
@@ -253,15 +205,13 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
             lasts = np.flatnonzero(seq == self._last_seq_now[int(run_msg[0])])
         else:
             lasts = np.flatnonzero(seq == self._last_seq_now[msg])
-        train = Train(node, nxt, rate, msg, seq, bits, ready, service, depart, cum, retry_index,
-                      retry_attempts, doom_index, run_start, run_end, run_msg, lasts,
-                      n_own, head_ip, work0, queue.attempts, tail, arrive_s)
-        self._flows.append(train)
+        self._flows.append(Train(node, nxt, rate, msg, seq, bits, ready, service, depart, cum, retry_index,
+                                  retry_attempts, doom_index, run_start, run_end, run_msg, lasts,
+                                  n_own, head_ip, work0, queue.attempts, tail, arrive_s))
         if n_own < n_queued and not parts:
             self._behind.add(node)
         if truncated:   # beyond the lookahead this node's future is not planned
             self._window_ends(float(depart[-1]))
-        part = None
         if nxt != mesh.sink:
             k = int(doom_index[0]) if doom_index.size else n
             if run_start.size == 1:   # one message, its first packet first (none if the first is lost)
@@ -269,40 +219,7 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
             else:
                 n_runs = int(np.searchsorted(run_start, k))
                 first_s = {m: float(depart[run_start[i]]) for m, i in first_index_by_id(run_msg[:n_runs]).items()}
-            part = Part(msg[:k], seq[:k], bits[:k], depart[:k], first_s)
-            plan.incoming.setdefault(nxt, []).append(part)
-        if self.reuse_same_trains:
-            self._kept_now[node] = _Kept(key, parts, self._last_seq_now, draws, train, part, truncated)
-
-    def _same_inputs(self, kept: _Kept, key: tuple[float, NodeQueue, int, float | None, int, Node, float, float, int],
-                     parts: list[Part]) -> bool:
-        """Whether a node is planned from what its kept train was: then it plans the same train.
-
-        The key holds what the node holds (its queue's packets by version, the head's bits left and attempts), its
-        link and rate, the lookahead and the plan's start; the parts from upstream must be the very objects (a
-        sender whose train was taken over passes the same part on), and the last packets of the train's messages
-        the same (a message that ended since has none).
-        """
-        if kept.key != key or len(kept.parts) != len(parts) or any(a is not b for a, b in zip(kept.parts, parts)):
-            return False
-        last = self._last_seq_now
-        if last is kept.last_seq:
-            return True
-        run_msg = kept.train.run_msg
-        return bool(np.array_equal(last[run_msg], kept.last_seq[run_msg]))
-
-    def _take_over(self, kept: _Kept, n_queued: int, parts: list[Part], plan: Plan[Part]) -> None:
-        """Plan a node with its kept train: what :meth:`_plan_node` does after planning the train."""
-        train = kept.train
-        self.trains_reused += 1
-        self._flows.append(train)
-        if train.n_own < n_queued and not parts:
-            self._behind.add(train.node)
-        if kept.truncated:
-            self._window_ends(float(train.depart[-1]))
-        if kept.part is not None:
-            plan.incoming.setdefault(train.nxt, []).append(kept.part)
-        self._kept_now[train.node] = kept
+            plan.incoming.setdefault(nxt, []).append(Part(msg[:k], seq[:k], bits[:k], depart[:k], first_s))
 
     def _plan_records(self, plan: Plan[Part]) -> None:
         """Per train: messages arriving, last packets leaving, losses; into the destination, messages complete.

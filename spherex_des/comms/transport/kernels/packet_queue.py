@@ -43,9 +43,6 @@ class NodeQueue:
         Scheduled end of the head's current attempt, s (packet fidelity).
     counts : dict
         Packets queued per message id.
-    changes : int
-        Increases whenever packets are queued or removed (not when the head state changes): two equal
-        values mean the same packets in the same order.
     """
 
     def __init__(self) -> None:
@@ -61,7 +58,6 @@ class NodeQueue:
         self.token = 0
         self.finish_s = 0.0
         self.counts: dict[int, int] = {}
-        self.changes = 0
 
     def __len__(self) -> int:
         return self._n
@@ -108,7 +104,6 @@ class NodeQueue:
     def append(self, msg: int, seq: int, bits: float, ready: float) -> None:
         """Queue one packet at the back (``ready``, its arrival time in s, is not kept: it has arrived)."""
         self._buf.append((msg, seq, float(bits)))
-        self.changes += 1
         self._n += 1
         self._bits_total += float(bits)
         self.counts[msg] = self.counts.get(msg, 0) + 1
@@ -125,7 +120,6 @@ class NodeQueue:
             return
         self._flush()
         self._chunks.append((msg, seq, bits))
-        self.changes += 1
         self._n += int(msg.size)
         self._bits_total += float(bits.sum())
         if counts is None:
@@ -157,8 +151,6 @@ class NodeQueue:
         self._flush()
         if counts is not None:
             self._add_counts(counts, -1)
-        if n > 0:
-            self.changes += 1
         while n > 0:
             m, _, b = self._chunks[0]
             h = self._h
@@ -177,7 +169,6 @@ class NodeQueue:
     def popleft(self) -> tuple[int, int, float]:
         """Remove the head packet, reset the head state, and return its ``(msg, seq, bits)``."""
         out = self.head()
-        self.changes += 1
         if self._chunks:
             self._h += 1
             if self._h == self._chunks[0][0].size:
@@ -208,7 +199,6 @@ class NodeQueue:
         if not removed:
             return 0
         head_gone = self.head()[0] == msg_id
-        self.changes += 1
         self._flush()
         chunks: deque[tuple[IntArray, IntArray, FloatArray]] = deque()
         left = removed   # packets of it still to find: the chunks after the last one are kept as they are
