@@ -34,6 +34,7 @@ from typing import Any, Protocol
 
 import networkx as nx
 import numpy as np
+import numpy.typing as npt
 import simpy
 
 from spherex_des.agents.base_power import BasePower
@@ -45,7 +46,7 @@ from spherex_des.planning.connectivity import Adjacency
 from spherex_des.planning.hop_planner import HopPlan, PlannerLimits, track_clear
 from spherex_des.planning.transit import transit_hop
 from spherex_des.planning.transit_leg import transit_route
-from spherex_des.relays.base_site import base_due, chain_hops, chain_path
+from spherex_des.relays.base_site import base_due, chain_hops, chain_path, stall_base_due
 
 XYZ = tuple[float, float, float]
 #: Width of the depth bins the waypoints are kept in, m (a transit hop reads the bins within hop range).
@@ -153,6 +154,8 @@ class RelayBases:
         self.bases: list[tuple[str, XYZ]] = [("base1", base1_xyz)]
         self.released = released
         self.refused_after: str | None = None
+        #: the last base after which a base was tried at a stall (``lay_when_stalled``; once per last base)
+        self._stall_tried_after: str | None = None
         self.kit_kg = self.cfg.kit_kg
         self.kits: set[int] = set()
         if self.cfg.delivery == "carried":
@@ -309,8 +312,12 @@ class RelayBases:
     def reinforce(self) -> simpy.Event | None:
         """The front stalled: an event that fires when a called robot arrives, or ``None`` (nothing to wait for).
 
-        A robot already on its way is waited for; else, below ``front_robots_max``, one more is called.
+        With ``lay_when_stalled``, a front ``min_spacing_m`` or more beyond the last base lays the next base at
+        its end first (the event fires when it is laid or refused).  Else (``strategy: reserve``) a robot already
+        on its way is waited for; else, below ``front_robots_max``, one more is called.
         """
+        if self.stall_lay_due():   # the chain cannot stretch farther: a base here frees it
+            return self.env.process(self.lay_at_stall())
         res = self.reserve
         if res is None:
             return None
@@ -362,7 +369,8 @@ class RelayBases:
 
     def _retire_low(self) -> None:
         """``reserve_follow``: front-team robots below ``retire_energy_wh`` go back to the newest base to charge
-        once ``front_robots`` fresh ones are in the front team (their places are taken)."""
+        once ``front_robots`` fresh ones are in the front team (their places are taken); with
+        ``retire_keeps_chain`` only those the chain can do without (:meth:`_free_to_retire`)."""
         res = self.reserve
         if res is None or not self.cfg.reserve_follow or self.cfg.retire_energy_wh <= 0.0 or self.laid == 0:
             return
@@ -370,8 +378,36 @@ class RelayBases:
         low = [rb for rb in team if rb.energy_wh <= self.cfg.retire_energy_wh and not rb.moving]
         if not low or len(team) - len(low) < self.front_size:
             return
+        if self.cfg.retire_keeps_chain:
+            low = self._free_to_retire(team, low)
         for rb in sorted(low, key=lambda rb: (rb.energy_wh, rb.id)):
             res.retire(rb)
+
+    def _free_to_retire(self, team: Sequence[Robot], low: Sequence[Robot]) -> list[Robot]:
+        """The robots of ``low`` whose leaving keeps the chain whole and its end where it is.
+
+        A robot the chain needs (an articulation point of the link graph of the front team and the last base)
+        would leave robots beyond it cut off, and the brigade would walk them back; the foremost robot, deeper
+        than every fresh one, would take the chain's end back with it.  Each is checked on the team as it
+        would be once the robots before it (deepest first) have gone.
+        """
+        fresh_x = max((rb.xyz[0] for rb in team if rb.energy_wh > self.cfg.retire_energy_wh), default=-math.inf)
+        staying = list(team)
+        free: list[Robot] = []
+        for rb in sorted(low, key=lambda r: (-r.xyz[0], r.id)):
+            if rb.xyz[0] > fresh_x:
+                continue
+            rest = [r for r in staying if r is not rb]
+            if self._linked_ids(rest) == self._linked_ids(staying) - {rb.id}:
+                free.append(rb)
+                staying = rest
+        return free
+
+    def _linked_ids(self, robots: Sequence[Robot]) -> set[int]:
+        """The ids of ``robots`` with a path over their radio links to the last base."""
+        pts = np.asarray([self.bases[-1][1], *(r.xyz for r in robots)], dtype=float).reshape(-1, 3)
+        graph = nx.from_numpy_array(np.asarray(self.radio(pts), dtype=bool) & ~np.eye(len(pts), dtype=bool))
+        return {robots[i - 1].id for i in nx.node_connected_component(graph, 0) if i > 0}
 
     def frontier_min_x_m(self) -> float | None:
         """With ``explore_behind: false``, the last relay base's x, m: the segment behind it is closed."""
@@ -423,7 +459,7 @@ class RelayBases:
         if not working:
             return
         front = max(working, key=lambda rb: (rb.xyz[0], -rb.id))
-        last_name, last_xyz = self.bases[-1]
+        last_xyz = self.bases[-1][1]
         pts = np.asarray([last_xyz, *(rb.xyz for rb in working)], dtype=float)
         hops: int | None = None
         adj = None
@@ -432,6 +468,34 @@ class RelayBases:
             hops = chain_hops(adj, 0, 1 + working.index(front))
         if not base_due(cfg.trigger, front.xyz[0], last_xyz[0], hops, cfg.spacing_m, cfg.spacing_hops):
             return
+        yield from self._lay(working, front, pts, adj, lander, "due")
+
+    def stall_lay_due(self) -> bool:
+        """``lay_when_stalled``: whether the stalled front stands far enough beyond the last base for a base there.
+
+        Once per last base (a base refused at a stall is not tried again until the next one is laid).
+        """
+        cfg = self.cfg
+        if not cfg.lay_when_stalled or self.laid >= cfg.max_bases or self._stall_tried_after == self.last_base():
+            return False
+        front_x = self.front_x_m()
+        return front_x is not None and stall_base_due(front_x, self.bases[-1][1][0], cfg.min_spacing_m)
+
+    def lay_at_stall(self) -> Generator[simpy.Event, Any, None]:
+        """The front stalled ``min_spacing_m`` or more beyond the last base: lay the next base at its end."""
+        self._stall_tried_after = self.last_base()
+        working = [rb for rb in self.team.working() if rb.id not in self.released]
+        if not working:
+            return
+        front = max(working, key=lambda rb: (rb.xyz[0], -rb.id))
+        pts = np.asarray([self.bases[-1][1], *(rb.xyz for rb in working)], dtype=float)
+        yield from self._lay(working, front, pts, None, front, "stalled")
+
+    def _lay(self, working: list[Robot], front: Robot, pts: npt.NDArray[np.float64],
+             adj: npt.NDArray[np.bool_] | None, lander: Robot, why: str) -> Generator[simpy.Event, Any, None]:
+        """Lay the next base at the chain's end (``why``: ``due`` by the trigger or the front ``stalled``)."""
+        cfg = self.cfg
+        last_name, last_xyz = self.bases[-1]
         layer = front
         if cfg.delivery == "carried":
             carriers = [rb for rb in working if rb.id in self.kits]
@@ -485,7 +549,7 @@ class RelayBases:
                       cable_route=route, delivery=cfg.delivery, released=released, duration_s=cfg.lay_duration_s,
                       energy_wh=energy_wh, kit_kg=self.kit_kg if cfg.delivery == "carried" else 0.0,
                       robot_mass_kg=layer.mass_kg, **({"cable_along": along} if self.reserve is not None else {}),
-                      **powered)
+                      **powered, **({"trigger": "stalled"} if why == "stalled" else {}))
         self.refused_after = None
         self.team.check_link("base_laid")
         if self.reserve is not None:

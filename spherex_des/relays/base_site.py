@@ -2,7 +2,9 @@
 
 The trigger looks at the chain's end: the foremost working robot (the deepest along the tube axis x).
 ``distance`` lays a base once that robot is ``spacing_m`` deeper than the last base; ``hops`` once it is
-``spacing_hops`` radio hops from the last base (the fewest hops over the link model's graph).  The cable
+``spacing_hops`` radio hops from the last base (the fewest hops over the link model's graph).  With
+``lay_when_stalled`` a front that cannot advance (an iteration without a move) lays the next base where it
+stands once it is ``min_spacing_m`` deeper than the last base (:func:`stall_base_due`).  The cable
 is strung along the chain: its length is the shortest path from the last base to the new one over the
 chain's links, each leg a straight line between two nodes, plus the slack.
 """
@@ -14,7 +16,7 @@ import itertools
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["base_due", "chain_hops", "chain_path"]
+__all__ = ["base_due", "chain_hops", "chain_path", "stall_base_due"]
 
 
 def chain_hops(adjacency: npt.NDArray[np.bool_], src: int, dst: int) -> int | None:
@@ -107,3 +109,18 @@ def base_due(trigger: str, front_depth_m: float, last_base_depth_m: float, hops:
     if trigger == "distance":
         return front_depth_m - last_base_depth_m >= spacing_m
     return hops is not None and hops >= spacing_hops
+
+
+def stall_base_due(front_depth_m: float, last_base_depth_m: float, min_spacing_m: float) -> bool:
+    """Whether a front that cannot advance stands far enough beyond the last base to lay the next one there.
+
+    Parameters
+    ----------
+    front_depth_m : float
+        Depth (x) of the foremost working robot, m.
+    last_base_depth_m : float
+        Depth (x) of the last base laid (Base 1 before the first), m.
+    min_spacing_m : float
+        The least depth beyond the last base at which a stalled front lays a base, m.
+    """
+    return front_depth_m - last_base_depth_m >= min_spacing_m

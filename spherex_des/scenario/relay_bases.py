@@ -29,6 +29,15 @@ class RelayBases(StrictModel):
         12, "hops: radio hops between the foremost robot and the last base that lay the next base", ge=1, le=10_000,
         bounds="at least one hop; 10,000 hops is beyond any team",
         source="assumed: mid-way along the 2-20 hops of Table II and Fig. 4")
+    lay_when_stalled: bool = field(
+        False, "When an iteration ends without a move (the chain's end cannot advance: the front would hold or "
+        "stop with no safe hop left) and the foremost robot stands min_spacing_m or more deeper than the last "
+        "base, lay the next base there (before any robot is called forward), whatever the trigger says",
+        source="assumed: off, the bases as first modelled; a base where the chain cannot stretch (design-relays.md)")
+    min_spacing_m: float = field(
+        100.0, "lay_when_stalled: the least depth of the stalled foremost robot beyond the last base that lays a "
+        "base", "m", gt=0.0, le=1e6, bounds="up to 1,000 km: beyond any known lava tube",
+        source="assumed: a third of spacing_m, five radio ranges of 20 m")
     max_bases: int = field(20, "Most relay bases laid in a run", ge=1, le=10_000,
                            bounds="at least one; 10,000 bases outnumber any payload",
                            source="assumed: enough for 5 km at the default spacing, a lander's payload")
@@ -152,6 +161,12 @@ class RelayBases(StrictModel):
         25.0, "cable: a robot parked within this of a powered base (in the plane) is on its charger", "m", gt=0.0,
         le=1000.0, bounds="up to 1 km of charging lead",
         source="assumed: charging leads strung along the floor beside the base")
+    retire_keeps_chain: bool = field(
+        False, "reserve_follow: a front-team robot at or below retire_energy_wh goes back to charge only when the "
+        "chain can do without it (it is no articulation point of the links of the front team and the last base, "
+        "so its leaving cuts nobody off) and it stands no deeper than the deepest fresh robot of the front team "
+        "(the chain's end does not recede behind a bend it had rounded); false: low robots retire wherever they "
+        "stand", source="assumed: off, retiring as first modelled (design-relays.md, what stops the team)")
     reserve_follow: bool = field(
         False, "reserve: the robots a new base frees park next to it (one transit leg each), and up to depot_robots "
         "parked robots farther back move up to it; a front-team robot below retire_energy_wh, once a fresh one has "
