@@ -1,15 +1,19 @@
-"""A base laid where the chain cannot stretch: a small tube with a sharp dog-leg bend (``lay_when_stalled``)."""
+"""A base laid where the chain cannot stretch (``lay_when_stalled``, a small tube with a sharp dog-leg bend), and
+low robots that retire only where the chain can do without them (``retire_keeps_chain``)."""
 
 from __future__ import annotations
 
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
 from spherex_des import load_scenario
+from spherex_des.agents.relay_bases import RelayBases
 from spherex_des.cave.grid import CaveMap, GridGeometry
 from spherex_des.cave.map_import import write_ros_map
+from spherex_des.planning.connectivity import disk_model
 from spherex_des.relays.base_site import stall_base_due
 from spherex_des.simulation import RunResult, simulate
 
@@ -127,3 +131,39 @@ def test_a_stall_short_of_min_spacing_lays_nothing(bend: Path, without: RunResul
     assert run.metrics["bases_laid"] == 0
     assert run.metrics["max_depth_m"] == without.metrics["max_depth_m"]
     assert [ev.kind for ev in run.events] == [ev.kind for ev in without.events]
+
+
+def _chain(energies_wh: list[float], spacing_m: float = 10.0) -> list[SimpleNamespace]:
+    """Robots 1..n in a line along x from the last base at x = 0, ``spacing_m`` apart."""
+    return [SimpleNamespace(id=i + 1, xyz=((i + 1) * spacing_m, 0.0, 0.0), energy_wh=e, alive=True)
+            for i, e in enumerate(energies_wh)]
+
+
+def _bases(retire_wh: float = 15.0) -> SimpleNamespace:
+    ns = SimpleNamespace(cfg=SimpleNamespace(retire_energy_wh=retire_wh), bases=[("base2", (0.0, 0.0, 0.0))],
+                         radio=disk_model(12.0))
+    ns._linked_ids = lambda robots: RelayBases._linked_ids(ns, robots)
+    return ns
+
+
+def test_a_low_relay_the_chain_needs_does_not_retire() -> None:
+    # 10 m links, 12 m radios: robot 2 carries every link beyond it; a second robot beside it frees it
+    team = _chain([40.0, 10.0, 40.0, 40.0])
+    assert RelayBases._free_to_retire(_bases(), team, [team[1]]) == []
+    twin = SimpleNamespace(id=5, xyz=(20.0, 1.0, 0.0), energy_wh=40.0, alive=True)
+    assert RelayBases._free_to_retire(_bases(), [*team, twin], [team[1]]) == [team[1]]
+
+
+def test_the_chains_end_does_not_retire_before_a_fresh_robot_is_level_with_it() -> None:
+    team = _chain([40.0, 40.0, 40.0, 10.0])   # robot 4 is the end: a leaf, but deeper than every fresh robot
+    assert RelayBases._free_to_retire(_bases(), team, [team[3]]) == []
+    level = SimpleNamespace(id=5, xyz=(40.0, 1.0, 0.0), energy_wh=40.0, alive=True)
+    assert RelayBases._free_to_retire(_bases(), [*team, level], [team[3]]) == [team[3]]
+
+
+def test_two_low_robots_side_by_side_do_not_both_retire() -> None:
+    # robots 2 and 5 stand side by side: either may go, not both (each checked on the team the other left)
+    team = _chain([40.0, 10.0, 40.0, 40.0])
+    twin = SimpleNamespace(id=5, xyz=(20.0, 1.0, 0.0), energy_wh=10.0, alive=True)
+    free = RelayBases._free_to_retire(_bases(), [*team, twin], [team[1], twin])
+    assert [rb.id for rb in free] == [2]
