@@ -11,6 +11,9 @@
 # primary cell can spare. The pair is fed at 1 kV: at 5 km of AWG 30 (3,386 ohm of loop) 400 V delivers at most
 # 11.8 W (V^2 / 4R), less than the survival draw of the front team alone (17 x 0.5 W); 1 kV delivers 73.8 W
 # (`spherex-des budget power --scenario benchmarks/scenarios/deep_tube_bases.yaml --length-m 5000`).
+# Where the chain cannot stretch (a bend where rock blocks the radio) and the front stands 100 m or more beyond
+# the last base, the next base is laid there (lay_when_stalled), and a robot low on energy goes back to charge
+# only where the chain can do without it (retire_keeps_chain).
 # No iteration limit that matters: the run ends when the tube is mapped, when no robot can move any more or at
 # the time limit.
 name: deep_tube_bases
@@ -70,6 +73,13 @@ relays:
     power_feed_v: 1000.0   # assumed: 1 kV DC (in vacuum the enamel, not the air, insulates the pair)
     reserve_follow: true
     retire_energy_wh: 15.0
+    # a low robot retires only where the chain can do without it (no relay the chain needs, not the chain's end):
+    # retiring relays cut the front off and the brigade walked it back behind a bend (design-relays.md)
+    retire_keeps_chain: true
+    # a front that cannot advance 100 m or more beyond the last base lays the next base where it stands
+    lay_when_stalled: true
+    min_spacing_m: 100.0
+    max_bases: 40   # bases laid at stalls come closer than spacing_m: 28 in the 5 km run
 faults:
   - {kind: robot_loss, robot: 17, t_s: 3600.0}
   - {kind: robot_loss, robot: 90, t_s: 7200.0}
