@@ -33,7 +33,7 @@ class RelayBases(StrictModel):
         False, "When an iteration ends without a move (the chain's end cannot advance: the front would hold or "
         "stop with no safe hop left) and the foremost robot stands min_spacing_m or more deeper than the last "
         "base, lay the next base there (before any robot is called forward), whatever the trigger says",
-        source="assumed: off, the bases as first modelled; a base where the chain cannot stretch (design-relays.md)")
+        source="assumed: off, the bases as first modelled (design-relays.md)")
     min_spacing_m: float = field(
         100.0, "lay_when_stalled: the least depth of the stalled foremost robot beyond the last base that lays a "
         "base", "m", gt=0.0, le=1e6, bounds="up to 1,000 km: beyond any known lava tube",
@@ -166,7 +166,7 @@ class RelayBases(StrictModel):
         "chain can do without it (it is no articulation point of the links of the front team and the last base, "
         "so its leaving cuts nobody off) and it stands no deeper than the deepest fresh robot of the front team "
         "(the chain's end does not recede behind a bend it had rounded); false: low robots retire wherever they "
-        "stand", source="assumed: off, retiring as first modelled (design-relays.md, what stops the team)")
+        "stand", source="assumed: off, retiring as first modelled (design-relays.md)")
     reserve_follow: bool = field(
         False, "reserve: the robots a new base frees park next to it (one transit leg each), and up to depot_robots "
         "parked robots farther back move up to it; a front-team robot below retire_energy_wh, once a fresh one has "
