@@ -29,6 +29,9 @@ class Settles(Protocol):
     def settle(self) -> None:
         """Book them."""
 
+    def hand_in(self) -> simpy.Event | None:
+        """Exploration is over: an event that fires once the data held off the air is back on it, or ``None``."""
+
 
 class NothingToStart:
     """A part that has no process (a run without a mirror trail)."""
@@ -38,6 +41,10 @@ class NothingToStart:
 
     def settle(self) -> None:
         """Nothing to book."""
+
+    def hand_in(self) -> simpy.Event | None:
+        """Nothing held off the air."""
+        return None
 
 
 #: The beam schedule of a run without a mirror trail.
@@ -102,6 +109,9 @@ class MissionControl:
             team.end_exploration("mission time limit")
         reason = team.stop_reason
         if s.mission.drain_messages and self.env.now < deadline:
+            back_on_air = self.settles.hand_in()   # parked robots holding data come back on the air
+            if back_on_air is not None:
+                yield back_on_air | self.env.timeout(deadline - self.env.now)
             drained = self.mesh.drained()
             yield drained | self.env.timeout(deadline - self.env.now)
             if not drained.triggered:

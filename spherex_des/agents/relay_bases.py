@@ -109,6 +109,10 @@ class NoBases:
     def settle(self) -> None:
         """Nothing to book."""
 
+    def hand_in(self) -> simpy.Event | None:
+        """No reserve holding data."""
+        return None
+
 
 NO_BASES = NoBases()
 
@@ -356,6 +360,10 @@ class RelayBases:
         """Book what the reserve has not booked yet (its listening windows; call at the mission's end)."""
         if self.reserve is not None:
             self.reserve.settle()
+
+    def hand_in(self) -> simpy.Event | None:
+        """Exploration is over: the parked robots holding data hand it in (:meth:`Reserve.hand_in`)."""
+        return self.reserve.hand_in() if self.reserve is not None else None
 
     def _top_up(self, why: str) -> None:
         """Call robots forward until the front team (with those on their way) is ``front_robots`` strong."""

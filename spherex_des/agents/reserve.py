@@ -126,6 +126,9 @@ class Reserve:
         #: robots woken to move up to the newest base, and robots to go there when they next park
         self.following: set[int] = set()
         self.to_depot: set[int] = set()
+        #: parked robots told at the end of exploration to hand in what they hold, and when all have
+        self.handing_in: set[int] = set()
+        self.handed_in: simpy.Event | None = None
 
     # -- the bench --------------------------------------------------------------------------------
     def bench(self, robots: Sequence[Robot]) -> None:
@@ -252,8 +255,8 @@ class Reserve:
         self.following.add(rid)
         return True
 
-    def move_up(self, robot: Robot) -> Generator[simpy.Event, Any, None]:
-        """One transit leg to the newest base, ending clear of the others (``transit`` with ``reason: depot``)."""
+    def move_up(self, robot: Robot, reason: str = "depot") -> Generator[simpy.Event, Any, None]:
+        """One transit leg to the newest base, ending clear of the others (``transit`` with ``reason``)."""
         base = self.front.anchor_xyz()
         start = robot.xyz
         route = transit_route(self.known, self.front.way_forward(robot, base[0]), self.limits)
@@ -261,7 +264,7 @@ class Reserve:
                              *(xyz for rid, xyz in self.claimed.items() if rid != robot.id)], dtype=float)
         route = clear_end(self.known, route, start, bodies, self.limits)
         try:
-            yield from self._go(robot, start, route, "depot")
+            yield from self._go(robot, start, route, reason)
         finally:
             self.following.discard(robot.id)
 
@@ -292,6 +295,8 @@ class Reserve:
         try:
             yield from self._sit_out(robot)
         finally:
+            if robot.id in self.handing_in:   # lost before it could hand in: the drain waits no more for it
+                self._back_on_air(robot)
             if not robot.alive and robot.id in self.called:   # lost on its way: the front waits no more for it
                 self.called.discard(robot.id)
                 self._fire_arrival()
@@ -312,6 +317,13 @@ class Reserve:
                 self.mesh.set_radio(rid, False, False)   # what it still holds waits with it
                 self.log.emit(self.env.now, "radio_off", rid, held_bytes=held, on_mesh=True)
             if rid not in self.called:
+                if self.handed_in is not None:   # parking after exploration ended
+                    if self._holds_data(rid):   # hand in what it holds, park no more
+                        self.handing_in.add(rid)
+                        yield from self._hand_in(robot)
+                        return
+                    if rid in self.handing_in:   # its data left it on the way
+                        self._done_handing_in(rid)
                 if self.cfg.reserve_follow and self._goes_to_depot(robot):
                     yield from self.move_up(robot)
                     if not robot.alive:
@@ -328,6 +340,9 @@ class Reserve:
                 self._book_listening(robot, wakes)
                 del self.parked_at[rid]
                 self.calls.pop(rid, None)
+                if rid in self.handing_in:   # exploration is over: hand in what it holds
+                    yield from self._hand_in(robot)
+                    return
                 if not robot.alive:
                     return
                 if rid in self.following:   # woken to move up to the newest base, not called forward
@@ -338,9 +353,57 @@ class Reserve:
                 self.called.discard(rid)
                 self._fire_arrival()
             if joined == "joined" or not robot.alive:
+                if rid in self.handing_in:   # back on the air in the front team (or lost)
+                    self._done_handing_in(rid)
                 return
             if joined == "no leg":
                 self.stranded.add(rid)
+
+    def hand_in(self) -> simpy.Event | None:
+        """Exploration is over: tell every parked robot that holds data to hand it in.
+
+        Each hears it at its next wake-up (:func:`wake_time_s`) and books its listening windows; one that is
+        not next to the newest base rolls there if it can afford it (one transit leg, ``reason: hand_in``),
+        where the front team's radios are; then it switches its radio on where it stands (``radio_on``), so
+        the drain carries on what it holds. Returns an event that fires once every robot told is back on the
+        air (or lost), or ``None`` when none holds data.
+        """
+        told = [rid for rid in sorted(self.calls) if self._holds_data(rid)]
+        on_way = [rid for rid in sorted(self.called) if rid not in self.calls and self._holds_data(rid)]
+        if not told and not on_way:
+            return None
+        self.handing_in = set(told) | set(on_way)   # a robot on its way joins the front or hands in where it parks
+        self.handed_in = self.env.event()
+        for rid in told:
+            call = self.calls[rid]
+            if not call.triggered:
+                call.succeed()
+        return self.handed_in
+
+    def _hand_in(self, robot: Robot) -> Generator[simpy.Event, Any, None]:
+        """``robot``, told by :meth:`hand_in`: to the newest base if it is not there, then back on the air."""
+        base = self.front.anchor_xyz()
+        if robot.alive and not robot.stuck and not self._near(robot, base) and self._affords(robot, base[0]):
+            yield from self.move_up(robot, "hand_in")
+        self._back_on_air(robot)
+
+    def _back_on_air(self, robot: Robot) -> None:
+        """``robot`` switches its radio on where it stands, if alive; the last one told fires the event."""
+        rid = robot.id
+        if robot.alive:
+            if rid in self.mesh.node_positions():
+                self.mesh.move_node(rid, robot.xyz)
+                self.mesh.set_radio(rid, True, True)
+            else:
+                self.mesh.add_node(rid, robot.xyz)
+            self.log.emit(self.env.now, "radio_on", rid, held_bytes=self._held_bytes(rid))
+        self._done_handing_in(rid)
+
+    def _done_handing_in(self, rid: int) -> None:
+        """``rid`` has handed in (or is lost); the last robot told fires :attr:`handed_in`."""
+        self.handing_in.discard(rid)
+        if not self.handing_in and self.handed_in is not None and not self.handed_in.triggered:
+            self.handed_in.succeed()
 
     def _holds_data(self, rid: int) -> bool:
         return any(rid in msg.present for msg in self.mesh.in_flight_messages().values())

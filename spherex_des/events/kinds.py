@@ -105,6 +105,7 @@ EVENT_KINDS: Final[dict[str, KindSpec]] = {
     "transit_end": KindSpec("relays", ("at", "depth_m", "base")),
     "parked": KindSpec("relays", ("at", "held_bytes", "base")),
     "radio_off": KindSpec("relays", ("held_bytes", "on_mesh")),
+    "radio_on": KindSpec("relays", ("held_bytes",)),
     "reserve_called": KindSpec("relays", ("at", "reason", "front_x_m", "energy_left_wh", "propellant_left_kg")),
     "reserve_listen": KindSpec("relays", ("wakeups", "duration_s", "energy_wh")),
     "transit": KindSpec("relays", ("from", "to", "steps", "roll_m", "hops", "hop_m", "duration_s", "propellant_kg",

@@ -131,6 +131,7 @@ FORMATS: dict[str, Callable[[Event], str]] = {
     "parked": lambda e: f"parked in reserve at {_xy(e['at'])} (last base {e['base']})",
     "radio_off": lambda e: ("radio off, " + (f"{_mib(int(e['held_bytes']))} held aboard" if e["held_bytes"]
                                              else "nothing held") + ("" if e["on_mesh"] else ", off the mesh")),
+    "radio_on": lambda e: f"radio on at the end of exploration: {_mib(int(e['held_bytes']))} to hand in",
     "reserve_called": lambda e: f"called forward from {_xy(e['at'])}: {e['reason']}",
     "reserve_listen": lambda e: f"{e['wakeups']} wake-ups listened for a call",
     "transit": lambda e: (f"transit {_xy(e['from'])} -> {_xy(e['to'])}: {e['roll_m']:.1f} m rolled, "

@@ -10,6 +10,7 @@ from pathlib import Path
 import pytest
 
 from spherex_des import load_scenario
+from spherex_des.agents.reserve import wake_time_s
 from spherex_des.events import Event
 from spherex_des.simulation import RunResult, simulate
 
@@ -161,6 +162,31 @@ def test_with_no_time_to_hand_on_the_data_waits_with_the_parked_robot_and_is_not
     assert not [ev for ev in res.events if ev.kind == "base_refused"]
     holding = [ev for ev in res.events if ev.kind == "radio_off" and ev["held_bytes"] > 0]
     assert holding and all(ev["on_mesh"] for ev in holding)   # silent on the mesh, its data held, not dropped
+
+
+def test_at_the_end_of_exploration_parked_robots_hand_in_what_they_hold_and_the_drain_delivers_it(tube: Path) -> None:
+    res = simulate(load_scenario(tube, ["relays.bases.handoff_timeout_s=0", "comms.rate_bps=30000"]))
+    m = res.metrics
+    assert m["messages_dropped"] == 0 and m["messages_in_flight"] == 0
+    assert m["messages_delivered"] == m["messages_sent"]
+    (end,) = [ev for ev in res.events if ev.kind == "exploration_end"]
+    ons = [ev for ev in res.events if ev.kind == "radio_on"]
+    assert ons and all(ev.t >= end.t and ev["held_bytes"] > 0 for ev in ons)
+    interval_s = load_scenario(tube, []).relays.bases.reserve_wake_interval_s
+    told = on_way = 0
+    for on in ons:
+        mine = [ev for ev in res.events if ev.robot == on.robot and ev.t <= on.t]
+        last_park = [ev for ev in mine if ev.kind == "parked"][-1]
+        wake_s, _ = wake_time_s(last_park.t, end.t, interval_s)   # a parked robot hears the end at its next wake-up
+        if any(ev.kind == "reserve_listen" and ev.t == wake_s for ev in mine):
+            told += 1
+            legs = [ev for ev in mine if ev.kind == "transit" and ev.t > wake_s]
+            assert all(ev.fields.get("reason") == "hand_in" for ev in legs)   # to the newest base, radios on there
+            assert on.t == pytest.approx(wake_s + sum(ev["duration_s"] for ev in legs), abs=1e-6)
+        else:   # called forward before the end, its leg ended behind the last base: it hands in on arrival
+            on_way += 1
+            assert [ev for ev in mine if ev.kind == "transit"][-1].t == on.t
+    assert told and on_way
 
 
 def test_a_relay_lost_in_the_chain_does_not_get_the_next_base_refused(tube: Path) -> None:
