@@ -215,6 +215,10 @@ class RelayBases:
         """Recompute which working robots are cut off (the team's link check)."""
         self.team.check_link(cause)
 
+    def base_sites(self) -> list[XYZ]:
+        """Where every base stands, Base 1 first, m."""
+        return [xyz for _, xyz in self.bases]
+
     def last_base(self) -> str:
         """Name of the last base laid."""
         return self.bases[-1][0]

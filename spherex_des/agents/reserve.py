@@ -66,6 +66,9 @@ class Front(Protocol):
     def laid(self) -> int:
         """Relay bases laid so far."""
 
+    def base_sites(self) -> Sequence[XYZ]:
+        """Where every base stands, Base 1 first, m."""
+
 
 def wake_time_s(parked_s: float, called_s: float, interval_s: float) -> tuple[float, int]:
     """When a robot parked at ``parked_s`` hears a call made at ``called_s`` (s), and its wake-ups till then.
@@ -176,9 +179,12 @@ class Reserve:
 
     def _affords(self, rb: Robot, front_x_m: float) -> bool:
         """Whether ``rb``'s battery covers rolling to the front with a third to spare (winding, the survival draw)."""
+        return self._affords_roll(rb, max(0.0, front_x_m - rb.xyz[0]))
+
+    def _affords_roll(self, rb: Robot, dist_m: float) -> bool:
+        """Whether ``rb``'s battery covers rolling ``dist_m`` with a third to spare (winding, the survival draw)."""
         r = self.scenario.robots
-        dist = max(0.0, front_x_m - rb.xyz[0])
-        roll_s = dist / r.roll_speed_mps
+        roll_s = dist_m / r.roll_speed_mps
         need = (r.roll_power_w + r.survival_power_w) * roll_s / 3600.0
         return rb.energy_wh > 4.0 / 3.0 * need
 
@@ -255,9 +261,11 @@ class Reserve:
         self.following.add(rid)
         return True
 
-    def move_up(self, robot: Robot, reason: str = "depot") -> Generator[simpy.Event, Any, None]:
-        """One transit leg to the newest base, ending clear of the others (``transit`` with ``reason``)."""
-        base = self.front.anchor_xyz()
+    def move_up(self, robot: Robot, reason: str = "depot",
+                base: XYZ | None = None) -> Generator[simpy.Event, Any, None]:
+        """One transit leg to ``base`` (the newest base by default), ending clear of the others (``transit`` with
+        ``reason``)."""
+        base = base if base is not None else self.front.anchor_xyz()
         start = robot.xyz
         route = transit_route(self.known, self.front.way_forward(robot, base[0]), self.limits)
         bodies = np.asarray([*(rb.xyz for rb in self.front.robots if rb is not robot),
@@ -328,6 +336,10 @@ class Reserve:
                     yield from self.move_up(robot)
                     if not robot.alive:
                         return
+                    if self.handed_in is not None and (rid in self.handing_in or self._holds_data(rid)):
+                        self.handing_in.add(rid)   # exploration ended on its way up: hand in at the newest base
+                        self._back_on_air(robot)
+                        return
                 self.parked_at[rid] = self.env.now
                 self.booked_wakes[rid] = 0
                 self.log.emit(self.env.now, "parked", rid, at=list(robot.xyz), held_bytes=held,
@@ -362,14 +374,15 @@ class Reserve:
     def hand_in(self) -> simpy.Event | None:
         """Exploration is over: tell every parked robot that holds data to hand it in.
 
-        Each hears it at its next wake-up (:func:`wake_time_s`) and books its listening windows; one that is
-        not next to the newest base rolls there if it can afford it (one transit leg, ``reason: hand_in``),
-        where the front team's radios are; then it switches its radio on where it stands (``radio_on``), so
-        the drain carries on what it holds. Returns an event that fires once every robot told is back on the
-        air (or lost), or ``None`` when none holds data.
+        Each hears it at its next wake-up (:func:`wake_time_s`) and books its listening windows; one farther
+        than half a radio range from the nearest base rolls to it if it can afford it (one transit leg,
+        ``reason: hand_in``); then it switches its radio on where it stands (``radio_on``), so the drain
+        carries on what it holds (every base is a delivery point). Returns an event that fires once every
+        robot told is back on the air (or lost), or ``None`` when none holds data.
         """
         told = [rid for rid in sorted(self.calls) if self._holds_data(rid)]
-        on_way = [rid for rid in sorted(self.called) if rid not in self.calls and self._holds_data(rid)]
+        moving = self.called | self.following   # on their way to the front, or up to the newest base
+        on_way = [rid for rid in sorted(moving) if rid not in self.calls and self._holds_data(rid)]
         if not told and not on_way:
             return None
         self.handing_in = set(told) | set(on_way)   # a robot on its way joins the front or hands in where it parks
@@ -381,10 +394,12 @@ class Reserve:
         return self.handed_in
 
     def _hand_in(self, robot: Robot) -> Generator[simpy.Event, Any, None]:
-        """``robot``, told by :meth:`hand_in`: to the newest base if it is not there, then back on the air."""
-        base = self.front.anchor_xyz()
-        if robot.alive and not robot.stuck and not self._near(robot, base) and self._affords(robot, base[0]):
-            yield from self.move_up(robot, "hand_in")
+        """``robot``, told by :meth:`hand_in`: to the nearest base if it is not next to it, then back on the air."""
+        x, y = robot.xyz[0], robot.xyz[1]
+        base = min(self.front.base_sites(), key=lambda b: (math.hypot(b[0] - x, b[1] - y), b[0]))
+        far_m = math.hypot(base[0] - x, base[1] - y)
+        if robot.alive and not robot.stuck and far_m > self.join_m / 2 and self._affords_roll(robot, far_m):
+            yield from self.move_up(robot, "hand_in", base)
         self._back_on_air(robot)
 
     def _back_on_air(self, robot: Robot) -> None:
