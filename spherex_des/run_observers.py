@@ -76,27 +76,7 @@ class RunObservers:
         t = ev.t
         open_t = observer._open_t
         if t != open_t and open_t is not None:
-            # MetricsObserver._flush and _row: the open row is final (the same keys, in the same order)
-            row = {
-                "t_s": open_t,
-                "coverage_fraction": tally.coverage,
-                "explored_area_m2": tally.explored_m2,
-                "max_depth_m": tally.max_depth,
-                "hops": tally.hops,
-                "propellant_used_kg": tally.propellant,
-                "energy_used_wh": tally.energy,
-                "messages_sent": tally.sent,
-                "messages_delivered": tally.delivered,
-                "bytes_delivered": tally.bytes_delivered,
-                "messages_in_flight": tally.sent - tally.delivered - tally.dropped,
-                "robots_alive": tally.robots - tally.lost,
-            }
-            observer._open_t = None
-            sink = observer._sink
-            if sink is None:
-                observer.rows.append(row)
-            else:
-                sink(row)
+            observer._flush()   # the open row is final
         changed = tally.add(ev)
         observer.sim_time_s = t
         if kind in END_KINDS:
