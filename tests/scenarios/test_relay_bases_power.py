@@ -11,71 +11,30 @@ import pytest
 
 from spherex_des import load_scenario
 from spherex_des.simulation import RunResult, simulate
+from tests.scenarios.test_relay_bases_reserve import TUBE
 
-TUBE = """\
-name: tube600_power
-seed: 5
-body: {name: moon}
-cave:
-  generator: lava_tube
-  length_m: 600.0
-  width_m: 16.0
-  resolution_m: 0.5
-  ceiling_height_m: 12.0
-  entrance_xy_m: [4.0, 8.0]
-  skylight_depth_m: 40.0
-  min_width_m: 6.0
-  max_width_m: 8.0
-  bend_amplitude_m: 0.0
-  rubble_per_100m: 0.0
-robots:
-  count: 12
-  hop_range_m: 7.0
-  vision_radius_m: 6.0
-  scan_duration_s: 10.0
-  start_spacing_m: 0.8
-  battery_kind: rechargeable
-  battery_wh: 4.0
-comms:
-  link_model: disk
-  range_m: 20.0
-  rate_model: fixed
-  rate_bps: 1000000.0
-  data_product_bytes: 32768
-  fidelity: message
-planner:
-  mode: connected
-  distance_step_m: 0.5
-mission:
-  duration_s: 2000000.0
-  max_iterations: 5000
-relays:
-  bases:
-    enabled: true
-    spacing_m: 100.0
-    strategy: reserve
-    lay_duration_s: 60.0
-    reserve_follow: true
-    retire_energy_wh: 2.5
-"""
+#: the reserve tests' straight 600 m tube and team, on 4 Wh rechargeable packs, a base every 100 m, the reserve
+#: following the bases and robots at 2.5 Wh or less going back to charge
+SMALL_PACKS = ["robots.battery_kind=rechargeable", "robots.battery_wh=4.0", "relays.bases.spacing_m=100.0",
+               "relays.bases.reserve_follow=true", "relays.bases.retire_energy_wh=2.5"]
 POWERED = ["relays.bases.power=cable"]
 
 
 @pytest.fixture(scope="module")
 def tube(tmp_path_factory: pytest.TempPathFactory) -> Path:
     path = tmp_path_factory.mktemp("power") / "tube600.yaml"
-    path.write_text(TUBE)
+    path.write_text(TUBE)   # the reserve tests' tube; every run here adds SMALL_PACKS
     return path
 
 
 @pytest.fixture(scope="module")
 def unpowered(tube: Path) -> RunResult:
-    return simulate(load_scenario(tube, []))
+    return simulate(load_scenario(tube, SMALL_PACKS))
 
 
 @pytest.fixture(scope="module")
 def powered(tube: Path) -> RunResult:
-    return simulate(load_scenario(tube, POWERED))
+    return simulate(load_scenario(tube, [*SMALL_PACKS, *POWERED]))
 
 
 def test_powered_bases_take_the_team_farther_than_unpowered_ones(unpowered: RunResult, powered: RunResult) -> None:
@@ -112,7 +71,7 @@ def test_every_session_is_at_a_powered_base_and_within_its_closed_form(powered: 
 
 
 def test_a_primary_pack_on_a_charger_takes_no_charge_but_its_loads_are_carried(tube: Path) -> None:
-    run = simulate(load_scenario(tube, [*POWERED, "robots.battery_kind=primary"]))
+    run = simulate(load_scenario(tube, [*SMALL_PACKS, *POWERED, "robots.battery_kind=primary"]))
     sessions = [ev for ev in run.events if ev.kind == "recharge"]
     assert sessions
     assert all(ev.fields["recharged_wh"] == 0.0 for ev in sessions)
@@ -146,4 +105,4 @@ def test_power_and_a_following_reserve_need_the_reserve_strategy(tube: Path, set
     from spherex_des.scenario.errors import ScenarioError
 
     with pytest.raises(ScenarioError, match=key.replace(".", r"\.")):
-        load_scenario(tube, sets)
+        load_scenario(tube, [*SMALL_PACKS, *sets])
