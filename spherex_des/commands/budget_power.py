@@ -26,8 +26,9 @@ def add_parser(sub: Any) -> None:
                    help="cable from Base 1 to the newest base, m (repeatable: one row per length)")
     p.add_argument("--bases", type=int, default=None, metavar="N",
                    help="relay bases on the line (default: L / spacing_m, rounded up)")
-    p.add_argument("--robots", type=int, default=None, metavar="K",
-                   help="robots on the charger (default: charge_slots)")
+    p.add_argument("--robots", type=int, default=1, metavar="K",
+                   help="robots sharing the line's chargers (default 1: one robot alone, the fastest charge; the "
+                        "scenario's charge_slots is the most at once, the slowest)")
     p.add_argument("--scenario", default=DEFAULT_SCENARIO,
                    help=f"bundled scenario name or YAML path (default {DEFAULT_SCENARIO})")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
@@ -36,9 +37,13 @@ def add_parser(sub: Any) -> None:
     p.set_defaults(handler=handle)
 
 
-def power_rows(cfg: Any, lengths_m: list[float], bases: int | None, robots: int | None, capacity_wh: float,
-               survival_w: float, from_wh: float) -> list[dict[str, Any]]:
-    """One row of figures per cable length (see the command's description); ``from_wh``: the pack's level."""
+def power_rows(cfg: Any, lengths_m: list[float], bases: int | None, robots: int, capacity_wh: float,
+               survival_w: float, from_wh: float, rechargeable: bool = True) -> list[dict[str, Any]]:
+    """One row of figures per cable length (see the command's description); ``from_wh``: the pack's level.
+
+    A primary pack (``rechargeable`` false) takes no charge: its ``charge_time_s`` is ``None`` and
+    ``loads_carried`` says whether the robot's share carries its survival loads (its cells then stop draining).
+    """
     from spherex_des.relays.cable_power import (
         charge_time_s,
         charger_power_w,
@@ -51,18 +56,19 @@ def power_rows(cfg: Any, lengths_m: list[float], bases: int | None, robots: int 
     rows = []
     for length in lengths_m:
         n = bases if bases is not None else max(1, math.ceil(length / cfg.spacing_m))
-        k = robots if robots is not None else cfg.charge_slots
+        k = min(robots, cfg.charge_slots)   # the line splits among at most charge_slots robots
         loop = loop_resistance_ohm(length, cfg.power_ohm_per_m)
         current = line_current_a(cfg.power_feed_v, loop, cfg.power_max_current_a)
         charger = charger_power_w(cfg.power_feed_v, length, cfg.power_ohm_per_m, cfg.power_max_current_a, n,
                                   cfg.base_load_w)
         each = robot_charge_power_w(charger, k, cfg.charge_power_w)
-        t = charge_time_s(from_wh, capacity_wh, each, survival_w)
+        t = charge_time_s(from_wh, capacity_wh, each, survival_w) if rechargeable else math.inf
         rows.append({"length_m": length, "loop_ohm": loop, "current_a": current,
                      "line_power_w": line_power_w(cfg.power_feed_v, length, cfg.power_ohm_per_m,
                                                   cfg.power_max_current_a),
                      "max_power_w": cfg.power_feed_v ** 2 / (4.0 * loop) if loop > 0.0 else None,
-                     "bases": n, "charger_power_w": charger, "robots": k, "robot_power_w": each,
+                     "bases": n, "charger_power_w": charger, "robots": k, "robots_asked": robots, "robot_power_w": each,
+                     "rechargeable": rechargeable, "loads_carried": each >= survival_w,
                      "charge_from_wh": from_wh, "capacity_wh": capacity_wh,
                      "charge_time_s": t if math.isfinite(t) else None})
     return rows
@@ -87,7 +93,7 @@ def handle(args: argparse.Namespace, ctx: Context) -> int:
     cfg = scenario.relays.bases
     r = scenario.robots
     rows = power_rows(cfg, args.length_m, args.bases, args.robots, r.battery_capacity_wh, r.survival_power_w,
-                      cfg.retire_energy_wh)
+                      cfg.retire_energy_wh, r.battery_kind == "rechargeable")
     if args.json:
         ctx.out.print(json.dumps(rows), markup=False, highlight=False, soft_wrap=True)
         return EXIT_OK
@@ -95,10 +101,21 @@ def handle(args: argparse.Namespace, ctx: Context) -> int:
                   f"rated {cfg.power_max_current_a:g} A; {cfg.base_load_w:g} W a base; charger {cfg.charge_power_w:g} "
                   f"W a robot at most", markup=False, highlight=False)
     for row in rows:
-        t = row["charge_time_s"]
+        slots = "" if row["robots"] == row["robots_asked"] else " (charge_slots)"
+        bases = f"{row['bases']} base{'' if row['bases'] == 1 else 's'}"
         ctx.out.print(f"L {row['length_m']:8.1f} m  R {row['loop_ohm']:8.1f} ohm  I {row['current_a']:.4f} A  "
                       f"line {row['line_power_w']:8.2f} W  charger {row['charger_power_w']:8.2f} W "
-                      f"({row['bases']} bases)  {row['robot_power_w']:6.3f} W each of {row['robots']}  "
-                      f"{row['charge_from_wh']:g}->{row['capacity_wh']:g} Wh in "
-                      f"{'never' if t is None else f'{t / 3600.0:.2f} h'}", markup=False, highlight=False)
+                      f"({bases})  {row['robot_power_w']:6.3f} W each of {row['robots']}{slots}  "
+                      f"{_charge_text(row, r.survival_power_w)}", markup=False, highlight=False)
     return EXIT_OK
+
+
+def _charge_text(row: dict[str, Any], survival_w: float) -> str:
+    """What a robot's share does for its pack: the time to charge, or why it never charges."""
+    t = row["charge_time_s"]
+    if t is not None:
+        return f"{row['charge_from_wh']:g}->{row['capacity_wh']:g} Wh in {t / 3600.0:.2f} h"
+    carried = "carries" if row["loads_carried"] else "does not carry"
+    if not row["rechargeable"]:
+        return f"primary cells take no charge; the share {carried} the {survival_w:g} W survival loads"
+    return f"never charges: the share {carried} the {survival_w:g} W survival loads"
