@@ -112,6 +112,24 @@ def _bundled_rate(hop_m: float) -> tuple[float, str]:
     return float(table.rate_bps[0, 1]), f"{name} at {hop_m:g} m, SNR {snr:.1f} dB: bundled budget, rate_model mcs"
 
 
+def _bundled_radio_power() -> Any:
+    """The bundled robots' radio draws and transmit-energy model (``robots.radio_*``, ``comms.tx_energy_model``)."""
+    from spherex_des.comms.radio.tx_power import RadioPower
+    from spherex_des.scenario.comms import Comms
+    from spherex_des.scenario.robots import Robots
+
+    r = Robots()
+    return RadioPower(Comms().tx_energy_model, r.radio_tx_power_w, r.radio_tx_fixed_power_w, r.radio_rx_power_w)
+
+
+def _energy_text(row: dict[str, Any]) -> str:
+    """The answer's radio energy in words, with the draws it is charged at."""
+    p = row["radio_power"]
+    return (f"radio energy: {row['tx_wh']:.4g} Wh sent, {row['rx_wh']:.4g} Wh received, over every robot of the "
+            f"chain ({p['model']}: {p['tx_full_w']:g} W over the whole band, {p['tx_fixed_w']:g} W of it fixed; "
+            f"{p['rx_w']:g} W receiving; the base draws nothing)")
+
+
 def _channel_text(args: argparse.Namespace, resource_units: int, scheduler: str) -> str:
     """The simulated channel in words."""
     band = (f"one OFDMA band of {resource_units} resource units, {scheduler} scheduler" if args.channel == "ofdma"
@@ -132,8 +150,9 @@ def _row(hops: int, args: argparse.Namespace, size: int, rate: float) -> dict[st
 
     packets, _ = split_packets(size, args.packet_bits)
     cfg = chain_config(rate, args.packet_bits, args.fidelity, args.channel, args.half_duplex)
-    one = simulate_chain(hops, size, cfg)
-    every = simulate_chain(hops, size, cfg, all_send=True)
+    power = _bundled_radio_power()
+    one = simulate_chain(hops, size, cfg, radio_power=power)
+    every = simulate_chain(hops, size, cfg, all_send=True, radio_power=power)
     times = {"channel": one.time_s, "channel_all_send": every.time_s,
              "pipelined": pipeline_time_s(hops, size, args.packet_bits, rate),
              "bucket_brigade": message_pipeline_time_s(hops, size, rate),
@@ -141,7 +160,13 @@ def _row(hops: int, args: argparse.Namespace, size: int, rate: float) -> dict[st
              "shared_band_all_send": shared_band_all_send_time_s(hops, size, rate)}
     answer = "channel_all_send" if args.all_send else "channel"
     models = {key: {"name": name, "method": method, "time_s": times[key]} for key, name, method in MODELS}
+    for key, res in (("channel", one), ("channel_all_send", every)):
+        models[key]["tx_wh"] = sum(res.tx_wh.values())
+        models[key]["rx_wh"] = sum(res.rx_wh.values())
     return {"hops": hops, "size_bytes": size, "rate_bps": rate, "time_s": times[answer], "answer": answer,
+            "tx_wh": models[answer]["tx_wh"], "rx_wh": models[answer]["rx_wh"],
+            "radio_power": {"model": power.model, "tx_full_w": power.tx_full_w, "tx_fixed_w": power.tx_fixed_w,
+                            "rx_w": power.rx_w},
             "channel": _channel_text(args, cfg.resource_units, cfg.scheduler), "models": models, "packets": packets,
             "packet_time_s": packet_time_s(args.packet_bits, rate),
             "events": one.events + every.events, "wall_time_s": one.wall_time_s + every.wall_time_s,
@@ -194,6 +219,7 @@ def handle(args: argparse.Namespace, ctx: Context) -> int:
         ctx.out.print(f"time_s {r['time_s']:.6g}   (answer: {r['models'][answer]['name']}, simulated)",
                       soft_wrap=True)
         ctx.out.print(f"bundled channel: {r['channel']}", soft_wrap=True)
+        ctx.out.print(_energy_text(r), soft_wrap=True)
         table = Table(title=f"{r['hops']} hops, every model")
         for col in ("model", "how", "time (s)"):
             table.add_column(col, justify="right" if col == "time (s)" else "left")
@@ -203,6 +229,9 @@ def handle(args: argparse.Namespace, ctx: Context) -> int:
         ctx.out.print(table)
         return EXIT_OK
     ctx.out.print(f"bundled channel: {rows[0]['channel']}", soft_wrap=True)
+    ctx.out.print("radio energy of the answer (Wh sent / received): "
+                  + ", ".join(f"{r['hops']} hop{'' if r['hops'] == 1 else 's'} {r['tx_wh']:.4g} / {r['rx_wh']:.4g}"
+                              for r in rows), soft_wrap=True)
     table = Table(title=f"Time to move {size} B over K hops (s); the answer: {rows[0]['models'][answer]['name']}")
     table.add_column("hops", justify="right")
     for key, name, method in MODELS:

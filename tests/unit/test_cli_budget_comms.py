@@ -115,3 +115,34 @@ def test_sizes_take_units(text: str, size: int) -> None:
 def test_budget_transfer_bad_input(capsys: pytest.CaptureFixture[str], argv: list[str], option: str) -> None:
     code, _, err = run(capsys, "budget", "transfer", *argv)
     assert code == 2 and option in err and "Traceback" not in err
+
+
+def test_budget_transfer_energy_against_the_closed_form(capsys: pytest.CaptureFixture[str]) -> None:
+    """Whole messages, one link on the air at a time: each hop holds the band alone for its message time."""
+    code, out, _ = run(capsys, "budget", "transfer", "--hops", "3", "--size-bytes", "20000", "--rate-bps", "20000",
+                       "--fidelity", "message", "--json")
+    assert code == 0
+    row = json.loads(out)
+    hop_s = row["time_s"] / 3   # the whole-message brigade: three equal hops one after the other
+    assert row["time_s"] == pytest.approx(row["models"]["bucket_brigade"]["time_s"])
+    p = row["radio_power"]
+    assert (p["model"], p["tx_full_w"], p["tx_fixed_w"], p["rx_w"]) == ("on_air", 1.5, 0.3, 0.5)
+    # on_air at the whole band: the full-band draw for the time on the air, by each of the three senders
+    assert row["tx_wh"] == pytest.approx(3 * 1.5 * hop_s / 3600.0, rel=1e-12)
+    # two robots receive (the base draws nothing), each for one hop's time on the air
+    assert row["rx_wh"] == pytest.approx(2 * 0.5 * hop_s / 3600.0, rel=1e-12)
+    code, out, _ = run(capsys, "budget", "transfer", "--hops", "3", "--size-bytes", "20000", "--rate-bps", "20000",
+                       "--fidelity", "message")
+    assert f"radio energy: {row['tx_wh']:.4g} Wh sent, {row['rx_wh']:.4g} Wh received" in out
+
+
+def test_budget_transfer_energy_of_every_robot_sending_is_more(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(capsys, "budget", "transfer", "--hops", "2-3", "--size-bytes", "5000", "--rate-bps", "20000",
+                       "--json")
+    rows = json.loads(out)
+    for row in rows:
+        one, every = row["models"]["channel"], row["models"]["channel_all_send"]
+        assert every["tx_wh"] > one["tx_wh"] > 0.0 and every["rx_wh"] > one["rx_wh"] > 0.0
+        assert (row["tx_wh"], row["rx_wh"]) == (one["tx_wh"], one["rx_wh"])
+    code, out, _ = run(capsys, "budget", "transfer", "--hops", "1-2", "--size-bytes", "5000", "--rate-bps", "20000")
+    assert "radio energy of the answer (Wh sent / received): 1 hop " in out and ", 2 hops " in out
