@@ -150,8 +150,11 @@ def build_world(scenario: Scenario, seed: int, log: EventLog) -> World:
 
 def radio_power_of(scenario: Scenario) -> RadioPower:
     """The robots' radio power draws and the energy model that charges them (``comms.tx_energy_model``)."""
-    r = scenario.robots
-    return RadioPower(scenario.comms.tx_energy_model, r.radio_tx_power_w, r.radio_tx_fixed_power_w, r.radio_rx_power_w)
+    r, relays = scenario.robots, scenario.relays
+    optical_w = (relays.optical_tx_power_w / relays.optical_tx_efficiency if relays.optical_energy == "terminal"
+                 else None)
+    return RadioPower(scenario.comms.tx_energy_model, r.radio_tx_power_w, r.radio_tx_fixed_power_w, r.radio_rx_power_w,
+                      optical_w)
 
 
 def optical_adjacency(trail: MirrorTrail, mesh: Mesh, team: Team, radio: Adjacency,

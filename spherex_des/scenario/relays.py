@@ -139,6 +139,14 @@ class Relays(StrictModel):
     optical_tx_power_w: float = field(0.1, "budget: optical power of the data terminal's on level", "W", gt=0.0,
                                       le=100.0, source="assumed: a 100 mW laser diode, a common free-space link class",
                                       bounds="100 W: beyond any robot's terminal")
+    optical_energy: Literal["terminal", "radio"] = field(
+        "terminal", "How a robot sending on the optical link is charged: terminal: its laser terminal's draw, "
+        "optical_tx_power_w / optical_tx_efficiency, for its time on the air; radio: the radio's draws "
+        "(robots.radio_tx_*), the earlier model", source="assumed: a laser terminal draws for its laser, not a PA")
+    optical_tx_efficiency: float = field(
+        0.2, "Wall-plug efficiency of the optical data terminal: optical power out over the electrical power in, "
+        "its driver included", gt=0.0, le=1.0, bounds="above 0, at most all of it",
+        source="assumed: 850 nm VCSELs reach 30-50 %, about halved by a driver")
     optical_wavelength_nm: float = field(850.0, "budget: wavelength of the data link", "nm", ge=300.0, le=2000.0,
                                          source="assumed: the near-infrared band of silicon detectors",
                                          bounds="silicon and InGaAs detectors")

@@ -145,4 +145,4 @@ def test_budget_transfer_energy_of_every_robot_sending_is_more(capsys: pytest.Ca
         assert every["tx_wh"] > one["tx_wh"] > 0.0 and every["rx_wh"] > one["rx_wh"] > 0.0
         assert (row["tx_wh"], row["rx_wh"]) == (one["tx_wh"], one["rx_wh"])
     code, out, _ = run(capsys, "budget", "transfer", "--hops", "1-2", "--size-bytes", "5000", "--rate-bps", "20000")
-    assert "radio energy of the answer (Wh sent / received): 1 hop " in out and ", 2 hops " in out
+    assert code == 0 and "radio energy of the answer (Wh sent / received): 1 hop " in out and ", 2 hops " in out

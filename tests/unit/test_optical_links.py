@@ -18,6 +18,7 @@ from spherex_des.comms.analysis.chain import chain_config
 from spherex_des.comms.analysis.pipeline import pipeline_time_s
 from spherex_des.comms.radio.routing import OpticalHop, add_optical_edges, is_optical, next_hops
 from spherex_des.comms.radio.scheduler import allocate_shares
+from spherex_des.comms.radio.tx_power import RadioDraw, RadioPower, tx_energy_j
 from spherex_des.comms.transport import Mesh
 from spherex_des.events import EventLog
 from spherex_des.metrics import compute_metrics
@@ -93,16 +94,23 @@ def test_router_uses_an_optical_edge_where_it_exists() -> None:
 
 
 # -- mesh -------------------------------------------------------------------------------------------
-def run_mesh(fidelity: str, optical_on: bool, size_bytes: int = 40_000) -> tuple[EventLog, Mesh]:
+def run_mesh(fidelity: str, optical_on: bool, size_bytes: int = 40_000, radio_power: RadioPower | None = None,
+             drawn: dict[Hashable, list[RadioDraw]] | None = None, **comms: object) -> tuple[EventLog, Mesh]:
     """Base 0 at the origin, an RF chain 3 -> 2 -> base0 (1 m links) and robot 1 50 m away on the trail."""
     env = simpy.Environment()
     log = EventLog()
-    cfg = chain_config(RF_BPS, fidelity=fidelity, channel="ofdma")
+    cfg = chain_config(RF_BPS, fidelity=fidelity, channel="ofdma", **comms)
 
     def optical(positions: Mapping[Hashable, Sequence[float]]) -> list[Link]:
         return [Link(1, "base0", OPTICAL_BPS, 50.0)] if optical_on and 1 in positions else []
 
-    mesh = Mesh(env, log, cfg, (), lambda n, d: 0.0, None, np.random.default_rng(0), optical=optical)
+    def draw_energy(node: Hashable, draw: RadioDraw) -> float:
+        if drawn is not None:
+            drawn.setdefault(node, []).append(draw)
+        return draw.power_w * draw.duration_s / 3600.0
+
+    mesh = Mesh(env, log, cfg, (), draw_energy, None, np.random.default_rng(0), optical=optical,
+                radio_power=radio_power)
     for node, xyz in (("base0", (0.0, 0.0, 0.0)), (2, (1.0, 0.0, 0.0)), (3, (1.7, 0.7, 0.0)), (1, (50.0, 0.0, 0.0))):
         mesh.add_node(node, xyz)
     mesh.send(3, "base0", size_bytes)
@@ -128,6 +136,59 @@ def test_optical_link_is_not_slowed_by_radio_traffic(fidelity: str) -> None:
     metrics = compute_metrics(list(with_optical), {})
     assert metrics["optical_bytes"] == size and metrics["optical_hops"] == 1
     assert mesh.delivered_bytes == 2 * size
+
+
+@pytest.mark.parametrize("fidelity", ["packet", "burst"])
+@pytest.mark.parametrize("model", ["on_air", "elapsed"])
+def test_an_optical_sender_draws_its_terminal_power_for_its_time_on_the_path(fidelity: str, model: str) -> None:
+    size = 40_000
+    terminal = RadioPower(model, 1.5, 0.3, 0.5, optical_tx_w=0.5)   # type: ignore[arg-type]
+    drawn: dict[Hashable, list[RadioDraw]] = {}
+    log, _ = run_mesh(fidelity, True, size, terminal, drawn, tx_energy_model=model)
+    alone_s = pipeline_time_s(1, size, 1024, OPTICAL_BPS)   # alone on the trail's one path: on the air throughout
+    (draw,) = drawn[1]
+    assert draw.power_w == 0.5
+    assert draw.duration_s == pytest.approx(alone_s, rel=1e-12)
+    (optical,) = [e for e in log if e.kind == "msg_forwarded" and e["medium"] == "optical"]
+    assert optical["energy_wh"] == pytest.approx(0.5 * alone_s / 3600.0, rel=1e-12)
+    # the radio senders keep the radio's draws, exactly as with the radio model for the optical sender
+    radio_drawn: dict[Hashable, list[RadioDraw]] = {}
+    run_mesh(fidelity, True, size, RadioPower(model, 1.5, 0.3, 0.5), radio_drawn,   # type: ignore[arg-type]
+             tx_energy_model=model)
+    assert radio_drawn[2] == drawn[2] and radio_drawn[3] == drawn[3]
+    assert radio_drawn[1][0].power_w == 1.5 and radio_drawn[1][0].duration_s == pytest.approx(alone_s, rel=1e-12)
+
+
+@pytest.mark.parametrize("model", ["on_air", "elapsed"])
+def test_a_message_sent_partly_on_radio_partly_on_the_trail_is_charged_per_medium(model: str) -> None:
+    """A route that changes medium mid-message: each stretch at the draw of the medium it was sent on."""
+    drawn: dict[Hashable, list[RadioDraw]] = {}
+    terminal = RadioPower(model, 1.5, 0.3, 0.5, optical_tx_w=0.5)   # type: ignore[arg-type]
+    _, mesh = run_mesh("burst", False, 1, terminal, drawn, tx_energy_model=model)
+    drawn.clear()
+    # 30 s elapsed in all, 12 s of it on the air; of those, 10 s elapsed and 4 s on the air on the trail; 9
+    # band-seconds, 4 of them optical (a whole path held for its time on the air)
+    wh = mesh._charge_sender(3, 30.0, 12.0, 9.0, (10.0, 4.0))
+    radio, laser = drawn[3]
+    if model == "on_air":
+        assert radio == RadioDraw(tx_energy_j(8.0, 5.0, 0.3, 1.5) / 8.0, 8.0) and laser == RadioDraw(0.5, 4.0)
+        assert wh == pytest.approx((tx_energy_j(8.0, 5.0, 0.3, 1.5) + 0.5 * 4.0) / 3600.0, rel=1e-12)
+    else:
+        assert radio == RadioDraw(1.5, 20.0) and laser == RadioDraw(0.5, 10.0)
+    # the radio model, or nothing sent on the trail: one draw at the radio's, as before
+    drawn.clear()
+    mesh._charge_sender(3, 30.0, 12.0, 9.0, None)
+    assert drawn[3] == [terminal.tx_draw(30.0, 12.0, 9.0)]
+
+
+def test_the_optical_draw_is_the_on_level_over_the_wall_plug_efficiency() -> None:
+    from spherex_des.scenario import load_scenario
+    from spherex_des.world import radio_power_of
+
+    s = load_scenario("lunar_pit_mirrors", ["relays.optical_tx_power_w=0.15", "relays.optical_tx_efficiency=0.25"])
+    assert radio_power_of(s).optical_tx_w == pytest.approx(0.6)
+    assert radio_power_of(load_scenario("lunar_pit_mirrors", ["relays.optical_energy=radio"])).optical_tx_w is None
+    assert radio_power_of(load_scenario("lunar_pit_mirrors", [])).optical_tx_w == pytest.approx(0.1 / 0.2)
 
 
 def test_refresh_topology_adds_a_link_that_appears_without_a_move() -> None:

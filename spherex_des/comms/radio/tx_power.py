@@ -35,6 +35,12 @@ energy per bit however the band is shared; the fixed part grows as the units hel
 and no further when the units are time-shared.  A receiver listens while its sender is on the air, at
 ``radio_rx_power_w`` (its front end and FFT take the whole band whatever units it decodes: assumed).
 
+An optical sender (a robot beaming data up the mirror trail to a base) is on the air at its laser terminal, not
+at its radio: it draws ``optical_tx_w`` (the terminal's optical on level over its wall-plug efficiency,
+``relays.optical_tx_power_w / relays.optical_tx_efficiency``) for its time on the air, whatever its share of
+the trail's one path (``relays.optical_energy: radio`` charges the radio's draws instead, the earlier model).
+Its receiver is a base, which draws nothing from a robot's battery.
+
 ``tx_energy_model: elapsed`` keeps the earlier model (every second of the elapsed time at ``P_full``, for the
 sender, and at the receive power for the receiver), as a named option.
 """
@@ -149,18 +155,35 @@ class RadioPower:
         The part of it drawn whatever the bandwidth (``robots.radio_tx_fixed_power_w``), W.
     rx_w : float
         Receive draw (``robots.radio_rx_power_w``), W.
+    optical_tx_w : float or None
+        Draw of the optical data terminal while on the air, W; ``None``: an optical sender is charged the radio's
+        draws (``relays.optical_energy: radio``).
     """
 
     model: TxEnergyModel
     tx_full_w: float
     tx_fixed_w: float
     rx_w: float
+    optical_tx_w: float | None = None
 
     def __post_init__(self) -> None:
         if self.model not in TX_ENERGY_MODELS:
             raise ValueError(f"tx_energy_model must be one of {TX_ENERGY_MODELS}, got {self.model!r}")
         if not 0.0 <= self.tx_fixed_w <= self.tx_full_w:
             raise ValueError(f"the fixed transmit draw {self.tx_fixed_w} W must lie in [0, {self.tx_full_w}] W")
+        if self.optical_tx_w is not None and not self.optical_tx_w >= 0.0:
+            raise ValueError(f"the optical terminal's draw must be at least 0 W, got {self.optical_tx_w}")
+
+    def optical_draw(self, elapsed_s: float, on_air_s: float) -> RadioDraw:
+        """The laser terminal's draw for ``elapsed_s`` (s) sent on the optical link, ``on_air_s`` of it on the air.
+
+        :attr:`optical_tx_w` for the elapsed time (``elapsed``) or the time on the air (``on_air``); nothing
+        without a terminal draw (an optical sender is then charged :meth:`tx_draw`).
+        """
+        duration_s = elapsed_s if self.model == "elapsed" else on_air_s
+        if self.optical_tx_w is None or duration_s <= 0.0:
+            return NO_DRAW
+        return RadioDraw(self.optical_tx_w, duration_s)
 
     def tx_draw(self, elapsed_s: float, on_air_s: float, band_s: float) -> RadioDraw:
         """The sender's draw for a transmission of ``elapsed_s`` (s) with ``on_air_s`` on the air and ``band_s``.

@@ -552,9 +552,13 @@ class Mesh:
             return
         cfg = self.config
         nxt = self.next_hop.get(node)
-        units = air_units(cfg.channel, cfg.resource_units, nxt is not None and is_optical(nxt))
-        msg.on_air_s[node] = msg.on_air_s.get(node, 0.0) + elapsed_s * on_air_fraction(share, units)
+        optical = nxt is not None and is_optical(nxt)
+        on_air_s = elapsed_s * on_air_fraction(share, air_units(cfg.channel, cfg.resource_units, optical))
+        msg.on_air_s[node] = msg.on_air_s.get(node, 0.0) + on_air_s
         msg.band_s[node] = msg.band_s.get(node, 0.0) + elapsed_s * share
+        if optical:   # the stretches sent on the optical link (a route can change medium mid-message)
+            el0, on0 = msg.optical_s.get(node, (0.0, 0.0))
+            msg.optical_s[node] = (el0 + elapsed_s, on0 + on_air_s)
 
     def forwarded(self, msg: Message, node: Node, nxt: Node | None, extra_airtime_s: float = 0.0,
                   extra_retx: int = 0, partial: bool = False) -> None:
@@ -572,7 +576,9 @@ class Mesh:
         retx = msg.retransmissions.pop(node, 0) + extra_retx
         on_air_s = msg.on_air_s.pop(node, 0.0)
         power = self.radio_power
-        energy_wh = self.draw_energy(node, power.tx_draw(duration_s, on_air_s, msg.band_s.pop(node, 0.0)))
+        optical = is_optical(nxt)
+        energy_wh = self._charge_sender(node, duration_s, on_air_s, msg.band_s.pop(node, 0.0),
+                                        msg.optical_s.pop(node, None))
         if not partial:
             msg.holder = nxt if nxt is not None else msg.holder
             msg.hops += 1
@@ -585,7 +591,7 @@ class Mesh:
         self.log.emit(self.env.now, "msg_forwarded", robot_of(node), msg=msg.msg_id, node=str(node),
                       next=None if nxt is None else str(via if via is not None else nxt), duration_s=duration_s,
                       energy_wh=energy_wh,
-                      retransmissions=retx, medium="optical" if is_optical(nxt) else "rf", **fields)
+                      retransmissions=retx, medium="optical" if optical else "rf", **fields)
         receiver = robot_of(nxt) if nxt is not None else None
         if receiver is not None and self.draw_rx_energy is not None:
             rx = power.rx_draw(duration_s, on_air_s)
@@ -594,6 +600,26 @@ class Mesh:
                 if rx_wh > 0.0:
                     self.log.emit(self.env.now, "radio_rx", receiver, msg=msg.msg_id, node=str(nxt),
                                   duration_s=rx.duration_s, energy_wh=rx_wh)
+
+    def _charge_sender(self, node: Node, elapsed_s: float, on_air_s: float, band_s: float,
+                       optical: tuple[float, float] | None) -> float:
+        """Charge ``node`` for sending a message: ``elapsed_s``, ``on_air_s`` and ``band_s`` as booked, Wh.
+
+        ``optical`` is the part of the elapsed time and of the time on the air sent on the optical link
+        (:attr:`~spherex_des.comms.transport.messages.Message.optical_s`); with a laser terminal's draw
+        (:attr:`~spherex_des.comms.radio.tx_power.RadioPower.optical_tx_w`) that part is charged at it and the
+        rest at the radio's draws, otherwise all of it at the radio's.  On the optical path the band-seconds
+        equal the time on the air (the path is time-shared whole).
+        """
+        power = self.radio_power
+        if optical is None or power.optical_tx_w is None:
+            return self.draw_energy(node, power.tx_draw(elapsed_s, on_air_s, band_s))
+        opt_elapsed_s, opt_on_air_s = optical
+        radio = power.tx_draw(max(0.0, elapsed_s - opt_elapsed_s), max(0.0, on_air_s - opt_on_air_s),
+                              max(0.0, band_s - opt_on_air_s))
+        energy_wh = self.draw_energy(node, radio) if radio.duration_s > 0.0 else 0.0
+        laser = power.optical_draw(opt_elapsed_s, opt_on_air_s)
+        return energy_wh + (self.draw_energy(node, laser) if laser.duration_s > 0.0 else 0.0)
 
     def _flush_partial(self, msg: Message, extra: dict[Node, tuple[float, int, Node]] | None = None) -> None:
         """Log (and charge) the airtime of nodes that sent part of ``msg`` and no longer will."""

@@ -50,6 +50,8 @@ class Message:
         Of that, the time the sender was on the air, per sender, s (:mod:`~spherex_des.comms.radio.tx_power`).
     band_s : dict
         Band-seconds of that airtime (each stretch times the share it was sent at), per sender, s.
+    optical_s : dict
+        Of ``airtime_s`` and ``on_air_s``, what was sent on the optical link, per sender: ``(elapsed_s, on_air_s)``.
     retransmissions : dict
         Failed attempts per sender.
     next_of : dict
@@ -75,6 +77,7 @@ class Message:
     airtime_s: dict[Node, float] = field(default_factory=dict)
     on_air_s: dict[Node, float] = field(default_factory=dict)
     band_s: dict[Node, float] = field(default_factory=dict)
+    optical_s: dict[Node, tuple[float, float]] = field(default_factory=dict)
     retransmissions: dict[Node, int] = field(default_factory=dict)
     next_of: dict[Node, Node] = field(default_factory=dict)
     passed: set[Node] = field(default_factory=set)
