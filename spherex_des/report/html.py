@@ -10,6 +10,7 @@ from typing import Any
 
 from spherex_des.report.rundata import RunData
 from spherex_des.sweep.flatten import flatten_metrics
+from spherex_des.terminal.percent import percent_text
 from spherex_des.terminal.summary import delivered_text, latency_all_text, recovery_text
 
 _CSS = """
@@ -39,7 +40,7 @@ def headline(m: dict[str, Any]) -> list[tuple[str, str]]:
 
     return [
         ("mission time", num(m.get("sim_time_s"), "s", 0)),
-        ("explored floor", f"{100 * float(m.get('coverage_fraction') or 0.0):.1f} % "
+        ("explored floor", f"{percent_text(float(m.get('coverage_fraction') or 0.0))} % "
                            f"({num(m.get('explored_area_m2'), 'm²')})"),
         ("deepest point", num(m.get("max_depth_m"), "m")),
         ("hops", _fmt(m.get("hops"))),

@@ -23,6 +23,7 @@ from rich.text import Text
 
 from spherex_des.events import Event
 from spherex_des.scenario import Scenario
+from spherex_des.terminal.percent import percent_text
 from spherex_des.terminal.timeline import format_event, format_reroutes, shows, summarises_reroutes
 from spherex_des.units import format_mission_clock
 
@@ -207,7 +208,7 @@ class LivePanel:
         s = self.state
         head = Text()
         head.append(format_mission_clock(s.t_s), style="bold")
-        head.append(f"   explored {100 * s.coverage:5.1f} % ({s.explored_m2:,.1f} m²)")
+        head.append(f"   explored {percent_text(s.coverage):>5} % ({s.explored_m2:,.1f} m²)")
         head.append(f"   deepest {s.max_depth_m:,.1f} m")
         head.append(f"   robots alive {s.alive}/{len(s.robots)}")
         head.append(f"   messages in flight {s.in_flight}")

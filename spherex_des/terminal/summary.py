@@ -7,6 +7,8 @@ from typing import Any
 
 from rich.table import Table
 
+from spherex_des.terminal.percent import percent_text
+
 
 def _fmt(value: Any, unit: str = "", digits: int = 2) -> str:
     if value is None:
@@ -80,7 +82,7 @@ def summary_table(metrics: dict[str, Any], run_dir: Path | None) -> Table:
         ("mission time", _fmt(metrics.get("sim_time_s", 0.0) / 3600.0, "h")),
         ("exploration / drain end", f"{_hours(metrics.get('exploration_end_s'))} / "
                                     f"{_hours(metrics.get('drain_end_s'))}"),
-        ("explored", f"{_fmt(100 * metrics.get('coverage_fraction', 0.0), '%', 1)} "
+        ("explored", f"{percent_text(float(metrics.get('coverage_fraction') or 0.0))} % "
                      f"({_fmt(metrics.get('explored_area_m2'), 'm²', 1)})"),
         ("deepest point", _fmt(metrics.get("max_depth_m"), "m", 1)),
         ("hops", _fmt(metrics.get("hops"))),

@@ -11,6 +11,7 @@ from rich.text import Text
 
 from spherex_des.events import Event
 from spherex_des.terminal.filters import FILTERS
+from spherex_des.terminal.percent import percent_text
 from spherex_des.units import format_mission_clock
 
 if TYPE_CHECKING:
@@ -52,7 +53,7 @@ FORMATS: dict[str, Callable[[Event], str]] = {
     "mission_start": lambda e: (f"mission start: {e['scenario']} seed {e['seed']}, {e['robots']} robots, "
                                 f"{e['mode']} mode, {e.get('body', '')}"),
     "robot_deployed": lambda e: f"deployed at {_xy(e['at'])}",
-    "iteration": lambda e: f"── iteration {e['k']} done ── explored {100 * e['coverage']:.1f} %",
+    "iteration": lambda e: f"── iteration {e['k']} done ── explored {percent_text(e['coverage'])} %",
     "exploration_end": lambda e: f"exploration ends: {e['reason']}",
     "mission_end": lambda e: f"mission end: {e['reason']}",
     "hop": lambda e: (f"{e['distance_m']:.2f} m → {_xy(e['to'])}  depth {e['depth_m']:.1f} m  "
@@ -64,7 +65,7 @@ FORMATS: dict[str, Callable[[Event], str]] = {
     "no_hop": lambda e: f"passes: {e['reason']}",
     "propellant_exhausted": lambda e: f"propellant exhausted ({e['propellant_left_kg']:.3f} kg left)",
     "scan": lambda e: (f"+{e['new_cells']} cells, explored {e['explored_m2']:.1f} m² "
-                       f"({100 * e['coverage']:.1f} %)"),
+                       f"({percent_text(e['coverage'])} %)"),
     "battery_exhausted": lambda e: "battery exhausted",
     "map_mismatch": lambda e: (f"scan marked from an estimate {e['error_m']:.2f} m off: {e['misplaced_cells']} "
                                f"cells wrong"),
