@@ -24,17 +24,25 @@ def _hours(seconds: Any) -> str:
     return "—" if seconds is None else _fmt(float(seconds) / 3600.0, "h")
 
 
+def duration_text(seconds: Any) -> str:
+    """A duration as a reader takes it in: whole seconds under an hour, hours (two decimals) from one hour on."""
+    if seconds is None:
+        return "—"
+    value = float(seconds)
+    return _fmt(value, "s", 0) if abs(value) < 3600.0 else _fmt(value / 3600.0, "h")
+
+
 def delivered_text(metrics: dict[str, Any]) -> str:
     """The delivered fraction as shown beside every latency: ``26/119 delivered (21.8 %)``."""
     frac = metrics.get("delivered_fraction")
-    pct = "—" if frac is None else f"{100 * frac:.1f} %"
+    pct = "—" if frac is None else f"{percent_text(float(frac))} %"
     return f"{_fmt(metrics.get('messages_delivered'))}/{_fmt(metrics.get('messages_sent'))} delivered ({pct})"
 
 
 def latency_text(metrics: dict[str, Any]) -> str:
     """``latency_s`` (delivered messages only) with the delivered fraction beside it."""
     lat = metrics.get("latency_s") or {}
-    figures = " / ".join(_fmt(lat.get(k), "s", 0) for k in ("p50", "p95", "max"))
+    figures = " / ".join(duration_text(lat.get(k)) for k in ("p50", "p95", "max"))
     return f"{figures}  [{delivered_text(metrics)}]"
 
 
@@ -45,9 +53,9 @@ def latency_all_text(metrics: dict[str, Any]) -> str:
     cells = []
     for k in ("p50", "p95", "max"):
         if exact.get(k) is not None or lower.get(k) is None:
-            cells.append(_fmt(exact.get(k), "s", 0))
+            cells.append(duration_text(exact.get(k)))
         else:
-            cells.append(f"> {_fmt(lower.get(k), 's', 0)}")
+            cells.append(f"> {duration_text(lower.get(k))}")
     return " / ".join(cells)
 
 
@@ -56,16 +64,16 @@ def recovery_text(metrics: dict[str, Any]) -> str:
     rec = metrics.get("recovery") or {}
     if not rec.get("cut_offs"):
         return "no fault cut the team off"
-    cut = _fmt(rec.get("cut_off_s"), "s", 0)
+    cut = duration_text(rec.get("cut_off_s"))
     count = int(rec["cut_offs"])
     if count == 1:
         if not rec.get("reconnected"):
             return f"cut off at {cut}, never reconnected"
-        return f"cut off at {cut}, reconnected after {_fmt(rec.get('time_s'), 's', 0)}"
+        return f"cut off at {cut}, reconnected after {duration_text(rec.get('time_s'))}"
     # several cut-offs: the first one's time and the outcome of them all, never one paired with another's
     if not rec.get("reconnected"):
         return f"{count} cut-offs, the first at {cut}; not every one reconnected (one was open at the end)"
-    longest = _fmt(rec.get("time_s"), "s", 0)
+    longest = duration_text(rec.get("time_s"))
     return f"{count} cut-offs, the first at {cut}; each reconnected, the longest after {longest}"
 
 

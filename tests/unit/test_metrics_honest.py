@@ -187,3 +187,16 @@ def test_sweep_tables_say_censored_for_an_undecided_latency() -> None:
                       "latency_s.p50_mean": "44943"}])
     html = render_sweep_html(agg, [], "x", "")
     assert "<td class='num'>censored</td>" in html and "<td class='num'>4.494e+04</td>" in html
+
+
+def test_long_latencies_read_in_hours_short_ones_in_seconds() -> None:
+    from spherex_des.terminal.summary import duration_text
+
+    assert [duration_text(s) for s in (None, 25.0, 3599.4, 3600.0, 88_381.0)] == [
+        "—", "25 s", "3,599 s", "1.00 h", "24.55 h"]
+    m = {"latency_s": {"p50": 88_381.0, "p95": 154_332.0, "max": 170_441.0}, "messages_delivered": 126,
+         "messages_sent": 446, "delivered_fraction": 126 / 446}
+    assert latency_text(m) == "24.55 h / 42.87 h / 47.34 h  [126/446 delivered (28.3 %)]"
+    # a delivered fraction short of all of them never reads 100.0 %
+    m.update(messages_delivered=99_999, messages_sent=100_000, delivered_fraction=0.99999)
+    assert latency_text(m).endswith("[99,999/100,000 delivered (99.999 %)]")
