@@ -9,7 +9,7 @@ import pytest
 
 from spherex_des.cave.grid import CaveMap, GridGeometry
 from spherex_des.comms.radio.links import rock_length_m
-from spherex_des.comms.radio.rock_traversal import MIN_ROCK_M, RockIndex, rock_index
+from spherex_des.comms.radio.rock_traversal import BLOCKS, MIN_ROCK_M, ReferenceRockIndex, RockIndex, rock_index
 
 
 def block_cave() -> CaveMap:
@@ -197,3 +197,37 @@ def test_index_is_cached_per_cave_and_mask() -> None:
     cave.occupied = np.zeros_like(cave.occupied)
     assert rock_index(cave) is not first
     assert rock_index(cave).lengths_m(np.asarray([[1.0, 4.0]]), np.asarray([[9.0, 4.0]]))[0] == 0.0
+
+
+def boulder_cave(rng: np.random.Generator) -> CaveMap:
+    """A fine cave (5 cm cells) with round boulders, like the bundled ones, at a random origin."""
+    geo = GridGeometry(0.05, (float(rng.uniform(-2, 2)), float(rng.uniform(-2, 2))), (160, 400))
+    yy, xx = np.mgrid[0:160, 0:400]
+    occ = np.zeros(geo.shape, dtype=bool)
+    for _ in range(int(rng.integers(1, 6))):
+        cx, cy, rad = rng.uniform(0, 20), rng.uniform(0, 8), rng.uniform(0.2, 1.5)
+        occ |= ((xx + 0.5) * 0.05 - cx) ** 2 + ((yy + 0.5) * 0.05 - cy) ** 2 <= rad * rad
+    return CaveMap(geo, occ, np.zeros(geo.shape, dtype=np.float32), geo.origin_xy_m)
+
+
+@pytest.mark.parametrize("blocks", [BLOCKS, (), (3,), (8, 2)])
+def test_pre_filters_equal_the_reference(blocks: tuple[int, ...]) -> None:
+    """Each pre-filter, axis by axis on flat tables, answers every segment as the reference's (k, n, 2) form."""
+    rng = np.random.default_rng(17)
+    names = ("_clear_box", "_clear_by_parts", "_clear_by_cells", "_hit_by_samples")
+    yes, no = dict.fromkeys(names, 0), dict.fromkeys(names, 0)
+    for trial in range(40):
+        cave = random_cave(rng) if trial % 2 else boulder_cave(rng)
+        fast, ref = RockIndex(cave, blocks), ReferenceRockIndex(cave, blocks)
+        a, b = random_segments(cave, rng, int(rng.integers(0, 60)))
+        b[: len(b) // 4] = a[: len(b) // 4] + rng.normal(0.0, 3 * cave.geometry.resolution_m, (len(b) // 4, 2))
+        ua = (a - fast.origin) / fast.resolution_m
+        ub = (b - fast.origin) / fast.resolution_m
+        for name in names:
+            got, want = getattr(fast, name)(ua, ub), getattr(ref, name)(ua, ub)
+            assert got.dtype == want.dtype and np.array_equal(got, want), name
+            yes[name] += int(np.count_nonzero(want))
+            no[name] += int(np.count_nonzero(~want))
+        assert np.array_equal(fast.lengths_m(a, b), ref.lengths_m(a, b))
+        assert np.array_equal(fast.blocked(a, b), ref.blocked(a, b))
+    assert min(yes.values()) > 20 and min(no.values()) > 20  # every filter answered both ways

@@ -23,6 +23,8 @@ The index is built from the cave's ground truth, which is fixed for a run.
 
 from __future__ import annotations
 
+import math
+from functools import lru_cache
 from itertools import pairwise
 from typing import Final
 
@@ -46,11 +48,11 @@ PART_BLOCKS: Final[float] = 4.0
 #: Most parts a segment is cut into by the pre-filter.
 MAX_PARTS: Final[int] = 64
 #: Spacing of the sample points that prove a segment in rock (:meth:`RockIndex.blocked`), cells.
-SAMPLE_CELLS: Final[float] = 8.0
+SAMPLE_CELLS: Final[float] = 16.0
 #: Most sample points per segment.
 MAX_SAMPLES: Final[int] = 256
 
-__all__ = ["BLOCKS", "MIN_ROCK_M", "RockIndex", "canonical_ends", "rock_index"]
+__all__ = ["BLOCKS", "MIN_ROCK_M", "ReferenceRockIndex", "RockIndex", "canonical_ends", "rock_index"]
 
 
 class RockIndex:
@@ -174,6 +176,113 @@ class RockIndex:
     def _clear_box(self, ua: FloatArray, ub: FloatArray) -> npt.NDArray[np.bool_]:
         """Whether the top blocks of each segment's bounding box (cell units) lie on the map and hold no rock."""
         side = float(self.levels[0][0])
+        lo = np.floor(np.minimum(ua, ub) / side)
+        hi = np.floor(np.maximum(ua, ub) / side)
+        return _boxes_clear(lo, hi, self.top_sat)
+
+    def _clear_by_parts(self, ua: FloatArray, ub: FloatArray) -> npt.NDArray[np.bool_]:
+        """Whether each segment (cell units) surely crosses no rock: a conservative pre-filter.
+
+        The segment is cut into equal parts of at most :data:`PART_BLOCKS` blocks of the pre-filter's
+        level; a part lies inside the bounding box of its ends, so when the blocks of every part's
+        box lie on the map and hold no rock, no piece of the traversal can be in rock.
+        """
+        side = float(self.box_side)
+        ba, bb = ua / side, ub / side
+        d = bb - ba
+        parts = int(min(MAX_PARTS, max(1, math.ceil(float(np.abs(d).max()) / PART_BLOCKS)))) if len(d) else 1
+        ends = ba[:, None, :] + _fractions(parts)[None, :, None] * d[:, None, :]  # (k, parts + 1, 2)
+        lo = np.floor(np.minimum(ends[:, :-1], ends[:, 1:]))
+        hi = np.floor(np.maximum(ends[:, :-1], ends[:, 1:]))
+        clear: npt.NDArray[np.bool_] = np.logical_and.reduce(_boxes_clear(lo, hi, self.box_sat), axis=1)
+        return clear
+
+    def _clear_by_cells(self, ua: FloatArray, ub: FloatArray) -> npt.NDArray[np.bool_]:
+        """Whether each segment (cell units) surely crosses no rock, cell by cell (a pre-filter).
+
+        The segment is cut into equal parts no longer than a cell along either axis, so the box of a
+        part spans at most 2 x 2 cells; when none of those cells is rock (or off the map), no piece of
+        the traversal is in rock.
+        """
+        cells = self.levels[-1][1]
+        rows, cols = cells.shape
+        d = ub - ua
+        parts = int(max(1, math.ceil(float(np.abs(d).max())))) if len(d) else 1
+        ends = np.floor(ua[:, None, :] + _fractions(parts)[None, :, None] * d[:, None, :])  # (k, parts + 1, 2)
+        size = np.asarray([cols, rows], dtype=float)
+        inside = (ends >= 0.0) & (ends < size)
+        on_map = (inside[..., 0] & inside[..., 1]).all(axis=1)
+        at = np.clip(ends, 0.0, size - 1.0).astype(np.int64)
+        row_at, col = at[..., 1] * cols, at[..., 0]
+        flat = cells.reshape(-1)
+        # the corners of each part's box: (r0, c0) and (r1, c1), then (r0, c1) and (r1, c0)
+        rock = flat.take(row_at + col).any(axis=1)
+        rock |= (flat.take(row_at[:, :-1] + col[:, 1:]) | flat.take(row_at[:, 1:] + col[:, :-1])).any(axis=1)
+        clear: npt.NDArray[np.bool_] = on_map & ~rock
+        return clear
+
+    def _hit_by_samples(self, ua: FloatArray, ub: FloatArray) -> npt.NDArray[np.bool_]:
+        """Whether each segment (cell units) surely crosses rock: a sample point deep enough inside a rock cell.
+
+        Points every :data:`SAMPLE_CELLS` cells along the segment; one that lies in a rock cell at
+        least :data:`MIN_ROCK_M` from the cell's edges (along both axes) proves a piece of rock of
+        at least twice that length, so the traversal would find the segment in rock too.
+        """
+        cells = self.levels[-1][1]
+        rows, cols = cells.shape
+        d = ub - ua
+        n = int(min(MAX_SAMPLES, max(2, math.ceil(float(np.abs(d).max()) / SAMPLE_CELLS) + 1))) if len(d) else 2
+        pts = ua[:, None, :] + _midpoints(n)[None, :, None] * d[:, None, :]  # (k, n, 2)
+        cell = np.floor(pts)
+        frac = pts - cell
+        margin = MIN_ROCK_M / self.resolution_m
+        size = np.asarray([cols, rows], dtype=float)
+        ok = (frac >= margin) & (frac <= 1.0 - margin) & (cell >= 0.0) & (cell < size)
+        deep = ok[..., 0] & ok[..., 1]
+        at = np.clip(cell, 0.0, size - 1.0).astype(np.int64)
+        rock = cells.reshape(-1).take(at[..., 1] * cols + at[..., 0])
+        hit: npt.NDArray[np.bool_] = (deep & rock).any(axis=1)
+        return hit
+
+    def _descend(self, ua: FloatArray, ub: FloatArray, length: FloatArray, stop_at_rock: bool) -> FloatArray:
+        """Rock length of each segment (cell units in, metres out), level by level."""
+        k = len(ua)
+        total = np.zeros(k, dtype=float)
+        owner = np.arange(k)
+        sa, sb, sub_len = ua, ub, length
+        for side, state in self.levels:
+            if len(owner) == 0:
+                break
+            f = float(side)
+            seg, lo, hi, row, col, off = _pieces(sa / f, sb / f, sub_len, state.shape[0], state.shape[1])
+            total += np.bincount(owner, weights=off, minlength=k)
+            piece = (hi - lo) * sub_len[seg]
+            kind = state[row, col]
+            big = piece >= MIN_ROCK_M
+            full = big & (kind == 1)
+            total += np.bincount(owner[seg[full]], weights=piece[full], minlength=k)
+            mixed = np.flatnonzero(big & (kind == 2))
+            if stop_at_rock:
+                mixed = mixed[total[owner[seg[mixed]]] == 0.0]
+            seg, lo, hi = seg[mixed], lo[mixed], hi[mixed]
+            d = sb[seg] - sa[seg]
+            sa, sb = sa[seg] + lo[:, None] * d, sa[seg] + hi[:, None] * d
+            sub_len = (hi - lo) * sub_len[seg]
+            owner = owner[seg]
+        return total
+
+
+class ReferenceRockIndex(RockIndex):
+    """The reference of :class:`RockIndex`'s pre-filters: each as first written, over ``(k, n, 2)`` arrays.
+
+    :class:`RockIndex` computes the same tests axis by axis with the summed-area tables and the cells read as
+    flat arrays (the 2-D fancy indexing and the reductions over the last axis of two were most of its cost);
+    every filter gives the same answer for every segment, and so every query the same bits.
+    """
+
+    def _clear_box(self, ua: FloatArray, ub: FloatArray) -> npt.NDArray[np.bool_]:
+        """Whether the top blocks of each segment's bounding box (cell units) lie on the map and hold no rock."""
+        side = float(self.levels[0][0])
         sat = self.top_sat
         rows, cols = sat.shape[0] - 1, sat.shape[1] - 1
         lo = np.floor(np.minimum(ua, ub) / side)
@@ -260,33 +369,6 @@ class RockIndex:
         hit: npt.NDArray[np.bool_] = np.any(deep & rock, axis=1)
         return hit
 
-    def _descend(self, ua: FloatArray, ub: FloatArray, length: FloatArray, stop_at_rock: bool) -> FloatArray:
-        """Rock length of each segment (cell units in, metres out), level by level."""
-        k = len(ua)
-        total = np.zeros(k, dtype=float)
-        owner = np.arange(k)
-        sa, sb, sub_len = ua, ub, length
-        for side, state in self.levels:
-            if len(owner) == 0:
-                break
-            f = float(side)
-            seg, lo, hi, row, col, off = _pieces(sa / f, sb / f, sub_len, state.shape[0], state.shape[1])
-            total += np.bincount(owner, weights=off, minlength=k)
-            piece = (hi - lo) * sub_len[seg]
-            kind = state[row, col]
-            big = piece >= MIN_ROCK_M
-            full = big & (kind == 1)
-            total += np.bincount(owner[seg[full]], weights=piece[full], minlength=k)
-            mixed = np.flatnonzero(big & (kind == 2))
-            if stop_at_rock:
-                mixed = mixed[total[owner[seg[mixed]]] == 0.0]
-            seg, lo, hi = seg[mixed], lo[mixed], hi[mixed]
-            d = sb[seg] - sa[seg]
-            sa, sb = sa[seg] + lo[:, None] * d, sa[seg] + hi[:, None] * d
-            sub_len = (hi - lo) * sub_len[seg]
-            owner = owner[seg]
-        return total
-
 
 def canonical_ends(a_xy: npt.ArrayLike, b_xy: npt.ArrayLike) -> tuple[FloatArray, FloatArray]:
     """The ends ``(k, 2)`` of each segment ``a[i] -> b[i]``, the lower one first (by x, then y), m.
@@ -301,6 +383,49 @@ def canonical_ends(a_xy: npt.ArrayLike, b_xy: npt.ArrayLike) -> tuple[FloatArray
         return a, b
     s = swap[:, None]
     return np.where(s, b, a), np.where(s, a, b)
+
+
+def _boxes_clear(lo: FloatArray, hi: FloatArray, sat: npt.NDArray[np.int64]) -> npt.NDArray[np.bool_]:
+    """Whether each box of blocks ``lo .. hi`` (floored block coordinates ``(..., 2)``, x then y) lies on the
+    grid of the summed-area table ``sat`` and holds no rock block.
+
+    The corners are clamped to the grid as :func:`_index` clamps them (a box off the grid is not clear
+    whatever its count) and read from the flat table.
+    """
+    rows, cols = sat.shape[0] - 1, sat.shape[1] - 1
+    size = np.asarray([cols, rows], dtype=float)
+    inside = (lo >= 0.0) & (hi < size)
+    on_map = inside[..., 0] & inside[..., 1]
+    top = size - 1.0
+    lo_at = np.clip(lo, 0.0, top).astype(np.int64)
+    hi_at = np.clip(hi, 0.0, top).astype(np.int64)
+    hi_at += 1
+    width = cols + 1
+    r0, r1 = lo_at[..., 1] * width, hi_at[..., 1] * width
+    c0, c1 = lo_at[..., 0], hi_at[..., 0]
+    flat = sat.reshape(-1)
+    count = flat.take(r1 + c1)
+    count -= flat.take(r0 + c1)
+    count -= flat.take(r1 + c0)
+    count += flat.take(r0 + c0)
+    clear: npt.NDArray[np.bool_] = on_map & (count == 0)
+    return clear
+
+
+@lru_cache(maxsize=64)
+def _fractions(parts: int) -> FloatArray:
+    """``np.arange(parts + 1) / parts``, cached read-only."""
+    t = np.arange(parts + 1) / parts
+    t.flags.writeable = False
+    return t
+
+
+@lru_cache(maxsize=64)
+def _midpoints(n: int) -> FloatArray:
+    """``(np.arange(n) + 0.5) / n``, cached read-only."""
+    t = (np.arange(n) + 0.5) / n
+    t.flags.writeable = False
+    return t
 
 
 def _index(v: FloatArray, size: int) -> npt.NDArray[np.int64]:
