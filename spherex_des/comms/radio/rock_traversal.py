@@ -412,15 +412,20 @@ def _boxes_clear(lo: FloatArray, hi: FloatArray, sat: npt.NDArray[np.int64]) -> 
     return clear
 
 
-@lru_cache(maxsize=64)
 def _fractions(parts: int) -> FloatArray:
-    """``np.arange(parts + 1) / parts``, cached read-only."""
+    """``np.arange(parts + 1) / parts``; up to :data:`MAX_PARTS` parts from a cache (read-only), more made anew."""
+    return _cached_fractions(parts) if parts <= MAX_PARTS else np.arange(parts + 1) / parts
+
+
+@lru_cache(maxsize=MAX_PARTS)
+def _cached_fractions(parts: int) -> FloatArray:
+    """:func:`_fractions` of a few parts, kept (each array at most ``MAX_PARTS + 1`` values)."""
     t = np.arange(parts + 1) / parts
     t.flags.writeable = False
     return t
 
 
-@lru_cache(maxsize=64)
+@lru_cache(maxsize=MAX_SAMPLES)
 def _midpoints(n: int) -> FloatArray:
     """``(np.arange(n) + 0.5) / n``, cached read-only."""
     t = (np.arange(n) + 0.5) / n
