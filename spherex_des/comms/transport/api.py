@@ -190,6 +190,10 @@ class EngineHost(Protocol):
         """
         ...
 
+    def book_on_air_each(self, node: Node, bookings: Sequence[tuple[Message, float]], share: float) -> None:
+        """:meth:`book_on_air` of each ``(msg, elapsed_s)`` of ``bookings``, in order, all sent by ``node`` at ``share``."""
+        ...
+
     def forwarded(self, msg: Message, node: Node, nxt: Node | None, extra_airtime_s: float = 0.0,
                   extra_retx: int = 0, partial: bool = False) -> None:
         """The last packet of ``msg`` has crossed ``node -> nxt``."""

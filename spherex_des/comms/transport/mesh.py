@@ -556,6 +556,24 @@ class Mesh:
         msg.on_air_s[node] = msg.on_air_s.get(node, 0.0) + elapsed_s * on_air_fraction(share, units)
         msg.band_s[node] = msg.band_s.get(node, 0.0) + elapsed_s * share
 
+    def book_on_air_each(self, node: Node, bookings: Sequence[tuple[Message, float]], share: float) -> None:
+        """:meth:`book_on_air` of each ``(msg, elapsed_s)`` of ``bookings``, in order, all sent by ``node`` at ``share``.
+
+        The same sums, with the medium of the node's route looked up once (a train of many messages, or the
+        pieces a commit books of one message).
+        """
+        if share <= 0.0:
+            return
+        cfg = self.config
+        nxt = self.next_hop.get(node)
+        fraction = on_air_fraction(share, air_units(cfg.channel, cfg.resource_units, nxt is not None and is_optical(nxt)))
+        for msg, elapsed_s in bookings:
+            if elapsed_s <= 0.0:
+                continue
+            on_air, band = msg.on_air_s, msg.band_s
+            on_air[node] = on_air.get(node, 0.0) + elapsed_s * fraction
+            band[node] = band.get(node, 0.0) + elapsed_s * share
+
     def forwarded(self, msg: Message, node: Node, nxt: Node | None, extra_airtime_s: float = 0.0,
                   extra_retx: int = 0, partial: bool = False) -> None:
         """The last packet of ``msg`` has crossed ``node -> nxt``: log it and charge the sender (and the receiver).

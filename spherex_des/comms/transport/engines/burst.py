@@ -29,6 +29,7 @@ import numpy.typing as npt
 
 from spherex_des.comms.transport.api import EngineHost
 from spherex_des.comms.transport.engines.planned import FIRST_WINDOW_S, Plan, PlannedEngine, Record
+from spherex_des.comms.transport.messages import Message
 from spherex_des.comms.transport.kernels.attempts import retried_packets
 from spherex_des.comms.transport.kernels.packet_queue import NodeQueue
 from spherex_des.comms.transport.kernels.packet_train import (
@@ -36,6 +37,7 @@ from spherex_des.comms.transport.kernels.packet_train import (
     Tail,
     Train,
     alive_mask,
+    arrival_counts,
     arrivals_by_message,
     merge_parts,
 )
@@ -79,8 +81,26 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
     #: search for gaps or arrivals.  The same floats as the general forms (``False``, the reference
     #: ``tests/validation/test_burst_fast_paths.py`` compares whole event logs against).
     held_short_forms = True
+    #: Whether a train of one message that its node holds (a held train, above, of one run) is committed in
+    #: scalar form (:meth:`_commit_one_message`): the sums of :func:`~.kernels.train_sums.message_sums` over a
+    #: prefix of one run and the bookings of :meth:`_book_departed` as Python floats, without the per-message
+    #: arrays, the run bookkeeping and the search for arrivals.  The same floats as the general commit
+    #: (``False``, the reference ``tests/validation/test_burst_fast_paths.py`` compares whole event logs against).
+    one_message_forms = True
+    #: Whether a plan counts the packets of each message that reach the destination
+    #: (:func:`~.kernels.packet_train.arrival_counts`) and takes the arrival times only of the messages complete
+    #: in it; ``False``: every message's arrival times (:func:`~.kernels.packet_train.arrivals_by_message`), the
+    #: reference.  The same deliveries at the same times.
+    counts_first = True
 
     def __init__(self, mesh: EngineHost) -> None:
+        cfg = mesh.config
+        self._max_attempts = 1 + cfg.arq_max_retries
+        self._packet_bits = float(cfg.packet_bits)
+        #: the least lookahead, packets (:meth:`_lookahead`)
+        self._least_lookahead = (MIN_LOOKAHEAD_PACKETS_WORK_CONSERVING
+                                 if cfg.scheduler == "work_conserving" and cfg.channel == "ofdma"
+                                 else MIN_LOOKAHEAD_PACKETS)
         self._last_seq_now: IntArray = np.empty(0, np.int64)
         #: the messages in flight that have passed each node, when the plan started
         self._passed_at: dict[Node, set[int]] = {}
@@ -97,10 +117,7 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
     def _lookahead(self, rate_bps: float, bits: float) -> int:
         """Packets to plan at a node sending ``bits``-bit packets at ``rate_bps``."""
         want = self._window_s * rate_bps / max(bits, 1.0)
-        cfg = self.mesh.config
-        least = (MIN_LOOKAHEAD_PACKETS_WORK_CONSERVING if cfg.scheduler == "work_conserving" and cfg.channel == "ofdma"
-                 else MIN_LOOKAHEAD_PACKETS)
-        return int(min(MAX_LOOKAHEAD_PACKETS, max(least, math.ceil(want))))
+        return int(min(MAX_LOOKAHEAD_PACKETS, max(self._least_lookahead, math.ceil(want))))
 
     # -- planning ---------------------------------------------------------------------------------
     def _begin_plan(self) -> None:
@@ -133,19 +150,19 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
 
     def _plan_node(self, node: Node, queue: NodeQueue, parts: list[Part], plan: Plan[Part]) -> None:
         """The train of ``node``: its queued packets, then those ``parts`` bring, up to the lookahead."""
-        mesh, cfg, t0 = self.mesh, self.mesh.config, self._t0
-        max_attempts = 1 + cfg.arq_max_retries
         n_queued = len(queue)
         if n_queued == 0 and not parts:
             return
+        mesh, t0 = self.mesh, self._t0
         arrive_s: dict[int, float] = {}
         for part in parts:
             for m, t_in in part.first_s.items():
                 if t_in < arrive_s.get(m, math.inf):
                     arrive_s[m] = t_in
         link, rate = self._link_rate(node, plan.shares)
-        head_ip = queue.work_left is not None and n_queued > 0
-        work0 = float(queue.work_left) if head_ip and queue.work_left is not None else 0.0
+        work_left = queue.work_left
+        head_ip = work_left is not None and n_queued > 0
+        work0 = float(work_left) if head_ip and work_left is not None else 0.0
         if link is None or rate <= 0.0:   # paused: nothing leaves; arrivals join the back of the queue
             came_tail = Tail([(p.msg, p.seq, p.bits, p.ready) for p in parts]) if parts else None
             empty_i, empty_f = np.empty(0, np.int64), np.empty(0, np.float64)
@@ -154,10 +171,11 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
                                       empty_i, empty_i, empty_i, empty_i, empty_i, 0,
                                       head_ip, work0, queue.attempts, came_tail, arrive_s))
             return
-        limit = self._lookahead(rate, float(mesh.config.packet_bits))
+        limit = self._lookahead(rate, self._packet_bits)
         n_own = min(n_queued, limit)
         msg, seq, bits = queue.expand(n_own)
-        ready = np.full(n_own, t0)
+        ready = np.empty(n_own)
+        ready.fill(t0)
         tail = None
         truncated = n_own < n_queued
         came = None
@@ -173,53 +191,67 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
                 cut = limit
                 tail = Tail([(msg[cut:], seq[cut:], bits[cut:], ready[cut:])])
                 msg, seq, bits, ready = msg[:cut], seq[:cut], bits[:cut], ready[:cut]
-        n = len(msg)
+        n = msg.size
         nxt, edge = link
         retry_index, draws = retried_packets(mesh.rng, float(edge["per"]), n)
         if retry_index.size:
-            allowed = np.full(retry_index.size, max_attempts, dtype=np.int64)
+            allowed = np.full(retry_index.size, self._max_attempts, dtype=np.int64)
             if head_ip and retry_index[0] == 0:
-                allowed[0] = max(1, max_attempts - queue.attempts + 1)
+                allowed[0] = max(1, self._max_attempts - queue.attempts + 1)
             doom_index = retry_index[draws > allowed]
             retry_attempts = np.minimum(draws, allowed)
         else:   # no packet fails its first attempt
             doom_index = retry_attempts = retry_index
-        if retry_index.size or head_ip:
+        if retry_index.size:
             work = bits.astype(np.float64, copy=True)
-            if retry_index.size:
-                work[retry_index] = retry_attempts * bits[retry_index]
+            work[retry_index] = retry_attempts * bits[retry_index]
             if head_ip:
-                first = int(retry_attempts[0]) if retry_index.size and retry_index[0] == 0 else 1
+                first = int(retry_attempts[0]) if retry_index[0] == 0 else 1
                 work[0] = work0 + (first - 1) * bits[0]
             service = work / rate
         else:
             service = bits / rate
-        if parts or not self.held_short_forms:
+            if head_ip:   # only the head's work differs from its bits: ``work0 + 0 * bits[0]`` (a -0.0 left is +0.0)
+                service[0] = (work0 + 0.0) / rate
+        one_held = not parts and self.held_short_forms
+        if not one_held:
             depart, cum = fifo_departures_and_work(ready, service, t0)
             run_start, run_end = message_runs(msg)
         else:   # only what the node holds, every packet ready at t0
             depart, cum = fifo_departures_held(service, t0)
-            run_start, run_end = one_run(n) if len(queue.counts) == 1 else message_runs(msg)
-        run_msg = msg[run_start]
+            one_held = len(queue.counts) == 1
+            run_start, run_end = one_run(n) if one_held else message_runs(msg)
         if run_start.size == 1:   # one message: its last packet's number is one scalar
-            lasts = np.flatnonzero(seq == self._last_seq_now[int(run_msg[0])])
+            m0 = int(msg[0])
+            run_msg = msg[:1]
+            lasts = (seq == self._last_seq_now[m0]).nonzero()[0]
         else:
-            lasts = np.flatnonzero(seq == self._last_seq_now[msg])
+            run_msg = msg[run_start]
+            lasts = (seq == self._last_seq_now[msg]).nonzero()[0]
         self._flows.append(Train(node, nxt, rate, msg, seq, bits, ready, service, depart, cum, retry_index,
                                   retry_attempts, doom_index, run_start, run_end, run_msg, lasts,
-                                  n_own, head_ip, work0, queue.attempts, tail, arrive_s))
-        if n_own < n_queued and not parts:
-            self._behind.add(node)
+                                  n_own, head_ip, work0, queue.attempts, tail, arrive_s,
+                                  m0 if one_held and self.one_message_forms else -1))
         if truncated:   # beyond the lookahead this node's future is not planned
+            if not parts:
+                self._behind.add(node)
             self._window_ends(float(depart[-1]))
         if nxt != mesh.sink:
             k = int(doom_index[0]) if doom_index.size else n
             if run_start.size == 1:   # one message, its first packet first (none if the first is lost)
-                first_s = {int(run_msg[0]): float(depart[0])} if k > 0 else {}
+                first_s = {m0: float(depart[0])} if k > 0 else {}
             else:
-                n_runs = int(np.searchsorted(run_start, k))
+                n_runs = int(run_start.searchsorted(k))
                 first_s = {m: float(depart[run_start[i]]) for m, i in first_index_by_id(run_msg[:n_runs]).items()}
-            plan.incoming.setdefault(nxt, []).append(Part(msg[:k], seq[:k], bits[:k], depart[:k], first_s))
+            if k == n:
+                got = Part(msg, seq, bits, depart, first_s)
+            else:
+                got = Part(msg[:k], seq[:k], bits[:k], depart[:k], first_s)
+            incoming = plan.incoming
+            if nxt in incoming:
+                incoming[nxt].append(got)
+            else:
+                incoming[nxt] = [got]
 
     def _plan_records(self, plan: Plan[Part]) -> None:
         """Per train: messages arriving, last packets leaving, losses; into the destination, messages complete.
@@ -230,11 +262,15 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
         (its delivery record books it): those sums wait until the deliveries are known.
         """
         mesh = self.mesh
+        sink = mesh.sink
         events, records = plan.events, plan.records
         arrivals: dict[int, list[tuple[FloatArray, tuple[float, int], Node]]] = {}
+        #: with ``counts_first``: the packets each train brings of each message, its train and its key
+        counted: dict[int, list[tuple[int, Train, tuple[float, int]]]] = {}
         partial: dict[int, dict[Node, tuple[float, int, Node]]] = {}
         by_backlog = self._horizon_by_backlog()
         no_last: list[Train] = []   # trains that send no message's last packet
+        backlog = plan.backlog
         for tr in self._flows:
             returning = {} if by_backlog else self._returning(tr)
             if not by_backlog:
@@ -243,6 +279,8 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
                         self._arrival(events, tr.arrive_s[m], m, tr.node)
                 for m in sorted(returning):
                     events.extend((t_s, kind, m, tr.node) for t_s, kind in returning[m])
+            elif tr.one_message >= 0:   # :meth:`_backlog_changes` of a held train: busy, no gaps, empty at its end
+                backlog.append((float(tr.depart[-1]), -1, tr.node))
             elif tr.nxt is not None:
                 self._backlog_changes(tr, plan)
             if tr.paused or tr.nxt is None:
@@ -254,13 +292,22 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
                 lasts = tr.lasts[~np.isin(tr.lasts, tr.doom_index)]   # a lost packet is nobody's last
             else:
                 lasts = tr.lasts
-            key = mesh.order_key(tr.node)
-            if tr.nxt == mesh.sink and tr.doom_index.size < n_tr:
-                for m, times in arrivals_by_message(tr).items():
-                    arrivals.setdefault(m, []).append((times, key, tr.node))
+            if tr.nxt == sink and tr.doom_index.size < n_tr:
+                key = mesh.order_key(tr.node)
+                if self.counts_first:
+                    for m, c in arrival_counts(tr).items():
+                        got = counted.get(m)
+                        if got is None:
+                            counted[m] = [(c, tr, key)]
+                        else:
+                            got.append((c, tr, key))
+                else:
+                    for m, times in arrivals_by_message(tr).items():
+                        arrivals.setdefault(m, []).append((times, key, tr.node))
             if not lasts.size:
                 no_last.append(tr)
                 continue
+            key = mesh.order_key(tr.node)
             sums = tr.sums(n_tr, lasts, _NONE)
             for j, m in enumerate(sums.ids):
                 if m not in mesh.in_flight:
@@ -278,6 +325,8 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
                 if sums.n_after[j] > 0:   # overtaken packets of the message leave after its last one
                     partial.setdefault(m, {})[tr.node] = (sums.airtime_after_s[j],
                                                           int(round(sums.retx_after[j])), tr.nxt)
+        if counted:
+            arrivals = self._complete_arrivals(counted)
         complete: list[tuple[int, float, tuple[float, int], Node]] = []
         for m, parts in arrivals.items():
             msg = mesh.in_flight.get(m)
@@ -304,6 +353,31 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
         for m, t_s, key, node in complete:
             records.append(Record(t_s, key, 1, m, node, mesh.sink, 0.0, 0, partial.get(m)))
             events.append((t_s, 0, m, node))   # delivered: present nowhere any more
+
+    def _complete_arrivals(self, counted: dict[int, list[tuple[int, Train, tuple[float, int]]]]
+                           ) -> dict[int, list[tuple[FloatArray, tuple[float, int], Node]]]:
+        """The arrival times (:func:`~.kernels.packet_train.arrivals_by_message`) of the messages whose packets
+        ``counted`` says reach the destination in this plan, in the order of ``counted``: the others are not
+        complete, and :meth:`_plan_records` would skip them.
+        """
+        in_flight = self.mesh.in_flight
+        by_train: dict[int, dict[int, FloatArray]] = {}
+        out: dict[int, list[tuple[FloatArray, tuple[float, int], Node]]] = {}
+        for m, got in counted.items():
+            msg = in_flight.get(m)
+            if msg is None:
+                continue
+            needed = msg.packets - msg.delivered_packets
+            if needed <= 0 or (got[0][0] if len(got) == 1 else sum(g[0] for g in got)) < needed:
+                continue
+            parts = []
+            for _, tr, key in got:
+                times = by_train.get(id(tr))
+                if times is None:
+                    times = by_train[id(tr)] = arrivals_by_message(tr)
+                parts.append((times[m], key, tr.node))
+            out[m] = parts
+        return out
 
     def _returning(self, tr: Train) -> dict[int, list[tuple[float, int]]]:
         """The changes of presence at ``tr``'s node of the messages that pass it more than once.
@@ -410,9 +484,12 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
         """Write ``tr``'s state at ``t_s`` into its node's queue and the messages."""
         if queue is None:
             return
+        alive_ids = self._alive_ids
+        if tr.one_message >= 0 and alive_ids[tr.one_message]:
+            self._commit_one_message(tr, queue, t_s)
+            return
         mesh = self.mesh
         cfg = mesh.config
-        alive_ids = self._alive_ids
         n_gone = int(np.searchsorted(tr.depart, t_s, side="right"))   # FIFO: departures never decrease
         left = self._book_departed(tr, n_gone) if n_gone else []
         arrived = [m for m, t_in in tr.arrive_s.items() if t_in <= t_s]
@@ -482,6 +559,95 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
         else:
             queue.reset_head()
 
+    def _commit_one_message(self, tr: Train, queue: NodeQueue, t_s: float) -> None:
+        """:meth:`_commit_flow` for a train of one message its node held, the message still in flight.
+
+        The same steps and floats as the general commit with one run, no parts and every packet ready at the
+        plan's start: the airtime of the packets gone is ``cum[n_gone] - cum[0]`` split at the message's last
+        packet (:func:`~.kernels.train_sums.message_sums`), booked as :meth:`_book_departed` books it; the
+        queue drops what left; the message stays present while the node holds packets of it; the head in
+        progress keeps its bits left.
+        """
+        mesh, node, m, t0 = self.mesh, tr.node, tr.one_message, self._t0
+        depart, n = tr.depart, tr.depart.size
+        n_gone = int(depart.searchsorted(t_s, side="right"))   # FIFO: departures never decrease
+        msg = mesh.in_flight.get(m)
+        share = self._shares.get(node, 0.0)
+        booked: list[tuple[Message, float]] = []
+        if n_gone:
+            lasts = tr.lasts
+            cut = int(lasts[0]) if lasts.size and lasts[0] < n_gone else -1   # its last packet, if it left
+            split = cut + 1 if cut >= 0 else n_gone
+            cum = tr.cum
+            c0, c1, cs = float(cum[0]), float(cum[n_gone]), float(cum[split])
+            retx = retx_after = 0.0
+            retry_index = tr.retry_index
+            sel = int(retry_index.searchsorted(n_gone)) if retry_index.size else 0
+            if sel:
+                extra = tr.retry_attempts[:sel] - 1
+                retx = float(extra.sum())
+                if cut >= 0:
+                    retx_after = float(extra[retry_index[:sel] > cut].sum())
+            if msg is not None:
+                nxt = tr.nxt
+                if nxt is not None:
+                    msg.next_of[node] = nxt
+                if nxt == mesh.sink:
+                    doom = tr.doom_index
+                    msg.delivered_packets += n_gone - (int(doom.searchsorted(n_gone)) if doom.size else 0)
+                if cut >= 0:   # its record carried the airtime up to the last packet
+                    msg.passed.add(node)
+                    add_air, add_retx = c1 - cs, retx_after
+                else:
+                    add_air, add_retx = (cs - c0) + (c1 - cs), retx
+                if add_air > 0.0 or add_retx > 0.0:
+                    msg.airtime_s[node] = msg.airtime_s.get(node, 0.0) + add_air
+                    booked.append((msg, add_air))
+                    msg.retransmissions[node] = msg.retransmissions.get(node, 0) + int(round(add_retx))
+            queue.drop_front(n_gone, {m: n_gone})
+            if msg is not None:   # presence (:meth:`_settle_presence`: nothing arrived)
+                if m in queue.counts:
+                    packet_arrives(msg, node)
+                elif node in msg.passed:
+                    msg.present.discard(node)
+        else:
+            queue.drop_front(0, {})
+        k = n_gone
+        head_ip = tr.head_in_progress
+        if k < n:
+            start_k = t0 if k == 0 and head_ip else float(depart[k] - tr.service[k])
+        else:
+            start_k = math.inf
+        if k < n and start_k < t_s:
+            first = k == 0 and head_ip
+            bits = float(tr.bits[k])
+            w0 = tr.head_work0 if first else bits
+            a0 = tr.head_attempts0 if first else 1
+            done = (t_s - start_k) * tr.rate_bps
+            if done < w0:
+                attempts, work_left = a0, w0 - done
+            else:
+                extra_bits = done - w0
+                more = int(extra_bits // bits)
+                attempts = a0 + 1 + more
+                work_left = bits - (extra_bits - more * bits)
+                if attempts > self._max_attempts:
+                    attempts, work_left = self._max_attempts, min(work_left, bits)
+            work_left = min(max(work_left, 0.0), bits)
+            if msg is not None:
+                msg.airtime_s[node] = msg.airtime_s.get(node, 0.0) + (t_s - start_k)
+                booked.append((msg, t_s - start_k))
+                msg.retransmissions[node] = msg.retransmissions.get(node, 0) + (attempts - a0)
+            queue.work_left = work_left
+            queue.attempts = attempts
+            queue.mark_s = t_s
+            queue.rate_bps = tr.rate_bps
+            queue.token += 1
+        elif not (k == 0 and head_ip and t_s <= t0):   # else the plan ends where it began: the head keeps its bits
+            queue.reset_head()
+        if booked:   # what left, then the head's piece: the sums of two calls of ``book_on_air``, in that order
+            mesh.book_on_air_each(node, booked, share)
+
     def _settle_presence(self, node: Node, queue: NodeQueue, arrived: list[int], left: list[int]) -> None:
         """Presence at ``node`` after a commit: where packets of a message ``arrived`` or ``left`` in the plan.
 
@@ -504,23 +670,28 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
         Returns the messages of the packets that left (their presence is settled once the queue is).
         """
         mesh = self.mesh
-        lasts = tr.lasts[:int(np.searchsorted(tr.lasts, n_gone))]
-        lost = tr.doom_index[:int(np.searchsorted(tr.doom_index, n_gone))] if tr.doom_index.size else _NONE
+        lasts = tr.lasts[:int(tr.lasts.searchsorted(n_gone))]
+        lost = tr.doom_index[:int(tr.doom_index.searchsorted(n_gone))] if tr.doom_index.size else _NONE
         sums = tr.sums(n_gone, lasts, lost)
+        in_flight, node, nxt = mesh.in_flight, tr.node, tr.nxt
+        to_sink = nxt == mesh.sink
+        booked: list[tuple[Message, float]] = []   # booked at once: the same sums, message by message
         for j, m in enumerate(sums.ids):
-            msg = mesh.in_flight.get(m)
+            msg = in_flight.get(m)
             if msg is None:
                 continue
-            if tr.nxt is not None:
-                msg.next_of[tr.node] = tr.nxt
-            if tr.nxt == mesh.sink:
+            if nxt is not None:
+                msg.next_of[node] = nxt
+            if to_sink:
                 msg.delivered_packets += sums.counted[j]
-            add_air, add_retx = sums.airtime_s[j], sums.retx[j]
             if sums.last[j] >= 0:   # its record carried the airtime up to the last packet
-                msg.passed.add(tr.node)
+                msg.passed.add(node)
                 add_air, add_retx = sums.airtime_after_s[j], sums.retx_after[j]
+            else:
+                add_air, add_retx = sums.airtime_s[j], sums.retx[j]
             if add_air > 0.0 or add_retx > 0.0:
-                msg.airtime_s[tr.node] = msg.airtime_s.get(tr.node, 0.0) + add_air
-                mesh.book_on_air(msg, tr.node, add_air, self._shares.get(tr.node, 0.0))
-                msg.retransmissions[tr.node] = msg.retransmissions.get(tr.node, 0) + int(round(add_retx))
+                msg.airtime_s[node] = msg.airtime_s.get(node, 0.0) + add_air
+                booked.append((msg, add_air))
+                msg.retransmissions[node] = msg.retransmissions.get(node, 0) + int(round(add_retx))
+        mesh.book_on_air_each(node, booked, self._shares.get(node, 0.0))
         return sums.ids

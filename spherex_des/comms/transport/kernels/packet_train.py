@@ -23,7 +23,7 @@ IntArray = npt.NDArray[np.int64]
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
 
-__all__ = ["Part", "Tail", "Train", "alive_mask", "arrivals_by_message", "merge_parts"]
+__all__ = ["Part", "Tail", "Train", "alive_mask", "arrival_counts", "arrivals_by_message", "merge_parts"]
 
 #: Packets as ``(msg, seq, bits, ready)`` arrays, in order of arrival.
 Packets = tuple[IntArray, IntArray, FloatArray, FloatArray]
@@ -63,6 +63,8 @@ class Train:
     tail: Tail | None = None
     #: first arrival of each message that comes in from upstream (planned or beyond the lookahead), s
     arrive_s: dict[int, float] = dataclasses.field(default_factory=dict)
+    #: the message of a train of one message its node held (nothing from upstream); -1 for any other train
+    one_message: int = -1
 
     @property
     def paused(self) -> bool:
@@ -122,6 +124,27 @@ def arrivals_by_message(tr: Train) -> dict[int, FloatArray]:
     ends = np.append(starts[1:], order.size)
     grouped = depart[order]
     return {m: grouped[a:b] for m, a, b in zip(ids.tolist(), starts.tolist(), ends.tolist(), strict=True)}
+
+
+def arrival_counts(tr: Train) -> dict[int, int]:
+    """Packets of each message that get through (not lost), by increasing id: the sizes of
+    :func:`arrivals_by_message`'s arrays, without gathering the times."""
+    if tr.run_start.size <= FEW_RUNS and not tr.doom_index.size:
+        out: dict[int, int] = {}
+        for a, b, m in zip(tr.run_start.tolist(), tr.run_end.tolist(), tr.run_msg.tolist(), strict=True):
+            out[m] = out.get(m, 0) + (b - a)
+        return dict(sorted(out.items()))
+    msg = tr.msg
+    if tr.doom_index.size:
+        ok = np.ones(msg.size, dtype=bool)
+        ok[tr.doom_index] = False
+        msg = msg[ok]
+    if msg.size == 0:
+        return {}
+    lo = int(msg.min())
+    count = np.bincount(msg - lo)
+    ids = count.nonzero()[0]
+    return dict(zip((ids + lo).tolist(), count[ids].tolist(), strict=True))
 
 
 def alive_mask(msg: IntArray, alive_ids: BoolArray) -> BoolArray:

@@ -70,7 +70,7 @@ def fifo_departures_held(service_s: FloatArray, free_at_s: float) -> tuple[Float
         return np.empty(0), np.zeros(1)
     cum = np.empty(service_s.size + 1)
     cum[0] = 0.0
-    np.cumsum(service_s, out=cum[1:])
+    service_s.cumsum(out=cum[1:])
     out: FloatArray = cum[1:] + free_at_s
     return out, cum
 
