@@ -159,7 +159,8 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
             for m, t_in in part.first_s.items():
                 if t_in < arrive_s.get(m, math.inf):
                     arrive_s[m] = t_in
-        link, rate = self._link_rate(node, plan.shares)
+        link = mesh.link(node)   # :meth:`_link_rate`
+        rate = plan.shares.get(node, 0.0) * float(link[1]["rate_bps"]) if link is not None else 0.0
         work_left = queue.work_left
         head_ip = work_left is not None and n_queued > 0
         work0 = float(work_left) if head_ip and work_left is not None else 0.0

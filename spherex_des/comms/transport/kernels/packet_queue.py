@@ -130,6 +130,11 @@ class NodeQueue:
     def expand(self, limit: int) -> tuple[IntArray, IntArray, FloatArray]:
         """The first ``min(limit, len(self))`` packets as ``(msg, seq, bits)`` arrays, head first."""
         self._flush()
+        if self._chunks:   # the usual case: the first chunk holds them all (views, as below)
+            m, q, b = self._chunks[0]
+            h = self._h
+            if m.size - h >= limit > 0:
+                return m[h:h + limit], q[h:h + limit], b[h:h + limit]
         parts: list[tuple[IntArray, IntArray, FloatArray]] = []
         left, h = limit, self._h
         for m, q, b in self._chunks:

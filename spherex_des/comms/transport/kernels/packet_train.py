@@ -29,7 +29,7 @@ __all__ = ["Part", "Tail", "Train", "alive_mask", "arrival_counts", "arrivals_by
 Packets = tuple[IntArray, IntArray, FloatArray, FloatArray]
 
 
-@dataclass
+@dataclass(slots=True)
 class Train:
     """One node's planned packets, in FIFO order."""
 

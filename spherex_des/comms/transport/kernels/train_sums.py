@@ -37,8 +37,11 @@ def message_runs(msg: IntArray) -> tuple[IntArray, IntArray]:
 
 def one_run(n: int) -> tuple[IntArray, IntArray]:
     """:func:`message_runs` of ``n >= 1`` packets of one message: the one run ``0..n-1`` (without comparing them)."""
-    edges = np.array([0, n], dtype=np.int64)
-    return edges[:-1], edges[1:]
+    return _RUN_AT_ZERO, np.array([n], dtype=np.int64)
+
+
+_RUN_AT_ZERO = np.zeros(1, dtype=np.int64)
+_RUN_AT_ZERO.flags.writeable = False   # shared by every train of one run
 
 
 @dataclass(frozen=True)

@@ -43,8 +43,8 @@ def fifo_departures_and_work(ready_s: FloatArray, service_s: FloatArray, free_at
         return np.empty(0), np.zeros(1)
     cum = np.empty(ready_s.size + 1)
     cum[0] = 0.0
-    np.cumsum(service_s, out=cum[1:])
     total = cum[1:]
+    np.add.accumulate(service_s, out=total)   # ``np.cumsum``, without its wrapper
     slack = ready_s - cum[:-1]   # the start bound is the running maximum of max(slack, free_at)
     late = slack > free_at_s
     j = int(late.argmax()) if late.size else 0
@@ -70,8 +70,9 @@ def fifo_departures_held(service_s: FloatArray, free_at_s: float) -> tuple[Float
         return np.empty(0), np.zeros(1)
     cum = np.empty(service_s.size + 1)
     cum[0] = 0.0
-    service_s.cumsum(out=cum[1:])
-    out: FloatArray = cum[1:] + free_at_s
+    total = cum[1:]
+    np.add.accumulate(service_s, out=total)   # ``np.cumsum``, without its wrapper
+    out: FloatArray = total + free_at_s
     return out, cum
 
 
