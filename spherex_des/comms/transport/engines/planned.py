@@ -508,7 +508,8 @@ class PlannedEngine(Generic[Q, F, A]):
         """
         mesh = self.mesh
         events.sort(key=lambda e: e[0])
-        active = {u for u, _ in mesh.active_links()}
+        # the links with data when the plan started (:meth:`_plan_shares`): planning fills or empties no queue
+        active = {u for u, _ in (self._plan_links if self._plan_links is not None else mesh.active_links())}
         i = 0
         while i < len(events) and events[i][0] < self._horizon:
             t_s = events[i][0]
