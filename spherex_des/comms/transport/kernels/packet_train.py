@@ -164,12 +164,18 @@ def _merge(parts: list[Packets]) -> Packets:
     """Sequences each in order of arrival as one (stable: at a tie, the earlier sequence first)."""
     if len(parts) == 1:
         return parts[0]
-    msg = np.concatenate([p[0] for p in parts])
-    seq = np.concatenate([p[1] for p in parts])
-    bits = np.concatenate([p[2] for p in parts])
-    ready = np.concatenate([p[3] for p in parts])
-    if ready.size > 1 and bool(np.any(ready[1:] < ready[:-1])):   # each part is in order: a merge of sorted runs
-        order = np.argsort(ready, kind="stable")
+    return _merge_fields([p[0] for p in parts], [p[1] for p in parts], [p[2] for p in parts], [p[3] for p in parts])
+
+
+def _merge_fields(msg_parts: list[IntArray], seq_parts: list[IntArray], bits_parts: list[FloatArray],
+                  ready_parts: list[FloatArray]) -> Packets:
+    """:func:`_merge` of sequences given field by field (two or more)."""
+    msg = np.concatenate(msg_parts)
+    seq = np.concatenate(seq_parts)
+    bits = np.concatenate(bits_parts)
+    ready = np.concatenate(ready_parts)
+    if ready.size > 1 and bool((ready[1:] < ready[:-1]).any()):   # each part is in order: a merge of sorted runs
+        order = ready.argsort(kind="stable")
     else:
         return msg, seq, bits, ready
     return msg[order], seq[order], bits[order], ready[order]
@@ -205,14 +211,22 @@ class Tail:
             whole = self.arrays()
             k = int(np.searchsorted(whole[3], t_s, side="right"))
             return whole[0][:k], whole[1][:k], whole[2][:k], whole[3][:k]
-        heads: list[Packets] = []
-        for p in self.parts:
-            k = int(np.searchsorted(p[3], t_s, side="right"))
+        msg: list[IntArray] = []
+        seq: list[IntArray] = []
+        bits: list[FloatArray] = []
+        ready: list[FloatArray] = []
+        for m, q, b, r in self.parts:   # the heads that have arrived, field by field
+            k = r.searchsorted(t_s, side="right")
             if k:
-                heads.append((p[0][:k], p[1][:k], p[2][:k], p[3][:k]))
-        if not heads:
+                msg.append(m[:k])
+                seq.append(q[:k])
+                bits.append(b[:k])
+                ready.append(r[:k])
+        if not ready:
             return (np.empty(0, np.int64), np.empty(0, np.int64), np.empty(0, np.float64), np.empty(0, np.float64))
-        return _merge(heads)
+        if len(ready) == 1:
+            return msg[0], seq[0], bits[0], ready[0]
+        return _merge_fields(msg, seq, bits, ready)
 
     def first_s(self) -> float:
         """The first arrival, s (``inf``: none)."""
