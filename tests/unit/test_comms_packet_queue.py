@@ -48,6 +48,9 @@ def test_queue_is_a_fifo_of_packets(ops: list[tuple[object, ...]]) -> None:
             ref = [p for p in ref if p[0] != m]
         msg, sq, bits = q.expand(len(ref) + 3)
         assert list(zip(msg.tolist(), sq.tolist(), bits.tolist(), strict=True)) == ref
+        for limit in (0, 1, len(ref) // 2, len(ref)):   # prefixes: within the first chunk (views) or across chunks
+            msg, sq, bits = q.expand(limit)
+            assert list(zip(msg.tolist(), sq.tolist(), bits.tolist(), strict=True)) == ref[:limit]
         assert len(q) == len(ref)
         assert q.total_bits() == sum(p[2] for p in ref)
         counts: dict[int, int] = {}

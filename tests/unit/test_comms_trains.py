@@ -112,3 +112,25 @@ def test_a_train_of_held_packets_has_the_bits_of_the_general_form(service: list[
     want = fifo_departures_and_work(np.full(s.size, t0), s, t0)
     got = fifo_departures_held(s, t0)
     assert got[0].tobytes() == want[0].tobytes() and got[1].tobytes() == want[1].tobytes()
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_arrival_counts_are_the_sizes_of_the_arrival_times(seed: int) -> None:
+    """``arrival_counts`` counts what ``arrivals_by_message`` gathers: runs of one message or packets interleaved,
+    lost packets left out, the messages by increasing id."""
+    from spherex_des.comms.transport.kernels.packet_train import Train, arrival_counts, arrivals_by_message
+    from spherex_des.comms.transport.kernels.train_sums import message_runs
+
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(1, 80))
+    msg = (np.sort(rng.integers(3, 9, n)) if seed % 2 else rng.integers(3, 9, n)).astype(np.int64)
+    doom = np.sort(rng.choice(n, int(rng.integers(0, 3)) if seed > 1 else 0, replace=False)).astype(np.int64)
+    run_start, run_end = message_runs(msg)
+    depart = np.cumsum(rng.uniform(0.1, 1.0, n))
+    empty = np.empty(0, np.int64)
+    tr = Train(1, 0, 1.0, msg, np.arange(n, dtype=np.int64), np.full(n, 1024.0), np.zeros(n), np.ones(n), depart,
+               np.zeros(n + 1), empty, empty, doom, run_start, run_end, msg[run_start], empty, n, False, 0.0, 0)
+    want = {m: times.size for m, times in arrivals_by_message(tr).items()}
+    got = arrival_counts(tr)
+    assert list(got.items()) == list(want.items())
+    assert sum(got.values()) == n - doom.size

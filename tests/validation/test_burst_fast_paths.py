@@ -4,7 +4,9 @@ A plan goes through the nodes with packets and those downstream of them only
 (:meth:`~spherex_des.comms.transport.engines.burst.BurstEngine._may_send`), where the skeleton goes through
 every node (:meth:`~spherex_des.comms.transport.engines.planned.PlannedEngine._may_send`); the table of last
 packets is filled in one assignment (checked against the loop over the messages at every plan and commit); a
-train of only what its node holds takes the short forms (``BurstEngine.held_short_forms``).
+train of only what its node holds takes the short forms (``BurstEngine.held_short_forms``); such a train of one
+message is committed in scalar form (``BurstEngine.one_message_forms``); a plan finds its deliveries from the
+packets each message brings into the destination (``BurstEngine.counts_first``).
 """
 
 from __future__ import annotations
@@ -97,3 +99,66 @@ def test_the_short_forms_give_the_same_log_with_retries(monkeypatch: pytest.Monk
     assert sum(retried) > 100
     monkeypatch.setattr(BurstEngine, "held_short_forms", False)
     assert digest() == fast
+
+
+def lossy_draws(monkeypatch: pytest.MonkeyPatch, retried: list[int]) -> None:
+    """Every attempt fails with probability 0.05 (the draws counted into ``retried``)."""
+    draws = burst.retried_packets
+
+    def lossy(rng: np.random.Generator, _per: float, n: int) -> Any:
+        out = draws(rng, 0.05, n)
+        retried.append(out[0].size)
+        return out
+
+    monkeypatch.setattr(burst, "retried_packets", lossy)
+
+
+@pytest.mark.parametrize("lossy", [False, True], ids=["lossless", "retries"])
+def test_the_scalar_commit_of_one_message_gives_the_same_log(monkeypatch: pytest.MonkeyPatch, lossy: bool) -> None:
+    """Trains of one held message committed in scalar form against the general commit, byte for byte."""
+    retried: list[int] = []
+    if lossy:
+        lossy_draws(monkeypatch, retried)
+    scalar, general = [], []
+    one, flow = BurstEngine._commit_one_message, BurstEngine._commit_flow
+
+    def counted_one(self: BurstEngine, tr: Any, queue: Any, t_s: float) -> None:
+        scalar.append(tr.one_message)
+        one(self, tr, queue, t_s)
+
+    def counted_flow(self: BurstEngine, tr: Any, queue: Any, t_s: float) -> None:
+        general.append(tr.one_message)
+        flow(self, tr, queue, t_s)
+
+    monkeypatch.setattr(BurstEngine, "_commit_one_message", counted_one)
+    monkeypatch.setattr(BurstEngine, "_commit_flow", counted_flow)
+    fast = digest()
+    assert len(scalar) > 100 and len(general) > len(scalar)   # many in scalar form, and others in the general one
+    assert not lossy or sum(retried) > 100
+    scalar.clear()
+    general.clear()
+    monkeypatch.setattr(BurstEngine, "one_message_forms", False)
+    assert digest() == fast
+    assert not scalar and all(m == -1 for m in general)   # the reference took the general commit only
+
+
+@pytest.mark.parametrize("lossy", [False, True], ids=["lossless", "retries"])
+def test_deliveries_found_from_counts_give_the_same_log(monkeypatch: pytest.MonkeyPatch, lossy: bool) -> None:
+    """Deliveries found from the packets counted into the destination, against every message's arrival times."""
+    if lossy:
+        lossy_draws(monkeypatch, [])
+    found = []
+    complete = BurstEngine._complete_arrivals
+
+    def counted(self: BurstEngine, into_sink: Any) -> Any:
+        out = complete(self, into_sink)
+        found.append(len(out))
+        return out
+
+    monkeypatch.setattr(BurstEngine, "_complete_arrivals", counted)
+    fast = digest()
+    assert len(found) > 50 and sum(found) > 20   # many plans into the destination, messages delivered in them
+    n_fast = len(found)
+    monkeypatch.setattr(BurstEngine, "counts_first", False)
+    assert digest() == fast
+    assert len(found) == n_fast

@@ -191,7 +191,7 @@ class EngineHost(Protocol):
         ...
 
     def book_on_air_each(self, node: Node, bookings: Sequence[tuple[Message, float]], share: float) -> None:
-        """:meth:`book_on_air` of each ``(msg, elapsed_s)`` of ``bookings``, in order, all sent by ``node`` at ``share``."""
+        """:meth:`book_on_air` of each ``(msg, elapsed_s)`` of ``bookings`` in turn, sent by ``node`` at ``share``."""
         ...
 
     def forwarded(self, msg: Message, node: Node, nxt: Node | None, extra_airtime_s: float = 0.0,

@@ -557,7 +557,7 @@ class Mesh:
         msg.band_s[node] = msg.band_s.get(node, 0.0) + elapsed_s * share
 
     def book_on_air_each(self, node: Node, bookings: Sequence[tuple[Message, float]], share: float) -> None:
-        """:meth:`book_on_air` of each ``(msg, elapsed_s)`` of ``bookings``, in order, all sent by ``node`` at ``share``.
+        """:meth:`book_on_air` of each ``(msg, elapsed_s)`` of ``bookings`` in turn, sent by ``node`` at ``share``.
 
         The same sums, with the medium of the node's route looked up once (a train of many messages, or the
         pieces a commit books of one message).
@@ -566,7 +566,8 @@ class Mesh:
             return
         cfg = self.config
         nxt = self.next_hop.get(node)
-        fraction = on_air_fraction(share, air_units(cfg.channel, cfg.resource_units, nxt is not None and is_optical(nxt)))
+        units = air_units(cfg.channel, cfg.resource_units, nxt is not None and is_optical(nxt))
+        fraction = on_air_fraction(share, units)
         for msg, elapsed_s in bookings:
             if elapsed_s <= 0.0:
                 continue

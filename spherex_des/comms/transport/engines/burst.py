@@ -29,7 +29,6 @@ import numpy.typing as npt
 
 from spherex_des.comms.transport.api import EngineHost
 from spherex_des.comms.transport.engines.planned import FIRST_WINDOW_S, Plan, PlannedEngine, Record
-from spherex_des.comms.transport.messages import Message
 from spherex_des.comms.transport.kernels.attempts import retried_packets
 from spherex_des.comms.transport.kernels.packet_queue import NodeQueue
 from spherex_des.comms.transport.kernels.packet_train import (
@@ -47,6 +46,7 @@ from spherex_des.comms.transport.kernels.trains import (
     fifo_departures_held,
     first_index_by_id,
 )
+from spherex_des.comms.transport.messages import Message
 from spherex_des.comms.transport.presence import packet_arrives, presence_changes
 
 Node = Hashable
@@ -266,8 +266,7 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
         sink = mesh.sink
         events, records = plan.events, plan.records
         arrivals: dict[int, list[tuple[FloatArray, tuple[float, int], Node]]] = {}
-        #: with ``counts_first``: the packets each train brings of each message, its train and its key
-        counted: dict[int, list[tuple[int, Train, tuple[float, int]]]] = {}
+        into_sink: list[tuple[Train, tuple[float, int]]] = []   # with ``counts_first``: the trains into the sink
         partial: dict[int, dict[Node, tuple[float, int, Node]]] = {}
         by_backlog = self._horizon_by_backlog()
         no_last: list[Train] = []   # trains that send no message's last packet
@@ -296,12 +295,7 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
             if tr.nxt == sink and tr.doom_index.size < n_tr:
                 key = mesh.order_key(tr.node)
                 if self.counts_first:
-                    for m, c in arrival_counts(tr).items():
-                        got = counted.get(m)
-                        if got is None:
-                            counted[m] = [(c, tr, key)]
-                        else:
-                            got.append((c, tr, key))
+                    into_sink.append((tr, key))
                 else:
                     for m, times in arrivals_by_message(tr).items():
                         arrivals.setdefault(m, []).append((times, key, tr.node))
@@ -326,8 +320,8 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
                 if sums.n_after[j] > 0:   # overtaken packets of the message leave after its last one
                     partial.setdefault(m, {})[tr.node] = (sums.airtime_after_s[j],
                                                           int(round(sums.retx_after[j])), tr.nxt)
-        if counted:
-            arrivals = self._complete_arrivals(counted)
+        if into_sink:
+            arrivals = self._complete_arrivals(into_sink)
         complete: list[tuple[int, float, tuple[float, int], Node]] = []
         for m, parts in arrivals.items():
             msg = mesh.in_flight.get(m)
@@ -355,13 +349,29 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
             records.append(Record(t_s, key, 1, m, node, mesh.sink, 0.0, 0, partial.get(m)))
             events.append((t_s, 0, m, node))   # delivered: present nowhere any more
 
-    def _complete_arrivals(self, counted: dict[int, list[tuple[int, Train, tuple[float, int]]]]
+    def _complete_arrivals(self, into_sink: list[tuple[Train, tuple[float, int]]]
                            ) -> dict[int, list[tuple[FloatArray, tuple[float, int], Node]]]:
-        """The arrival times (:func:`~.kernels.packet_train.arrivals_by_message`) of the messages whose packets
-        ``counted`` says reach the destination in this plan, in the order of ``counted``: the others are not
-        complete, and :meth:`_plan_records` would skip them.
+        """The arrival times (:func:`~.kernels.packet_train.arrivals_by_message`) of the messages complete in the plan.
+
+        ``into_sink`` are the trains into the destination, each with its node's order key.  A message is
+        complete when the packets the trains bring of it (:func:`~.kernels.packet_train.arrival_counts`) are as
+        many as it still needs; the others are left out (:meth:`_plan_records` would skip them), and the times of
+        each train are taken only if it brings a complete message.  The messages are in the order the reference
+        lists them: by train, then by id.
         """
         in_flight = self.mesh.in_flight
+        counted: dict[int, list[tuple[int, Train, tuple[float, int]]]] = {}
+        if len(into_sink) == 1:   # the usual case: one relay next to the destination
+            tr, key = into_sink[0]
+            counted = {m: [(c, tr, key)] for m, c in arrival_counts(tr).items()}
+        else:
+            for tr, key in into_sink:
+                for m, c in arrival_counts(tr).items():
+                    got = counted.get(m)
+                    if got is None:
+                        counted[m] = [(c, tr, key)]
+                    else:
+                        got.append((c, tr, key))
         by_train: dict[int, dict[int, FloatArray]] = {}
         out: dict[int, list[tuple[FloatArray, tuple[float, int], Node]]] = {}
         for m, got in counted.items():
@@ -615,10 +625,7 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
             queue.drop_front(0, {})
         k = n_gone
         head_ip = tr.head_in_progress
-        if k < n:
-            start_k = t0 if k == 0 and head_ip else float(depart[k] - tr.service[k])
-        else:
-            start_k = math.inf
+        start_k = (t0 if k == 0 and head_ip else float(depart[k] - tr.service[k])) if k < n else math.inf
         if k < n and start_k < t_s:
             first = k == 0 and head_ip
             bits = float(tr.bits[k])
@@ -655,12 +662,14 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
         A message whose packets reached the node is present there; one that has passed the node stays
         present only while the node holds packets of it (:mod:`~spherex_des.comms.transport.presence`).
         """
-        in_flight = self.mesh.in_flight
-        for m in sorted(set(arrived) | set(left)):
+        in_flight, counts = self.mesh.in_flight, queue.counts
+        came = set(arrived)
+        # ``left`` (what :meth:`_book_departed` returns) is in increasing order, without repeats
+        for m in sorted(came.union(left)) if came else left:
             msg = in_flight.get(m)
             if msg is None:
                 continue
-            if m in queue.counts or (node not in msg.passed and m in arrived):
+            if m in counts or (m in came and node not in msg.passed):
                 packet_arrives(msg, node)
             elif node in msg.passed:
                 msg.present.discard(node)
@@ -677,19 +686,21 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
         in_flight, node, nxt = mesh.in_flight, tr.node, tr.nxt
         to_sink = nxt == mesh.sink
         booked: list[tuple[Message, float]] = []   # booked at once: the same sums, message by message
-        for j, m in enumerate(sums.ids):
+        for m, last, counted, air_all, retx_all, air_after, retx_after in zip(
+                sums.ids, sums.last, sums.counted, sums.airtime_s, sums.retx, sums.airtime_after_s, sums.retx_after,
+                strict=True):
             msg = in_flight.get(m)
             if msg is None:
                 continue
             if nxt is not None:
                 msg.next_of[node] = nxt
             if to_sink:
-                msg.delivered_packets += sums.counted[j]
-            if sums.last[j] >= 0:   # its record carried the airtime up to the last packet
+                msg.delivered_packets += counted
+            if last >= 0:   # its record carried the airtime up to the last packet
                 msg.passed.add(node)
-                add_air, add_retx = sums.airtime_after_s[j], sums.retx_after[j]
+                add_air, add_retx = air_after, retx_after
             else:
-                add_air, add_retx = sums.airtime_s[j], sums.retx[j]
+                add_air, add_retx = air_all, retx_all
             if add_air > 0.0 or add_retx > 0.0:
                 msg.airtime_s[node] = msg.airtime_s.get(node, 0.0) + add_air
                 booked.append((msg, add_air))

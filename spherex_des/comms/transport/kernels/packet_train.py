@@ -216,12 +216,12 @@ class Tail:
         bits: list[FloatArray] = []
         ready: list[FloatArray] = []
         for m, q, b, r in self.parts:   # the heads that have arrived, field by field
-            k = r.searchsorted(t_s, side="right")
-            if k:
-                msg.append(m[:k])
-                seq.append(q[:k])
-                bits.append(b[:k])
-                ready.append(r[:k])
+            at = r.searchsorted(t_s, side="right")
+            if at:
+                msg.append(m[:at])
+                seq.append(q[:at])
+                bits.append(b[:at])
+                ready.append(r[:at])
         if not ready:
             return (np.empty(0, np.int64), np.empty(0, np.int64), np.empty(0, np.float64), np.empty(0, np.float64))
         if len(ready) == 1:
