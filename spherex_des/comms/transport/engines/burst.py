@@ -271,9 +271,10 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
         by_backlog = self._horizon_by_backlog()
         no_last: list[Train] = []   # trains that send no message's last packet
         backlog = plan.backlog
+        returning: dict[int, list[tuple[float, int]]] = {}   # (read only where presence decides the horizon)
         for tr in self._flows:
-            returning = {} if by_backlog else self._returning(tr)
             if not by_backlog:
+                returning = self._returning(tr)
                 for m in sorted(tr.arrive_s):
                     if m not in returning:
                         self._arrival(events, tr.arrive_s[m], m, tr.node)
@@ -281,6 +282,9 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
                     events.extend((t_s, kind, m, tr.node) for t_s, kind in returning[m])
             elif tr.one_message >= 0:   # :meth:`_backlog_changes` of a held train: busy, no gaps, empty at its end
                 backlog.append((float(tr.depart[-1]), -1, tr.node))
+                if not (tr.lasts.size or tr.doom_index.size) and tr.nxt != sink:   # no record, nothing lost: below
+                    no_last.append(tr)
+                    continue
             elif tr.nxt is not None:
                 self._backlog_changes(tr, plan)
             if tr.paused or tr.nxt is None:

@@ -45,6 +45,9 @@ class NodeQueue:
         Packets queued per message id.
     """
 
+    __slots__ = ("_chunks", "_h", "_buf", "_n", "_bits_total", "work_left", "attempts", "mark_s", "rate_bps", "token",
+                 "finish_s", "counts")
+
     def __init__(self) -> None:
         self._chunks: deque[tuple[IntArray, IntArray, FloatArray]] = deque()
         self._h = 0                      # read offset into the first chunk
