@@ -81,8 +81,8 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
     #: search for gaps or arrivals.  The same floats as the general forms (``False``, the reference
     #: ``tests/validation/test_burst_fast_paths.py`` compares whole event logs against).
     held_short_forms = True
-    #: Whether a train of one message that its node holds (a held train, above, of one run) is committed in
-    #: scalar form (:meth:`_commit_one_message`): the sums of :func:`~.kernels.train_sums.message_sums` over a
+    #: Whether a held train (above) of one run -- packets of one message, whatever the node queues behind its
+    #: lookahead -- is committed in scalar form (:meth:`_commit_one_message`): the sums of :func:`~.kernels.train_sums.message_sums` over a
     #: prefix of one run and the bookings of :meth:`_book_departed` as Python floats, without the per-message
     #: arrays, the run bookkeeping and the search for arrivals.  The same floats as the general commit
     #: (``False``, the reference ``tests/validation/test_burst_fast_paths.py`` compares whole event logs against).
@@ -214,16 +214,15 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
             service = bits / rate
             if head_ip:   # only the head's work differs from its bits: ``work0 + 0 * bits[0]`` (a -0.0 left is +0.0)
                 service[0] = (work0 + 0.0) / rate
-        one_held = not parts and self.held_short_forms
-        if not one_held:
+        held = not parts and self.held_short_forms
+        if not held:
             depart, cum = fifo_departures_and_work(ready, service, t0)
             run_start, run_end = message_runs(msg)
         else:   # only what the node holds, every packet ready at t0
             depart, cum = fifo_departures_held(service, t0)
-            one_held = len(queue.counts) == 1
-            run_start, run_end = one_run(n) if one_held else message_runs(msg)
+            run_start, run_end = one_run(n) if len(queue.counts) == 1 else message_runs(msg)
         if run_start.size == 1:   # one message: its last packet's number is one scalar
-            m0 = int(msg[0])
+            m0 = msg.item(0)
             run_msg = msg[:1]
             lasts = (seq == self._last_seq_now[m0]).nonzero()[0]
         else:
@@ -232,15 +231,15 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
         self._flows.append(Train(node, nxt, rate, msg, seq, bits, ready, service, depart, cum, retry_index,
                                   retry_attempts, doom_index, run_start, run_end, run_msg, lasts,
                                   n_own, head_ip, work0, queue.attempts, tail, arrive_s,
-                                  m0 if one_held and self.one_message_forms else -1))
+                                  m0 if held and run_start.size == 1 and self.one_message_forms else -1))
         if truncated:   # beyond the lookahead this node's future is not planned
             if not parts:
                 self._behind.add(node)
-            self._window_ends(float(depart[-1]))
+            self._window_ends(depart.item(-1))
         if nxt != mesh.sink:
             k = int(doom_index[0]) if doom_index.size else n
             if run_start.size == 1:   # one message, its first packet first (none if the first is lost)
-                first_s = {m0: float(depart[0])} if k > 0 else {}
+                first_s = {m0: depart.item(0)} if k > 0 else {}
             else:
                 n_runs = int(run_start.searchsorted(k))
                 first_s = {m: float(depart[run_start[i]]) for m, i in first_index_by_id(run_msg[:n_runs]).items()}
@@ -575,7 +574,7 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
             queue.reset_head()
 
     def _commit_one_message(self, tr: Train, queue: NodeQueue, t_s: float) -> None:
-        """:meth:`_commit_flow` for a train of one message its node held, the message still in flight.
+        """:meth:`_commit_flow` for a held train of one message (one run), the message still in flight.
 
         The same steps and floats as the general commit with one run, no parts and every packet ready at the
         plan's start: the airtime of the packets gone is ``cum[n_gone] - cum[0]`` split at the message's last

@@ -63,7 +63,7 @@ class Train:
     tail: Tail | None = None
     #: first arrival of each message that comes in from upstream (planned or beyond the lookahead), s
     arrive_s: dict[int, float] = dataclasses.field(default_factory=dict)
-    #: the message of a train of one message its node held (nothing from upstream); -1 for any other train
+    #: the message of a train of one run that its node held (nothing from upstream); -1 for any other train
     one_message: int = -1
 
     @property
