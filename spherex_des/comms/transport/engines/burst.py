@@ -82,9 +82,10 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
     #: ``tests/validation/test_burst_fast_paths.py`` compares whole event logs against).
     held_short_forms = True
     #: Whether a held train (above) of one run -- packets of one message, whatever the node queues behind its
-    #: lookahead -- is committed in scalar form (:meth:`_commit_one_message`): the sums of :func:`~.kernels.train_sums.message_sums` over a
-    #: prefix of one run and the bookings of :meth:`_book_departed` as Python floats, without the per-message
-    #: arrays, the run bookkeeping and the search for arrivals.  The same floats as the general commit
+    #: lookahead -- is committed in scalar form (:meth:`_commit_one_message`): the sums of
+    #: :func:`~.kernels.train_sums.message_sums` over a prefix of one run and the bookings of :meth:`_book_departed`
+    #: as Python floats, without the per-message arrays, the run bookkeeping and the search for arrivals.  The same
+    #: floats as the general commit
     #: (``False``, the reference ``tests/validation/test_burst_fast_paths.py`` compares whole event logs against).
     one_message_forms = True
     #: Whether a plan counts the packets of each message that reach the destination
@@ -617,7 +618,11 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
                 if add_air > 0.0 or add_retx > 0.0:
                     msg.airtime_s[node] = msg.airtime_s.get(node, 0.0) + add_air
                     booked.append((msg, add_air))
-                    msg.retransmissions[node] = msg.retransmissions.get(node, 0) + int(round(add_retx))
+                    retx_of = msg.retransmissions
+                    if add_retx:
+                        retx_of[node] = retx_of.get(node, 0) + int(round(add_retx))
+                    elif node not in retx_of:   # adding none leaves a count as it is, and starts one at 0
+                        retx_of[node] = 0
             queue.drop_front(n_gone, {m: n_gone})
             if msg is not None:   # presence (:meth:`_settle_presence`: nothing arrived)
                 if m in queue.counts:
@@ -648,7 +653,11 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
             if msg is not None:
                 msg.airtime_s[node] = msg.airtime_s.get(node, 0.0) + (t_s - start_k)
                 booked.append((msg, t_s - start_k))
-                msg.retransmissions[node] = msg.retransmissions.get(node, 0) + (attempts - a0)
+                retx_of = msg.retransmissions
+                if attempts != a0:
+                    retx_of[node] = retx_of.get(node, 0) + (attempts - a0)
+                elif node not in retx_of:
+                    retx_of[node] = 0
             queue.work_left = work_left
             queue.attempts = attempts
             queue.mark_s = t_s
@@ -705,8 +714,13 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
             else:
                 add_air, add_retx = air_all, retx_all
             if add_air > 0.0 or add_retx > 0.0:
-                msg.airtime_s[node] = msg.airtime_s.get(node, 0.0) + add_air
+                airtime = msg.airtime_s
+                airtime[node] = airtime.get(node, 0.0) + add_air
                 booked.append((msg, add_air))
-                msg.retransmissions[node] = msg.retransmissions.get(node, 0) + int(round(add_retx))
+                retx_of = msg.retransmissions
+                if add_retx:
+                    retx_of[node] = retx_of.get(node, 0) + int(round(add_retx))
+                elif node not in retx_of:   # adding none leaves a count as it is, and starts one at 0
+                    retx_of[node] = 0
         mesh.book_on_air_each(node, booked, self._shares.get(node, 0.0))
         return sums.ids

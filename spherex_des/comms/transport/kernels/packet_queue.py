@@ -45,8 +45,20 @@ class NodeQueue:
         Packets queued per message id.
     """
 
-    __slots__ = ("_chunks", "_h", "_buf", "_n", "_bits_total", "work_left", "attempts", "mark_s", "rate_bps", "token",
-                 "finish_s", "counts")
+    __slots__ = (
+        "_bits_total",
+        "_buf",
+        "_chunks",
+        "_h",
+        "_n",
+        "attempts",
+        "counts",
+        "finish_s",
+        "mark_s",
+        "rate_bps",
+        "token",
+        "work_left",
+    )
 
     def __init__(self) -> None:
         self._chunks: deque[tuple[IntArray, IntArray, FloatArray]] = deque()
