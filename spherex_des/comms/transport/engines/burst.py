@@ -364,20 +364,30 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
         lists them: by train, then by id.
         """
         in_flight = self.mesh.in_flight
-        counted: dict[int, list[tuple[int, Train, tuple[float, int]]]] = {}
-        if len(into_sink) == 1:   # the usual case: one relay next to the destination
-            tr, key = into_sink[0]
-            counted = {m: [(c, tr, key)] for m, c in arrival_counts(tr).items()}
-        else:
-            for tr, key in into_sink:
-                for m, c in arrival_counts(tr).items():
-                    got = counted.get(m)
-                    if got is None:
-                        counted[m] = [(c, tr, key)]
-                    else:
-                        got.append((c, tr, key))
-        by_train: dict[int, dict[int, FloatArray]] = {}
         out: dict[int, list[tuple[FloatArray, tuple[float, int], Node]]] = {}
+        if len(into_sink) == 1:   # the usual case: one relay next to the destination (no container per message)
+            tr, key = into_sink[0]
+            times_of: dict[int, FloatArray] | None = None
+            for m, c in arrival_counts(tr).items():
+                msg = in_flight.get(m)
+                if msg is None:
+                    continue
+                needed = msg.packets - msg.delivered_packets
+                if needed <= 0 or c < needed:
+                    continue
+                if times_of is None:
+                    times_of = arrivals_by_message(tr)
+                out[m] = [(times_of[m], key, tr.node)]
+            return out
+        counted: dict[int, list[tuple[int, Train, tuple[float, int]]]] = {}
+        for tr, key in into_sink:
+            for m, c in arrival_counts(tr).items():
+                got = counted.get(m)
+                if got is None:
+                    counted[m] = [(c, tr, key)]
+                else:
+                    got.append((c, tr, key))
+        by_train: dict[int, dict[int, FloatArray]] = {}
         for m, got in counted.items():
             msg = in_flight.get(m)
             if msg is None:
