@@ -560,6 +560,25 @@ class Mesh:
             el0, on0 = msg.optical_s.get(node, (0.0, 0.0))
             msg.optical_s[node] = (el0 + elapsed_s, on0 + on_air_s)
 
+    def book_on_air_each(self, node: Node, bookings: Sequence[tuple[Message, float]], share: float) -> None:
+        """:meth:`book_on_air` of each ``(msg, elapsed_s)`` of ``bookings`` in turn, sent by ``node`` at ``share``.
+
+        The same sums, with the medium of the node's route looked up once (a train of many messages, or the
+        pieces a commit books of one message).
+        """
+        if share <= 0.0:
+            return
+        cfg = self.config
+        nxt = self.next_hop.get(node)
+        units = air_units(cfg.channel, cfg.resource_units, nxt is not None and is_optical(nxt))
+        fraction = on_air_fraction(share, units)
+        for msg, elapsed_s in bookings:
+            if elapsed_s <= 0.0:
+                continue
+            on_air, band = msg.on_air_s, msg.band_s
+            on_air[node] = on_air.get(node, 0.0) + elapsed_s * fraction
+            band[node] = band.get(node, 0.0) + elapsed_s * share
+
     def forwarded(self, msg: Message, node: Node, nxt: Node | None, extra_airtime_s: float = 0.0,
                   extra_retx: int = 0, partial: bool = False) -> None:
         """The last packet of ``msg`` has crossed ``node -> nxt``: log it and charge the sender (and the receiver).

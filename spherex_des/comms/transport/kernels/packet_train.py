@@ -23,13 +23,13 @@ IntArray = npt.NDArray[np.int64]
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
 
-__all__ = ["Part", "Tail", "Train", "alive_mask", "arrivals_by_message", "merge_parts"]
+__all__ = ["Part", "Tail", "Train", "alive_mask", "arrival_counts", "arrivals_by_message", "merge_parts"]
 
 #: Packets as ``(msg, seq, bits, ready)`` arrays, in order of arrival.
 Packets = tuple[IntArray, IntArray, FloatArray, FloatArray]
 
 
-@dataclass
+@dataclass(slots=True)
 class Train:
     """One node's planned packets, in FIFO order."""
 
@@ -63,6 +63,8 @@ class Train:
     tail: Tail | None = None
     #: first arrival of each message that comes in from upstream (planned or beyond the lookahead), s
     arrive_s: dict[int, float] = dataclasses.field(default_factory=dict)
+    #: the message of a train of one run that its node held (nothing from upstream); -1 for any other train
+    one_message: int = -1
 
     @property
     def paused(self) -> bool:
@@ -124,6 +126,27 @@ def arrivals_by_message(tr: Train) -> dict[int, FloatArray]:
     return {m: grouped[a:b] for m, a, b in zip(ids.tolist(), starts.tolist(), ends.tolist(), strict=True)}
 
 
+def arrival_counts(tr: Train) -> dict[int, int]:
+    """Packets of each message that get through (not lost), by increasing id: the sizes of
+    :func:`arrivals_by_message`'s arrays, without gathering the times."""
+    if tr.run_start.size <= FEW_RUNS and not tr.doom_index.size:
+        out: dict[int, int] = {}
+        for a, b, m in zip(tr.run_start.tolist(), tr.run_end.tolist(), tr.run_msg.tolist(), strict=True):
+            out[m] = out.get(m, 0) + (b - a)
+        return dict(sorted(out.items()))
+    msg = tr.msg
+    if tr.doom_index.size:
+        ok = np.ones(msg.size, dtype=bool)
+        ok[tr.doom_index] = False
+        msg = msg[ok]
+    if msg.size == 0:
+        return {}
+    lo = int(msg.min())
+    count = np.bincount(msg - lo)
+    ids = count.nonzero()[0]
+    return dict(zip((ids + lo).tolist(), count[ids].tolist(), strict=True))
+
+
 def alive_mask(msg: IntArray, alive_ids: BoolArray) -> BoolArray:
     """Which entries belong to messages still in flight (``alive_ids[m]``: message ``m`` is)."""
     out: BoolArray = alive_ids[msg]
@@ -141,12 +164,18 @@ def _merge(parts: list[Packets]) -> Packets:
     """Sequences each in order of arrival as one (stable: at a tie, the earlier sequence first)."""
     if len(parts) == 1:
         return parts[0]
-    msg = np.concatenate([p[0] for p in parts])
-    seq = np.concatenate([p[1] for p in parts])
-    bits = np.concatenate([p[2] for p in parts])
-    ready = np.concatenate([p[3] for p in parts])
-    if ready.size > 1 and bool(np.any(ready[1:] < ready[:-1])):   # each part is in order: a merge of sorted runs
-        order = np.argsort(ready, kind="stable")
+    return _merge_fields([p[0] for p in parts], [p[1] for p in parts], [p[2] for p in parts], [p[3] for p in parts])
+
+
+def _merge_fields(msg_parts: list[IntArray], seq_parts: list[IntArray], bits_parts: list[FloatArray],
+                  ready_parts: list[FloatArray]) -> Packets:
+    """:func:`_merge` of sequences given field by field (two or more)."""
+    msg = np.concatenate(msg_parts)
+    seq = np.concatenate(seq_parts)
+    bits = np.concatenate(bits_parts)
+    ready = np.concatenate(ready_parts)
+    if ready.size > 1 and bool((ready[1:] < ready[:-1]).any()):   # each part is in order: a merge of sorted runs
+        order = ready.argsort(kind="stable")
     else:
         return msg, seq, bits, ready
     return msg[order], seq[order], bits[order], ready[order]
@@ -182,14 +211,22 @@ class Tail:
             whole = self.arrays()
             k = int(np.searchsorted(whole[3], t_s, side="right"))
             return whole[0][:k], whole[1][:k], whole[2][:k], whole[3][:k]
-        heads: list[Packets] = []
-        for p in self.parts:
-            k = int(np.searchsorted(p[3], t_s, side="right"))
-            if k:
-                heads.append((p[0][:k], p[1][:k], p[2][:k], p[3][:k]))
-        if not heads:
+        msg: list[IntArray] = []
+        seq: list[IntArray] = []
+        bits: list[FloatArray] = []
+        ready: list[FloatArray] = []
+        for m, q, b, r in self.parts:   # the heads that have arrived, field by field
+            at = r.searchsorted(t_s, side="right")
+            if at:
+                msg.append(m[:at])
+                seq.append(q[:at])
+                bits.append(b[:at])
+                ready.append(r[:at])
+        if not ready:
             return (np.empty(0, np.int64), np.empty(0, np.int64), np.empty(0, np.float64), np.empty(0, np.float64))
-        return _merge(heads)
+        if len(ready) == 1:
+            return msg[0], seq[0], bits[0], ready[0]
+        return _merge_fields(msg, seq, bits, ready)
 
     def first_s(self) -> float:
         """The first arrival, s (``inf``: none)."""
