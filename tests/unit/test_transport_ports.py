@@ -49,23 +49,27 @@ def test_the_engine_owns_the_queues_the_mesh_reads(fidelity: str) -> None:
 
 
 def test_booking_several_pieces_at_once_gives_the_sums_of_one_at_a_time() -> None:
-    """``Mesh.book_on_air_each`` books what ``book_on_air`` books piece by piece, to the last bit."""
+    """``Mesh.book_on_air_each`` books what ``book_on_air`` books piece by piece, to the last bit, on either medium."""
     import copy
 
     import numpy as np
 
+    from spherex_des.comms.radio.routing import OpticalHop
     from spherex_des.comms.transport.messages import Message
 
     _, mesh = chain_mesh("burst")
     rng = np.random.default_rng(4)
     msgs = [Message(i, 2, "base", 1000, 0.0, 8, 1000, 2) for i in range(3)]
-    for share in (0.0, 0.37, 1.0):
-        pieces = [(msgs[int(rng.integers(3))], float(x)) for x in rng.uniform(-0.1, 2.0, 12)]
-        pieces.append((msgs[0], 0.0))
-        one = copy.deepcopy(msgs)
-        for msg, elapsed_s in pieces:
-            mesh.book_on_air(one[msg.msg_id], 2, elapsed_s, share)
-        mesh.book_on_air_each(2, pieces, share)
-        for a, b in zip(one, msgs, strict=True):
-            assert a.on_air_s == b.on_air_s and a.band_s == b.band_s
-    assert msgs[0].on_air_s and msgs[0].band_s   # something was booked
+    radio_hop = mesh.next_hop.get(2, "base")
+    for optical in (False, True):   # on the radio, then on the trail (its stretches booked apart)
+        mesh.next_hop[2] = OpticalHop("base") if optical else radio_hop
+        for share in (0.0, 0.37, 1.0):
+            pieces = [(msgs[int(rng.integers(3))], float(x)) for x in rng.uniform(-0.1, 2.0, 12)]
+            pieces.append((msgs[0], 0.0))
+            one = copy.deepcopy(msgs)
+            for msg, elapsed_s in pieces:
+                mesh.book_on_air(one[msg.msg_id], 2, elapsed_s, share)
+            mesh.book_on_air_each(2, pieces, share)
+            for a, b in zip(one, msgs, strict=True):
+                assert a.on_air_s == b.on_air_s and a.band_s == b.band_s and a.optical_s == b.optical_s
+    assert msgs[0].on_air_s and msgs[0].band_s and msgs[0].optical_s   # booked on each medium

@@ -570,14 +570,18 @@ class Mesh:
             return
         cfg = self.config
         nxt = self.next_hop.get(node)
-        units = air_units(cfg.channel, cfg.resource_units, nxt is not None and is_optical(nxt))
-        fraction = on_air_fraction(share, units)
+        optical = nxt is not None and is_optical(nxt)
+        fraction = on_air_fraction(share, air_units(cfg.channel, cfg.resource_units, optical))
         for msg, elapsed_s in bookings:
             if elapsed_s <= 0.0:
                 continue
             on_air, band = msg.on_air_s, msg.band_s
-            on_air[node] = on_air.get(node, 0.0) + elapsed_s * fraction
+            on_air_s = elapsed_s * fraction
+            on_air[node] = on_air.get(node, 0.0) + on_air_s
             band[node] = band.get(node, 0.0) + elapsed_s * share
+            if optical:   # as book_on_air: the stretches sent on the optical link
+                el0, on0 = msg.optical_s.get(node, (0.0, 0.0))
+                msg.optical_s[node] = (el0 + elapsed_s, on0 + on_air_s)
 
     def forwarded(self, msg: Message, node: Node, nxt: Node | None, extra_airtime_s: float = 0.0,
                   extra_retx: int = 0, partial: bool = False) -> None:
