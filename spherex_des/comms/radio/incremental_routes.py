@@ -27,6 +27,12 @@ checked after every update, on every node whose cost or links changed and on eve
 cost, as the ``hops`` weight nearly always has), the reference runs instead, and so does it on the
 first call, for another sink or weight, on graphs of fewer than :data:`MIN_NODES` nodes, or when the
 change covers more than half the nodes.
+
+On graphs of :data:`MIN_NODES` nodes or more that full run is
+:class:`~spherex_des.comms.radio.dense_routes.DenseRoutes` (the same answer from a matrix of edge costs,
+patched from the touched radios when the last answer was its own), which also tells whether the tree may be
+updated next time without the walk over every link of :meth:`IncrementalRoutes._unique`: on the start
+lattice of a large team, where ties are everywhere, every move is such a full run.
 """
 
 from __future__ import annotations
@@ -38,6 +44,7 @@ from typing import Any
 
 import networkx as nx
 
+from spherex_des.comms.radio.dense_routes import DenseRoutes
 from spherex_des.comms.radio.routing import OpticalHop, Weight, edge_cost, next_hops
 
 Node = Hashable
@@ -77,6 +84,10 @@ class IncrementalRoutes:
         self._valid = False
         self.full_runs = 0
         self.incremental_runs = 0
+        #: the full runs on graphs of at least ``min_nodes`` nodes, from the matrix of edge costs
+        self.dense = DenseRoutes()
+        #: whether the last answer came from :attr:`dense` (its matrix is that graph's)
+        self._dense_last = False
 
     # -- the answer ---------------------------------------------------------------------------------
     def next_hops(self, graph: nx.Graph, dst: Node, weight: Weight,
@@ -96,15 +107,24 @@ class IncrementalRoutes:
             self._valid = False
             return next_hops(graph, dst, weight)
         edges = graph.number_of_edges()
-        if (self._valid and self._key == (dst, weight) and weight != "hops" and self._edges_now() == self._edges
-                and self._update(adj, dst, weight, touched)):
+        same = self._key == (dst, weight) and self._edges_now() == self._edges
+        if self._valid and same and weight != "hops" and self._update(adj, dst, weight, touched):
             self.incremental_runs += 1
+            self._dense_last = False
             self._keep(adj, edges)
             return self._answer(adj)
         self.full_runs += 1
-        nxt, cost = next_hops(graph, dst, weight)
+        # the matrix of the last graph is patched when that graph is the last answered and is as it was then
+        patch = touched if self._dense_last and same else None
+        dense = self.dense.next_hops(graph, dst, weight, patch)
+        self._dense_last = dense is not None
+        unique: bool | None = None
+        if dense is None:
+            nxt, cost = next_hops(graph, dst, weight)
+        else:
+            nxt, cost, unique = dense
         self._key = (dst, weight)
-        self._adopt(adj, dst, nxt, cost, weight)
+        self._adopt(adj, dst, nxt, cost, weight, unique)
         self._keep(adj, edges)
         return nxt, cost
 
@@ -140,16 +160,24 @@ class IncrementalRoutes:
 
     # -- the state after a full run -----------------------------------------------------------------
     def _adopt(self, adj: Adj, dst: Node, nxt: Mapping[Node, Node], cost: Mapping[Node, float],
-               weight: Weight) -> None:
-        """Keep a reference answer as the tree to update next time, if no node has two ways of one cost."""
+               weight: Weight, unique: bool | None = None) -> None:
+        """Keep a reference answer as the tree to update next time, if no node has two ways of one cost.
+
+        ``unique``, when known (:class:`~spherex_des.comms.radio.dense_routes.DenseRoutes` tells it from its
+        matrix), is what :meth:`_unique` over every reached node would say.
+        """
         self._dist = {node: c for node, c in cost.items()}
         self._dist[dst] = 0.0
         self._pred = {node: str(hop) if isinstance(hop, OpticalHop) else hop for node, hop in nxt.items()}
         self._children = {node: set() for node in self._dist}
         for node, hop in self._pred.items():
             self._children[hop].add(node)
-        self._valid = (weight != "hops" and self._unique(adj, set(self._dist), weight)
-                       and self._order(adj) == list(cost))
+        if weight == "hops":
+            self._valid = False
+            return
+        if unique is None:
+            unique = self._unique(adj, set(self._dist), weight)
+        self._valid = unique and self._order(adj) == list(cost)
 
     # -- the update ---------------------------------------------------------------------------------
     def _update(self, adj: Adj, dst: Node, weight: Weight, touched: AbstractSet[Node] | None = None) -> bool:

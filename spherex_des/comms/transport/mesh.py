@@ -141,6 +141,8 @@ class Mesh:
         self._plain: tuple[nx.Graph, int] | None = None
         #: the version of :attr:`radio` the router answered for last, if that graph was plain
         self._routed_version: int | None = None
+        #: the last :meth:`connected_to` answer: the graph, (node, edge count) and the component
+        self._component: tuple[nx.Graph, tuple[Node, int], frozenset[Node]] | None = None
         self.generated_bytes = 0
         self.delivered_bytes = 0
         self.dropped_bytes = 0
@@ -300,10 +302,19 @@ class Mesh:
         self.run_guarded(action)
 
     def connected_to(self, node: Node) -> set[Node]:
-        """Nodes with a path to ``node``."""
-        if node not in self.graph:
+        """Nodes with a path to ``node``.
+
+        Kept for the graph it was found on (the same graph object with the same edge count: a graph is only
+        changed after it is built by removing edges), so the turns taken between two moves search it once.
+        """
+        graph = self.graph
+        if node not in graph:
             return set()
-        return set(nx.node_connected_component(self.graph, node))
+        key = (node, graph.number_of_edges())
+        memo = self._component
+        if memo is None or memo[0] is not graph or memo[1] != key:
+            memo = self._component = (graph, key, frozenset(nx.node_connected_component(graph, node)))
+        return set(memo[2])
 
     def _routes_of(self, graph: nx.Graph) -> tuple[dict[Node, Node], dict[Node, float]]:
         """Next hops and route costs on ``graph`` (Dijkstra's, updated from the last graph's; kept for the same graph).
