@@ -2,11 +2,13 @@
 
 :func:`~spherex_des.comms.radio.routing.next_hops` relaxes every edge in Python: O(E) steps, about 0.3 s
 on the radio graph of 1,000 robots on the start lattice (some 250,000 links).  The same answer follows from
-the route costs alone, which a compiled Dijkstra gives (``scipy.sparse.csgraph.dijkstra``):
+the route costs alone, which a Dijkstra over a dense matrix of edge costs gives in n vector steps
+(:func:`_costs`: settle the least tentative cost, relax its whole row at once):
 
-1. **Costs.**  With every edge cost positive and never lost in rounding (``d + w > d``), the route costs are
-   the one solution of ``cost[u] = min over v of fl(cost[v] + w(v, u))``, ``cost[sink] = 0``: any Dijkstra
-   that adds the same two floats finds the same costs, bit for bit.
+1. **Costs.**  With every edge cost positive and never lost in rounding (``d + w > d``: the least cost
+   exceeds a step of the largest route cost), the route costs are the one solution of
+   ``cost[u] = min over v of fl(cost[v] + w(v, u))``, ``cost[sink] = 0``: any Dijkstra that adds the same two
+   floats finds the same costs, bit for bit.
 2. **Predecessors.**  The reference keeps, for each node, the first neighbour *settled* that gives its cost
    (it replaces a node's entry only for a strictly smaller cost).  The nodes are settled by cost; those of
    one cost by their heap counter, i.e. by the order their predecessors were settled in, then by their place
@@ -31,8 +33,6 @@ from typing import Any
 import networkx as nx
 import numpy as np
 import numpy.typing as npt
-from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import dijkstra
 
 from spherex_des.comms.radio.routing import OpticalHop, Weight, edge_cost
 
@@ -117,72 +117,60 @@ class DenseRoutes:
             return {}, {}, True
         self._fill(adj, weight, touched)
         w = self._w
-        if w.size and not (w > 0.0).all():
-            return None
         src = self._index[dst]
-        # costs: any Dijkstra adding the same floats finds the same ones (the fixed point is unique)
-        dist = dijkstra(csr_matrix(np.where(np.isinf(w), 0.0, w)), directed=True, indices=src)
-        dist[src] = 0.0
+        dist = _costs(w, src)
+        reached = np.isfinite(dist)
+        # every cost positive and larger than a step of the largest route cost: no relaxation is lost
+        if w.size > 1 and not float(w.min()) > float(np.spacing(dist[reached].max())):
+            return None
         return _answer(self._nodes, adj, w, dist, src)
 
 
+def _costs(w: npt.NDArray[np.float64], src: int) -> npt.NDArray[np.float64]:
+    """Route costs from ``src`` over the cost matrix ``w`` (Dijkstra's on the dense matrix, one row per step).
+
+    Each step settles the least tentative cost and relaxes its row by ``cost + w``, the very sum the
+    reference forms, so the costs are the reference's floats.
+    """
+    n = len(w)
+    dist = np.full(n, np.inf)
+    tent = np.full(n, np.inf)
+    tent[src] = 0.0
+    block = np.zeros(n)   # inf once settled: a settled node is never relaxed again
+    for _ in range(n):
+        v = int(tent.argmin())
+        d = float(tent[v])
+        if d == np.inf:
+            break
+        dist[v] = d
+        tent[v] = np.inf
+        block[v] = np.inf
+        np.minimum(tent, (d + w[v]) + block, out=tent)
+    return dist
+
+
 def _answer(nodes: Sequence[Node], adj: Adj, w: npt.NDArray[np.float64], dist: npt.NDArray[np.float64],
-            src: int) -> DenseAnswer | None:
+            src: int) -> DenseAnswer:
     """The reference's predecessors and settling order from the exact costs (see the module docstring)."""
     reached = np.flatnonzero(np.isfinite(dist))
     dr = dist[reached]
-    sub = w[np.ix_(reached, reached)]
-    # cand[a, b]: reached node a gives reached node b its cost (a link a-b with cost[a] + w == cost[b])
-    via = dr[:, None] + sub
-    cand = via == dr[None, :]
-    cand[:, reached == src] = False
-    if (cand & (dr[:, None] >= dr[None, :])).any():
-        return None   # an edge cost lost in rounding: the settling order is not the costs' order
-    unique = bool((cand.sum(axis=0)[reached != src] == 1).all())
-    # the least-cost candidates of each node; a node with more than one needs the order within that cost
-    masked = np.where(cand, dr[:, None], np.inf)
-    low = masked.min(axis=0)
-    first = cand & (masked == low[None, :])
-    count = first.sum(axis=0)
-    pick = first.argmax(axis=0)
-    order = np.argsort(dr, kind="stable")
     m = len(reached)
-    place = np.empty(m, dtype=np.int64)
-    pred = np.full(m, -1, dtype=np.int64)
-    ties = bool((dr[order][1:] == dr[order][:-1]).any()) if m > 1 else False
-    if not ties and not (count > 1).any():
-        place[order] = np.arange(m)
-        pred[:] = pick
-        pred[reached == src] = -1
+    sub = w if m == len(w) else w[np.ix_(reached, reached)]
+    at_src = int(np.flatnonzero(reached == src)[0])
+    # cand[a, b]: reached node a gives reached node b its cost (a link a-b with cost[a] + w == cost[b])
+    cand = (dr[:, None] + sub) == dr[None, :]
+    cand[:, at_src] = False
+    count = cand.sum(axis=0)
+    unique = bool(count.sum() == m - 1 and (count[np.arange(m) != at_src] == 1).all())
+    pick = cand.argmax(axis=0)   # the candidate of a node that has one
+    pred = np.where(count == 1, pick, -1)
+    order = np.argsort(dr, kind="stable")
+    several = np.flatnonzero(count > 1)
+    ties = m > 1 and bool((dr[order][1:] == dr[order][:-1]).any())
+    if not ties and not len(several):
         settled = order.tolist()
     else:
-        settled = []
-        dro = dr[order].tolist()
-        order_l = order.tolist()
-        i = 0
-        while i < m:
-            j = i + 1
-            while j < m and dro[j] == dro[i]:
-                j += 1
-            group = order_l[i:j]
-            for b in group:
-                if reached[b] == src:
-                    continue
-                if count[b] > 1:
-                    pred[b] = min(np.flatnonzero(first[:, b]).tolist(), key=place.__getitem__)
-                else:
-                    pred[b] = pick[b]
-            if len(group) > 1:
-                def key(b: int) -> tuple[int, int]:
-                    p = int(pred[b])
-                    if p < 0:
-                        return (-1, 0)
-                    return (int(place[p]), list(adj[nodes[reached[p]]]).index(nodes[reached[b]]))
-                group.sort(key=key)
-            for b in group:
-                place[b] = len(settled)
-                settled.append(b)
-            i = j
+        settled = _settle(nodes, adj, reached, dr, cand, order, pred, several)
     nxt: dict[Node, Node] = {}
     cost: dict[Node, float] = {}
     names = [nodes[k] for k in reached.tolist()]
@@ -199,3 +187,49 @@ def _answer(nodes: Sequence[Node], adj: Adj, w: npt.NDArray[np.float64], dist: n
             hop = OpticalHop(hop)
         nxt[node] = hop
     return nxt, cost, unique
+
+
+def _settle(nodes: Sequence[Node], adj: Adj, reached: npt.NDArray[np.int64], dr: npt.NDArray[np.float64],
+            cand: npt.NDArray[np.bool_], order: npt.NDArray[np.int64], pred: npt.NDArray[np.int64],
+            several: npt.NDArray[np.int64]) -> list[int]:
+    """The settling order where costs tie; fills ``pred`` of the nodes with several candidates (in place).
+
+    By cost; within one cost by the place of the predecessor, then by the node's place among the
+    predecessor's neighbours.  A node with several candidates takes the first settled: they cost less than
+    the node, so they are placed before it is reached here.
+    """
+    m = len(order)
+    place = [0] * m
+    settled: list[int] = []
+    lowest = {int(b): np.flatnonzero(cand[:, b]).tolist() for b in several}
+    costs = dr.tolist()
+    order_l = order.tolist()
+    preds = pred.tolist()
+    i = 0
+    while i < m:
+        j = i + 1
+        while j < m and costs[order_l[j]] == costs[order_l[i]]:
+            j += 1
+        group = order_l[i:j]
+        for b in group:
+            if b in lowest:
+                p = min(lowest[b], key=lambda a: (costs[a], place[a]))
+                preds[b] = p
+                pred[b] = p
+        if len(group) > 1:
+            shared: dict[int, list[int]] = {}
+            for b in group:
+                shared.setdefault(preds[b], []).append(b)
+            index: dict[int, int] = {}
+            for p, members in shared.items():
+                if p >= 0 and len(members) > 1:   # one predecessor: the order of its neighbours decides
+                    names = {nodes[reached[b]]: b for b in members}
+                    for k, other in enumerate(adj[nodes[reached[p]]]):
+                        if other in names:
+                            index[names[other]] = k
+            group.sort(key=lambda b: (place[preds[b]] if preds[b] >= 0 else -1, index.get(b, 0)))
+        for b in group:
+            place[b] = len(settled)
+            settled.append(b)
+        i = j
+    return settled
