@@ -3,7 +3,8 @@
 Left: against the team size, the CPU time per SimPy event (the code before beside it when the rows have it,
 and the 2x bound over the 10-robot cost), the wall time and the peak RSS; a point run with overrides of its own
 (the 1,000-robot one, cut short) says so under the axis.  Right: against the tube length
-(10 robots), the wall time and the peak RSS.
+(10 robots), the wall time and the peak RSS.  A point whose code before ran only a cut of it
+(``cut_overrides``) says so too: its grey point is the cut's.
 """
 
 from __future__ import annotations
@@ -40,6 +41,8 @@ def main(argv: list[str]) -> int:
     ax.loglog(xs, [r["peak_rss_mib"] for r in team], "s--", label="peak RSS, MiB")
     cut = [f"{r['robots']:,} robots: {r['iterations']} iteration(s), {', '.join(r['overrides'])}"
            for r in team if r.get("overrides")]
+    cut += [f"{r['robots']:,} robots, code before: {', '.join(r['cut_overrides'])}"
+            for r in team if r.get("cut_overrides") and "old_cpu_us_per_event" in r]
     ax.set_xlabel("robots (1 km tube" + "".join(f"; {c}" for c in cut) + ")", fontsize=8)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)
@@ -51,7 +54,8 @@ def main(argv: list[str]) -> int:
     ax.set_xlabel("tube length, m (10 robots)")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)
-    fig.suptitle("deep_tube, 2 iterations, no mirrors or faults")
+    its = sorted({r["iterations"] for r in team}, reverse=True)
+    fig.suptitle(f"deep_tube, {' or '.join(map(str, its))} iteration(s), no mirrors or faults")
     fig.tight_layout()
     fig.savefig(OUT, dpi=100)
     print(f"wrote {OUT}")

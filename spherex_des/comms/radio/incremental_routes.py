@@ -166,15 +166,15 @@ class IncrementalRoutes:
         ``unique``, when known (:class:`~spherex_des.comms.radio.dense_routes.DenseRoutes` tells it from its
         matrix), is what :meth:`_unique` over every reached node would say.
         """
+        if unique is False or weight == "hops":   # the tree cannot be updated next time: nothing to keep
+            self._valid = False
+            return
         self._dist = {node: c for node, c in cost.items()}
         self._dist[dst] = 0.0
         self._pred = {node: str(hop) if isinstance(hop, OpticalHop) else hop for node, hop in nxt.items()}
         self._children = {node: set() for node in self._dist}
         for node, hop in self._pred.items():
             self._children[hop].add(node)
-        if weight == "hops":
-            self._valid = False
-            return
         if unique is None:
             unique = self._unique(adj, set(self._dist), weight)
         self._valid = unique and self._order(adj) == list(cost)

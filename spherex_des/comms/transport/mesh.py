@@ -304,17 +304,29 @@ class Mesh:
     def connected_to(self, node: Node) -> set[Node]:
         """Nodes with a path to ``node``.
 
-        Kept for the graph it was found on (the same graph object with the same edge count: a graph is only
-        changed after it is built by removing edges), so the turns taken between two moves search it once.
+        For the sink, the nodes the routes of the current graph reach (every node with a path has a route
+        cost; the routes are those of this very graph object with its edge count); else the reference
+        (:meth:`connected_to_reference`), kept for the graph it was found on (the same object with the same
+        edge count: a graph is only changed after it is built by removing edges).
         """
         graph = self.graph
         if node not in graph:
             return set()
         key = (node, graph.number_of_edges())
+        routes = self._routes_memo
+        if (node == self.sink and routes is not None and routes[0] is graph and routes[1] == key
+                and routes[3] is self.route_cost):
+            return set(self.route_cost)
         memo = self._component
         if memo is None or memo[0] is not graph or memo[1] != key:
-            memo = self._component = (graph, key, frozenset(nx.node_connected_component(graph, node)))
+            memo = self._component = (graph, key, frozenset(self.connected_to_reference(node)))
         return set(memo[2])
+
+    def connected_to_reference(self, node: Node) -> set[Node]:
+        """Nodes with a path to ``node`` (a breadth-first search of the current graph)."""
+        if node not in self.graph:
+            return set()
+        return set(nx.node_connected_component(self.graph, node))
 
     def _routes_of(self, graph: nx.Graph) -> tuple[dict[Node, Node], dict[Node, float]]:
         """Next hops and route costs on ``graph`` (Dijkstra's, updated from the last graph's; kept for the same graph).
