@@ -1,7 +1,9 @@
 """Growth of the time per SimPy event, wall time and peak memory with the team size (``deep_tube`` shrunk).
 
-Each point is ``deep_tube`` on a 1 km tube with ``mission.max_iterations=2`` (1,000 robots: 1 whole iteration), no
-faults, no mirrors, one run in a fresh interpreter (its own peak RSS).  The cost per
+Each point is ``deep_tube`` on a 1 km tube with ``mission.max_iterations=2`` (1,000 robots: 1 iteration, cut at
+``THOUSAND_DURATION_S`` of mission time, just after the iteration's end: every robot's turn, but not the upload of
+the data still queued, whose drain takes far more CPU than the iteration), no faults, no mirrors, one run in a
+fresh interpreter (its own peak RSS).  The cost per
 event is the run's CPU time over its SimPy events (CPU, not wall: the machine is shared); the ratio is that
 cost over the 10-robot point's.  The tube length axis (10 robots, 0.5 / 1 / 5 km) follows.
 
@@ -34,9 +36,10 @@ from benchmarks.rounds import rounds
 SCENARIO = str(Path(__file__).with_name("scenarios") / "deep_tube.yaml")
 COMMON = ["faults=[]", "relays.enabled=false"]
 NEW = Path(__file__).resolve().parents[1]
-#: Mission time the 1,000-robot point is cut at, s (``None``: its whole iteration, which ends when every robot
-#: has taken its turn).
-THOUSAND_DURATION_S: float | None = None
+#: Mission time the 1,000-robot point is cut at, s (``None``: run to the mission's end).  Its one iteration (every
+#: robot's turn: 325 hops and 672 turns without one) ends between 12,000 and 12,600 s; then the mission waits for
+#: the data still queued, and from about 29,400 s that drain costs more CPU per 600 s than the whole iteration did.
+THOUSAND_DURATION_S: float | None = 12600.0
 #: Mission time the code before ran the 1,000-robot point to, s: robots hop one at a time (a hop and a 30 s scan
 #: each), so that is the start of the iteration (every robot's first scan queued at once, all 1,000 radios on the
 #: mesh, no hop yet); its whole iteration did not end in 16 min of CPU.
