@@ -43,7 +43,7 @@ def main(argv: list[str]) -> int:
            for r in team if r.get("overrides")]
     cut += [f"{r['robots']:,} robots, code before: {', '.join(r['cut_overrides'])}"
             for r in team if r.get("cut_overrides") and "old_cpu_us_per_event" in r]
-    ax.set_xlabel("robots (1 km tube" + "".join(f"; {c}" for c in cut) + ")", fontsize=8)
+    ax.set_xlabel("robots (1 km tube)" + "".join(f"\n{c}" for c in cut), fontsize=8)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)
     ax = axes[1]
