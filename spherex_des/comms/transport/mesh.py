@@ -141,6 +141,8 @@ class Mesh:
         self._plain: tuple[nx.Graph, int] | None = None
         #: the version of :attr:`radio` the router answered for last, if that graph was plain
         self._routed_version: int | None = None
+        #: the last :meth:`connected_to` answer: the graph, (node, edge count) and the component
+        self._component: tuple[nx.Graph, tuple[Node, int], frozenset[Node]] | None = None
         self.generated_bytes = 0
         self.delivered_bytes = 0
         self.dropped_bytes = 0
@@ -300,7 +302,28 @@ class Mesh:
         self.run_guarded(action)
 
     def connected_to(self, node: Node) -> set[Node]:
-        """Nodes with a path to ``node``."""
+        """Nodes with a path to ``node``.
+
+        For the sink, the nodes the routes of the current graph reach (every node with a path has a route
+        cost; the routes are those of this very graph object with its edge count); else the reference
+        (:meth:`connected_to_reference`), kept for the graph it was found on (the same object with the same
+        edge count: a graph is only changed after it is built by removing edges).
+        """
+        graph = self.graph
+        if node not in graph:
+            return set()
+        key = (node, graph.number_of_edges())
+        routes = self._routes_memo
+        if (node == self.sink and routes is not None and routes[0] is graph and routes[1] == key
+                and routes[3] is self.route_cost):
+            return set(self.route_cost)
+        memo = self._component
+        if memo is None or memo[0] is not graph or memo[1] != key:
+            memo = self._component = (graph, key, frozenset(self.connected_to_reference(node)))
+        return set(memo[2])
+
+    def connected_to_reference(self, node: Node) -> set[Node]:
+        """Nodes with a path to ``node`` (a breadth-first search of the current graph)."""
         if node not in self.graph:
             return set()
         return set(nx.node_connected_component(self.graph, node))
