@@ -134,3 +134,27 @@ def test_arrival_counts_are_the_sizes_of_the_arrival_times(seed: int) -> None:
     got = arrival_counts(tr)
     assert list(got.items()) == list(want.items())
     assert sum(got.values()) == n - doom.size
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_arrivals_picked_by_message_are_the_arrays_of_the_grouped_train(seed: int) -> None:
+    """``arrivals_of`` gives, for the messages asked, the very arrays ``arrivals_by_message`` groups: runs of one
+    message (few or many) or packets interleaved, lost packets left out, in the order asked."""
+    from spherex_des.comms.transport.kernels.packet_train import Train, arrivals_by_message, arrivals_of
+    from spherex_des.comms.transport.kernels.train_sums import message_runs
+
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(1, 120))
+    msg = (np.sort(rng.integers(3, 9, n)) if seed % 2 else rng.integers(3, 9, n)).astype(np.int64)
+    doom = np.sort(rng.choice(n, int(rng.integers(0, 3)) if seed > 3 else 0, replace=False)).astype(np.int64)
+    run_start, run_end = message_runs(msg)
+    depart = np.cumsum(rng.uniform(0.1, 1.0, n))
+    empty = np.empty(0, np.int64)
+    tr = Train(1, 0, 1.0, msg, np.arange(n, dtype=np.int64), np.full(n, 1024.0), np.zeros(n), np.ones(n), depart,
+               np.zeros(n + 1), empty, empty, doom, run_start, run_end, msg[run_start], empty, n, False, 0.0, 0)
+    want = arrivals_by_message(tr)
+    ids = [int(m) for m in rng.permutation(list(want))[: int(rng.integers(1, len(want) + 1))]]
+    got = arrivals_of(tr, ids)
+    assert list(got) == ids
+    for m in ids:
+        assert got[m].tobytes() == want[m].tobytes()

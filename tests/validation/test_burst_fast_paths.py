@@ -6,7 +6,8 @@ every node (:meth:`~spherex_des.comms.transport.engines.planned.PlannedEngine._m
 packets is filled in one assignment (checked against the loop over the messages at every plan and commit); a
 train of only what its node holds takes the short forms (``BurstEngine.held_short_forms``); such a train of one
 message is committed in scalar form (``BurstEngine.one_message_forms``); a plan finds its deliveries from the
-packets each message brings into the destination (``BurstEngine.counts_first``).
+packets each message brings into the destination (``BurstEngine.counts_first``), and picks the arrival times of the
+messages it completes only (``BurstEngine.picked_arrivals``).
 """
 
 from __future__ import annotations
@@ -162,3 +163,24 @@ def test_deliveries_found_from_counts_give_the_same_log(monkeypatch: pytest.Monk
     monkeypatch.setattr(BurstEngine, "counts_first", False)
     assert digest() == fast
     assert len(found) == n_fast
+
+
+@pytest.mark.parametrize("lossy", [False, True], ids=["lossless", "retries"])
+def test_arrival_times_picked_for_the_complete_messages_give_the_same_log(monkeypatch: pytest.MonkeyPatch,
+                                                                          lossy: bool) -> None:
+    """The arrival times of the complete messages picked one by one, against the whole train grouped by message."""
+    if lossy:
+        lossy_draws(monkeypatch, [])
+    found = []
+    complete = BurstEngine._complete_arrivals
+
+    def counted(self: BurstEngine, into_sink: Any) -> Any:
+        out = complete(self, into_sink)
+        found.append(len(out))
+        return out
+
+    monkeypatch.setattr(BurstEngine, "_complete_arrivals", counted)
+    fast = digest()
+    assert len(found) > 50 and sum(found) > 20   # many plans into the destination, messages delivered in them
+    monkeypatch.setattr(BurstEngine, "picked_arrivals", False)
+    assert digest() == fast

@@ -38,6 +38,7 @@ from spherex_des.comms.transport.kernels.packet_train import (
     alive_mask,
     arrival_counts,
     arrivals_by_message,
+    arrivals_of,
     merge_parts,
 )
 from spherex_des.comms.transport.kernels.train_sums import message_runs, one_run
@@ -93,6 +94,10 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
     #: in it; ``False``: every message's arrival times (:func:`~.kernels.packet_train.arrivals_by_message`), the
     #: reference.  The same deliveries at the same times.
     counts_first = True
+    #: Whether those arrival times are picked for the complete messages only
+    #: (:func:`~.kernels.packet_train.arrivals_of`); ``False``: the whole train grouped by message
+    #: (:func:`~.kernels.packet_train.arrivals_by_message`), the reference.  The same arrays.
+    picked_arrivals = True
 
     def __init__(self, mesh: EngineHost) -> None:
         cfg = mesh.config
@@ -365,9 +370,10 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
         """
         in_flight = self.mesh.in_flight
         out: dict[int, list[tuple[FloatArray, tuple[float, int], Node]]] = {}
+        picked = self.picked_arrivals
         if len(into_sink) == 1:   # the usual case: one relay next to the destination (no container per message)
             tr, key = into_sink[0]
-            times_of: dict[int, FloatArray] | None = None
+            done: list[int] = []
             for m, c in arrival_counts(tr).items():
                 msg = in_flight.get(m)
                 if msg is None:
@@ -375,9 +381,11 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
                 needed = msg.packets - msg.delivered_packets
                 if needed <= 0 or c < needed:
                     continue
-                if times_of is None:
-                    times_of = arrivals_by_message(tr)
-                out[m] = [(times_of[m], key, tr.node)]
+                done.append(m)
+            if done:
+                times_of = arrivals_of(tr, done) if picked else arrivals_by_message(tr)
+                for m in done:
+                    out[m] = [(times_of[m], key, tr.node)]
             return out
         counted: dict[int, list[tuple[int, Train, tuple[float, int]]]] = {}
         for tr, key in into_sink:
@@ -387,7 +395,8 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
                     counted[m] = [(c, tr, key)]
                 else:
                     got.append((c, tr, key))
-        by_train: dict[int, dict[int, FloatArray]] = {}
+        complete: list[tuple[int, list[tuple[int, Train, tuple[float, int]]]]] = []
+        wanted: dict[int, tuple[Train, list[int]]] = {}   # per train (by id): the complete messages it brings
         for m, got in counted.items():
             msg = in_flight.get(m)
             if msg is None:
@@ -395,13 +404,12 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
             needed = msg.packets - msg.delivered_packets
             if needed <= 0 or (got[0][0] if len(got) == 1 else sum(g[0] for g in got)) < needed:
                 continue
-            parts = []
-            for _, tr, key in got:
-                times = by_train.get(id(tr))
-                if times is None:
-                    times = by_train[id(tr)] = arrivals_by_message(tr)
-                parts.append((times[m], key, tr.node))
-            out[m] = parts
+            complete.append((m, got))
+            for _, tr, _ in got:
+                wanted.setdefault(id(tr), (tr, []))[1].append(m)
+        by_train = {i: arrivals_of(tr, ms) if picked else arrivals_by_message(tr) for i, (tr, ms) in wanted.items()}
+        for m, got in complete:
+            out[m] = [(by_train[id(tr)][m], key, tr.node) for _, tr, key in got]
         return out
 
     def _returning(self, tr: Train) -> dict[int, list[tuple[float, int]]]:

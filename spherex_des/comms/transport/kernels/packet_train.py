@@ -23,7 +23,7 @@ IntArray = npt.NDArray[np.int64]
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
 
-__all__ = ["Part", "Tail", "Train", "alive_mask", "arrival_counts", "arrivals_by_message", "merge_parts"]
+__all__ = ["Part", "Tail", "Train", "alive_mask", "arrival_counts", "arrivals_by_message", "arrivals_of", "merge_parts"]
 
 #: Packets as ``(msg, seq, bits, ready)`` arrays, in order of arrival.
 Packets = tuple[IntArray, IntArray, FloatArray, FloatArray]
@@ -124,6 +124,28 @@ def arrivals_by_message(tr: Train) -> dict[int, FloatArray]:
     ends = np.append(starts[1:], order.size)
     grouped = depart[order]
     return {m: grouped[a:b] for m, a, b in zip(ids.tolist(), starts.tolist(), ends.tolist(), strict=True)}
+
+
+def arrivals_of(tr: Train, ids: list[int]) -> dict[int, FloatArray]:
+    """:func:`arrivals_by_message` of the messages ``ids`` only (each in the train), in the order given, s.
+
+    The same arrays (each message's departures in train order), picked message by message -- a comparison per
+    message over the train, or the slices of its runs -- instead of sorting the whole train by message: a plan
+    needs the times of the few messages it completes, not of every message the train carries.
+    """
+    if tr.run_start.size <= FEW_RUNS and not tr.doom_index.size:
+        wanted = set(ids)
+        got: dict[int, list[FloatArray]] = {}
+        for a, b, m in zip(tr.run_start.tolist(), tr.run_end.tolist(), tr.run_msg.tolist(), strict=True):
+            if m in wanted:
+                got.setdefault(m, []).append(tr.depart[a:b])
+        return {m: got[m][0] if len(got[m]) == 1 else np.concatenate(got[m]) for m in ids}
+    msg, depart = tr.msg, tr.depart
+    if tr.doom_index.size:
+        ok = np.ones(msg.size, dtype=bool)
+        ok[tr.doom_index] = False
+        msg, depart = msg[ok], depart[ok]
+    return {m: depart[msg == m] for m in ids}
 
 
 def arrival_counts(tr: Train) -> dict[int, int]:
