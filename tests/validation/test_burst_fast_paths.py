@@ -7,7 +7,8 @@ packets is filled in one assignment (checked against the loop over the messages 
 train of only what its node holds takes the short forms (``BurstEngine.held_short_forms``); such a train of one
 message is committed in scalar form (``BurstEngine.one_message_forms``); a plan finds its deliveries from the
 packets each message brings into the destination (``BurstEngine.counts_first``), and picks the arrival times of the
-messages it completes only (``BurstEngine.picked_arrivals``).
+messages it completes only (``BurstEngine.picked_arrivals``) and sums its records over the packets sent by the
+horizon (``BurstEngine.horizon_sums``).
 """
 
 from __future__ import annotations
@@ -184,3 +185,24 @@ def test_arrival_times_picked_for_the_complete_messages_give_the_same_log(monkey
     assert len(found) > 50 and sum(found) > 20   # many plans into the destination, messages delivered in them
     monkeypatch.setattr(BurstEngine, "picked_arrivals", False)
     assert digest() == fast
+
+
+@pytest.mark.parametrize("lossy", [False, True], ids=["lossless", "retries"])
+def test_records_summed_up_to_the_horizon_give_the_same_log(monkeypatch: pytest.MonkeyPatch, lossy: bool) -> None:
+    """A plan's records and partial airtimes summed over the packets sent by the horizon, against whole trains."""
+    if lossy:
+        lossy_draws(monkeypatch, [])
+    summed: list[tuple[int, int]] = []
+    sums = burst.Train.sums
+
+    def counted(self: Any, n: int, lasts: Any, flagged: Any) -> Any:
+        summed.append((n, self.msg.size))
+        return sums(self, n, lasts, flagged)
+
+    monkeypatch.setattr(burst.Train, "sums", counted)
+    fast = digest()
+    fast_packets = sum(n for n, _ in summed)
+    summed.clear()
+    monkeypatch.setattr(BurstEngine, "horizon_sums", False)
+    assert digest() == fast
+    assert fast_packets < 0.9 * sum(n for n, _ in summed)   # the records were summed over fewer packets

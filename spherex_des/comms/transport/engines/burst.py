@@ -98,6 +98,12 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
     #: (:func:`~.kernels.packet_train.arrivals_of`); ``False``: the whole train grouped by message
     #: (:func:`~.kernels.packet_train.arrivals_by_message`), the reference.  The same arrays.
     picked_arrivals = True
+    #: Whether a plan's records and partial airtimes are summed over the packets a train sends by the horizon
+    #: known when the train's records are taken (the lookahead's end, the losses so far; the horizon only comes
+    #: earlier after that), not over the whole train: a record after the horizon is dropped, and a message
+    #: delivered by the horizon has sent every packet of it by then, so its per-message sums are the same
+    #: floats (each message's sum runs over its own packets in order).  ``False``: the whole train, the reference.
+    horizon_sums = True
 
     def __init__(self, mesh: EngineHost) -> None:
         cfg = mesh.config
@@ -277,8 +283,23 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
         no_last: list[Train] = []   # trains that send no message's last packet
         backlog = plan.backlog
         returning: dict[int, list[tuple[float, int]]] = {}   # (read only where presence decides the horizon)
+        early = by_backlog and self.horizon_sums
+        if early:   # the backlog changes and losses first: the horizon before the records (``horizon_sums``)
+            for tr in self._flows:
+                if tr.one_message >= 0:   # as below
+                    backlog.append((float(tr.depart[-1]), -1, tr.node))
+                elif tr.nxt is not None:
+                    self._backlog_changes(tr, plan)
+                if not (tr.paused or tr.nxt is None) and tr.doom_index.size:
+                    k = int(tr.doom_index[0])
+                    self._doom(float(tr.depart[k]), int(tr.msg[k]), tr.node, int(tr.seq[k]))
+            self._cut_at_backlog(backlog, [], plan.shares)
         for tr in self._flows:
-            if not by_backlog:
+            if early:
+                if tr.one_message >= 0 and not (tr.lasts.size or tr.doom_index.size) and tr.nxt != sink:
+                    no_last.append(tr)
+                    continue
+            elif not by_backlog:
                 returning = self._returning(tr)
                 for m in sorted(tr.arrive_s):
                     if m not in returning:
@@ -296,8 +317,9 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
                 continue
             n_tr = tr.msg.size
             if tr.doom_index.size:
-                k = int(tr.doom_index[0])
-                self._doom(float(tr.depart[k]), int(tr.msg[k]), tr.node, int(tr.seq[k]))
+                if not early:
+                    k = int(tr.doom_index[0])
+                    self._doom(float(tr.depart[k]), int(tr.msg[k]), tr.node, int(tr.seq[k]))
                 lasts = tr.lasts[~np.isin(tr.lasts, tr.doom_index)]   # a lost packet is nobody's last
             else:
                 lasts = tr.lasts
@@ -312,7 +334,10 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
                 no_last.append(tr)
                 continue
             key = mesh.order_key(tr.node)
-            sums = tr.sums(n_tr, lasts, _NONE)
+            n_sum = n_tr   # the packets that leave by the horizon so far (it only comes earlier): see ``horizon_sums``
+            if self.horizon_sums and self._horizon < math.inf:
+                n_sum = int(tr.depart.searchsorted(self._horizon, side="right"))
+            sums = tr.sums(n_sum, lasts, _NONE)
             for j, m in enumerate(sums.ids):
                 if m not in mesh.in_flight:
                     continue
