@@ -98,11 +98,11 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
     #: (:func:`~.kernels.packet_train.arrivals_of`); ``False``: the whole train grouped by message
     #: (:func:`~.kernels.packet_train.arrivals_by_message`), the reference.  The same arrays.
     picked_arrivals = True
-    #: Whether a plan's records and partial airtimes are summed over the packets a train sends by the horizon
-    #: known when the train's records are taken (the lookahead's end, the losses so far; the horizon only comes
-    #: earlier after that), not over the whole train: a record after the horizon is dropped, and a message
-    #: delivered by the horizon has sent every packet of it by then, so its per-message sums are the same
-    #: floats (each message's sum runs over its own packets in order).  ``False``: the whole train, the reference.
+    #: Whether, under ``work_conserving``, a plan takes its horizon from the backlog changes and losses before its
+    #: records, and sums each train's records and partial airtimes over the packets it sends by the horizon, not
+    #: over the whole train: a record after the horizon is dropped, and a message delivered by the horizon has
+    #: sent every packet of it by then, so its per-message sums are the same floats (each message's sum runs over
+    #: its own packets in order).  ``False``: the records first, over whole trains, the reference.
     horizon_sums = True
 
     def __init__(self, mesh: EngineHost) -> None:
@@ -334,8 +334,8 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
                 no_last.append(tr)
                 continue
             key = mesh.order_key(tr.node)
-            n_sum = n_tr   # the packets that leave by the horizon so far (it only comes earlier): see ``horizon_sums``
-            if self.horizon_sums and self._horizon < math.inf:
+            n_sum = n_tr   # the packets that leave by the plan's horizon (``horizon_sums``)
+            if early and self._horizon < math.inf:
                 n_sum = int(tr.depart.searchsorted(self._horizon, side="right"))
             sums = tr.sums(n_sum, lasts, _NONE)
             for j, m in enumerate(sums.ids):
