@@ -38,6 +38,7 @@ from spherex_des.comms.transport.kernels.packet_train import (
     alive_mask,
     arrival_counts,
     arrivals_by_message,
+    arrivals_of,
     merge_parts,
 )
 from spherex_des.comms.transport.kernels.train_sums import message_runs, one_run
@@ -93,6 +94,16 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
     #: in it; ``False``: every message's arrival times (:func:`~.kernels.packet_train.arrivals_by_message`), the
     #: reference.  The same deliveries at the same times.
     counts_first = True
+    #: Whether those arrival times are picked for the complete messages only
+    #: (:func:`~.kernels.packet_train.arrivals_of`); ``False``: the whole train grouped by message
+    #: (:func:`~.kernels.packet_train.arrivals_by_message`), the reference.  The same arrays.
+    picked_arrivals = True
+    #: Whether, under ``work_conserving``, a plan takes its horizon from the backlog changes and losses before its
+    #: records, and sums each train's records and partial airtimes over the packets it sends by the horizon, not
+    #: over the whole train: a record after the horizon is dropped, and a message delivered by the horizon has
+    #: sent every packet of it by then, so its per-message sums are the same floats (each message's sum runs over
+    #: its own packets in order).  ``False``: the records first, over whole trains, the reference.
+    horizon_sums = True
 
     def __init__(self, mesh: EngineHost) -> None:
         cfg = mesh.config
@@ -272,8 +283,23 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
         no_last: list[Train] = []   # trains that send no message's last packet
         backlog = plan.backlog
         returning: dict[int, list[tuple[float, int]]] = {}   # (read only where presence decides the horizon)
+        early = by_backlog and self.horizon_sums
+        if early:   # the backlog changes and losses first: the horizon before the records (``horizon_sums``)
+            for tr in self._flows:
+                if tr.one_message >= 0:   # as below
+                    backlog.append((float(tr.depart[-1]), -1, tr.node))
+                elif tr.nxt is not None:
+                    self._backlog_changes(tr, plan)
+                if not (tr.paused or tr.nxt is None) and tr.doom_index.size:
+                    k = int(tr.doom_index[0])
+                    self._doom(float(tr.depart[k]), int(tr.msg[k]), tr.node, int(tr.seq[k]))
+            self._cut_at_backlog(backlog, [], plan.shares)
         for tr in self._flows:
-            if not by_backlog:
+            if early:
+                if tr.one_message >= 0 and not (tr.lasts.size or tr.doom_index.size) and tr.nxt != sink:
+                    no_last.append(tr)
+                    continue
+            elif not by_backlog:
                 returning = self._returning(tr)
                 for m in sorted(tr.arrive_s):
                     if m not in returning:
@@ -291,8 +317,9 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
                 continue
             n_tr = tr.msg.size
             if tr.doom_index.size:
-                k = int(tr.doom_index[0])
-                self._doom(float(tr.depart[k]), int(tr.msg[k]), tr.node, int(tr.seq[k]))
+                if not early:
+                    k = int(tr.doom_index[0])
+                    self._doom(float(tr.depart[k]), int(tr.msg[k]), tr.node, int(tr.seq[k]))
                 lasts = tr.lasts[~np.isin(tr.lasts, tr.doom_index)]   # a lost packet is nobody's last
             else:
                 lasts = tr.lasts
@@ -307,7 +334,10 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
                 no_last.append(tr)
                 continue
             key = mesh.order_key(tr.node)
-            sums = tr.sums(n_tr, lasts, _NONE)
+            n_sum = n_tr   # the packets that leave by the plan's horizon (``horizon_sums``)
+            if early and self._horizon < math.inf:
+                n_sum = int(tr.depart.searchsorted(self._horizon, side="right"))
+            sums = tr.sums(n_sum, lasts, _NONE)
             for j, m in enumerate(sums.ids):
                 if m not in mesh.in_flight:
                     continue
@@ -365,9 +395,10 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
         """
         in_flight = self.mesh.in_flight
         out: dict[int, list[tuple[FloatArray, tuple[float, int], Node]]] = {}
+        picked = self.picked_arrivals
         if len(into_sink) == 1:   # the usual case: one relay next to the destination (no container per message)
             tr, key = into_sink[0]
-            times_of: dict[int, FloatArray] | None = None
+            done: list[int] = []
             for m, c in arrival_counts(tr).items():
                 msg = in_flight.get(m)
                 if msg is None:
@@ -375,9 +406,11 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
                 needed = msg.packets - msg.delivered_packets
                 if needed <= 0 or c < needed:
                     continue
-                if times_of is None:
-                    times_of = arrivals_by_message(tr)
-                out[m] = [(times_of[m], key, tr.node)]
+                done.append(m)
+            if done:
+                times_of = arrivals_of(tr, done) if picked else arrivals_by_message(tr)
+                for m in done:
+                    out[m] = [(times_of[m], key, tr.node)]
             return out
         counted: dict[int, list[tuple[int, Train, tuple[float, int]]]] = {}
         for tr, key in into_sink:
@@ -387,7 +420,8 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
                     counted[m] = [(c, tr, key)]
                 else:
                     got.append((c, tr, key))
-        by_train: dict[int, dict[int, FloatArray]] = {}
+        complete: list[tuple[int, list[tuple[int, Train, tuple[float, int]]]]] = []
+        wanted: dict[int, tuple[Train, list[int]]] = {}   # per train (by id): the complete messages it brings
         for m, got in counted.items():
             msg = in_flight.get(m)
             if msg is None:
@@ -395,13 +429,12 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
             needed = msg.packets - msg.delivered_packets
             if needed <= 0 or (got[0][0] if len(got) == 1 else sum(g[0] for g in got)) < needed:
                 continue
-            parts = []
-            for _, tr, key in got:
-                times = by_train.get(id(tr))
-                if times is None:
-                    times = by_train[id(tr)] = arrivals_by_message(tr)
-                parts.append((times[m], key, tr.node))
-            out[m] = parts
+            complete.append((m, got))
+            for _, tr, _ in got:
+                wanted.setdefault(id(tr), (tr, []))[1].append(m)
+        by_train = {i: arrivals_of(tr, ms) if picked else arrivals_by_message(tr) for i, (tr, ms) in wanted.items()}
+        for m, got in complete:
+            out[m] = [(by_train[id(tr)][m], key, tr.node) for _, tr, key in got]
         return out
 
     def _returning(self, tr: Train) -> dict[int, list[tuple[float, int]]]:
