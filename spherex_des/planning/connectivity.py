@@ -235,12 +235,8 @@ class DiskRockModel(DiskModel):
         dist2 = np.einsum("ijk,ijk->ij", diff, diff)
         near: npt.NDArray[np.bool_] = np.sqrt(dist2) <= self.range_m  # the expression of DiskModel.links_to
 
-        # the candidates are new points, whose links are almost never asked for again: they go straight to the
-        # traversal (the memo's own answers), without keys and entries that only fill the memo
-        traverse = self.rock.index.blocked
-
         def linked(r: npt.NDArray[np.int64], j: npt.NDArray[np.int64]) -> npt.NDArray[np.bool_]:
-            clear: npt.NDArray[np.bool_] = ~traverse(b[j, :2], a[r, :2])
+            clear: npt.NDArray[np.bool_] = ~self.rock.blocked(b[j, :2], a[r, :2])
             return clear
 
         return touched_components(near, dist2, labels, n_comp, wanted, need_all, linked)

@@ -107,18 +107,3 @@ def test_nearest_node_first_and_candidates_that_cannot_pass_untested() -> None:
     got = touched_components(near, dist2, labels, 2, wanted, False, linked)
     assert asked == [[(0, 1), (1, 0), (2, 1), (0, 2), (2, 3)], [(0, 0)]]
     assert got.tolist() == [[True, True], [True, False], [True, False]]
-
-
-def test_candidate_links_go_straight_to_the_traversal() -> None:
-    """The candidates' links are traversed without the memo (new points), and answered as through it."""
-    rng = np.random.default_rng(8)
-    for _ in range(10):
-        model = DiskRockModel(5.0, boulder_cave(rng))
-        fixed, _, cand = team(rng, 8, 40)
-        labels = np.sort(rng.integers(0, 3, size=8)).astype(np.int64)
-        wanted = np.ones(3, dtype=bool)
-        asked, kept = model.rock.asked, len(model.rock)
-        fast = touched_by(model, cand, fixed, labels, 3, wanted, False)
-        assert (model.rock.asked, len(model.rock)) == (asked, kept)
-        reference = touched_by(EveryLink(model), cand, fixed, labels, 3, wanted, False)
-        assert np.array_equal(fast, reference)
