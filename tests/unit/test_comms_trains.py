@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import pytest
 from hypothesis import given
@@ -114,22 +116,31 @@ def test_a_train_of_held_packets_has_the_bits_of_the_general_form(service: list[
     assert got[0].tobytes() == want[0].tobytes() and got[1].tobytes() == want[1].tobytes()
 
 
+def _random_train_into_the_sink(rng: np.random.Generator, most: int, lossy: bool, runs: bool) -> Any:
+    """A train of 1 to ``most`` packets of messages 3-8 to the sink: runs of one message or packets interleaved,
+    up to two packets lost when ``lossy``."""
+    from spherex_des.comms.transport.kernels.packet_train import Train
+    from spherex_des.comms.transport.kernels.train_sums import message_runs
+
+    n = int(rng.integers(1, most))
+    msg = (np.sort(rng.integers(3, 9, n)) if runs else rng.integers(3, 9, n)).astype(np.int64)
+    doom = np.sort(rng.choice(n, int(rng.integers(0, 3)) if lossy else 0, replace=False)).astype(np.int64)
+    run_start, run_end = message_runs(msg)
+    depart = np.cumsum(rng.uniform(0.1, 1.0, n))
+    empty = np.empty(0, np.int64)
+    return Train(1, 0, 1.0, msg, np.arange(n, dtype=np.int64), np.full(n, 1024.0), np.zeros(n), np.ones(n), depart,
+                 np.zeros(n + 1), empty, empty, doom, run_start, run_end, msg[run_start], empty, n, False, 0.0, 0)
+
+
 @pytest.mark.parametrize("seed", range(6))
 def test_arrival_counts_are_the_sizes_of_the_arrival_times(seed: int) -> None:
     """``arrival_counts`` counts what ``arrivals_by_message`` gathers: runs of one message or packets interleaved,
     lost packets left out, the messages by increasing id."""
-    from spherex_des.comms.transport.kernels.packet_train import Train, arrival_counts, arrivals_by_message
-    from spherex_des.comms.transport.kernels.train_sums import message_runs
+    from spherex_des.comms.transport.kernels.packet_train import arrival_counts, arrivals_by_message
 
     rng = np.random.default_rng(seed)
-    n = int(rng.integers(1, 80))
-    msg = (np.sort(rng.integers(3, 9, n)) if seed % 2 else rng.integers(3, 9, n)).astype(np.int64)
-    doom = np.sort(rng.choice(n, int(rng.integers(0, 3)) if seed > 1 else 0, replace=False)).astype(np.int64)
-    run_start, run_end = message_runs(msg)
-    depart = np.cumsum(rng.uniform(0.1, 1.0, n))
-    empty = np.empty(0, np.int64)
-    tr = Train(1, 0, 1.0, msg, np.arange(n, dtype=np.int64), np.full(n, 1024.0), np.zeros(n), np.ones(n), depart,
-               np.zeros(n + 1), empty, empty, doom, run_start, run_end, msg[run_start], empty, n, False, 0.0, 0)
+    tr = _random_train_into_the_sink(rng, 80, lossy=seed > 1, runs=seed % 2 == 1)
+    n, doom = tr.msg.size, tr.doom_index
     want = {m: times.size for m, times in arrivals_by_message(tr).items()}
     got = arrival_counts(tr)
     assert list(got.items()) == list(want.items())
@@ -140,21 +151,23 @@ def test_arrival_counts_are_the_sizes_of_the_arrival_times(seed: int) -> None:
 def test_arrivals_picked_by_message_are_the_arrays_of_the_grouped_train(seed: int) -> None:
     """``arrivals_of`` gives, for the messages asked, the very arrays ``arrivals_by_message`` groups: runs of one
     message (few or many) or packets interleaved, lost packets left out, in the order asked."""
-    from spherex_des.comms.transport.kernels.packet_train import Train, arrivals_by_message, arrivals_of
-    from spherex_des.comms.transport.kernels.train_sums import message_runs
+    from spherex_des.comms.transport.kernels.packet_train import arrivals_by_message, arrivals_of
 
     rng = np.random.default_rng(seed)
-    n = int(rng.integers(1, 120))
-    msg = (np.sort(rng.integers(3, 9, n)) if seed % 2 else rng.integers(3, 9, n)).astype(np.int64)
-    doom = np.sort(rng.choice(n, int(rng.integers(0, 3)) if seed > 3 else 0, replace=False)).astype(np.int64)
-    run_start, run_end = message_runs(msg)
-    depart = np.cumsum(rng.uniform(0.1, 1.0, n))
-    empty = np.empty(0, np.int64)
-    tr = Train(1, 0, 1.0, msg, np.arange(n, dtype=np.int64), np.full(n, 1024.0), np.zeros(n), np.ones(n), depart,
-               np.zeros(n + 1), empty, empty, doom, run_start, run_end, msg[run_start], empty, n, False, 0.0, 0)
+    tr = _random_train_into_the_sink(rng, 120, lossy=seed > 3, runs=seed % 2 == 1)
     want = arrivals_by_message(tr)
     ids = [int(m) for m in rng.permutation(list(want))[: int(rng.integers(1, len(want) + 1))]]
     got = arrivals_of(tr, ids)
     assert list(got) == ids
     for m in ids:
         assert got[m].tobytes() == want[m].tobytes()
+
+
+def test_head_progress_counts_whole_attempts_and_the_bits_left() -> None:
+    """A 1,000-bit packet resumed with 300 bits left of attempt 2, at most 4 attempts."""
+    from spherex_des.comms.transport.kernels.attempts import head_progress
+
+    assert head_progress(100.0, 300.0, 2, 1000.0, 4) == (2, 200.0)    # still in the resumed attempt
+    assert head_progress(300.0, 300.0, 2, 1000.0, 4) == (3, 1000.0)   # it failed just now: a whole new attempt
+    assert head_progress(1550.0, 300.0, 2, 1000.0, 4) == (4, 750.0)   # attempt 3 sent whole, 250 of attempt 4
+    assert head_progress(5000.0, 300.0, 2, 1000.0, 4) == (4, 300.0)   # past the last attempt: the count stays

@@ -29,7 +29,7 @@ import numpy.typing as npt
 
 from spherex_des.comms.transport.api import EngineHost
 from spherex_des.comms.transport.engines.planned import FIRST_WINDOW_S, Plan, PlannedEngine, Record
-from spherex_des.comms.transport.kernels.attempts import retried_packets
+from spherex_des.comms.transport.kernels.attempts import head_progress, retried_packets
 from spherex_des.comms.transport.kernels.packet_queue import NodeQueue
 from spherex_des.comms.transport.kernels.packet_train import (
     Part,
@@ -547,7 +547,6 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
             self._commit_one_message(tr, queue, t_s)
             return
         mesh = self.mesh
-        cfg = mesh.config
         n_gone = int(np.searchsorted(tr.depart, t_s, side="right"))   # FIFO: departures never decrease
         left = self._book_departed(tr, n_gone) if n_gone else []
         arrived = [m for m, t_in in tr.arrive_s.items() if t_in <= t_s]
@@ -591,17 +590,7 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
             bits = float(tr.bits[k])
             w0 = tr.head_work0 if first else bits
             a0 = tr.head_attempts0 if first else 1
-            done = (t_s - start_k) * tr.rate_bps
-            if done < w0:
-                attempts, work_left = a0, w0 - done
-            else:
-                extra = done - w0
-                more = int(extra // bits)
-                attempts = a0 + 1 + more
-                work_left = bits - (extra - more * bits)
-                if attempts > 1 + cfg.arq_max_retries:
-                    attempts, work_left = 1 + cfg.arq_max_retries, min(work_left, bits)
-            work_left = min(max(work_left, 0.0), bits)
+            attempts, work_left = head_progress((t_s - start_k) * tr.rate_bps, w0, a0, bits, self._max_attempts)
             msg = mesh.in_flight.get(int(tr.msg[k]))
             if msg is not None:
                 msg.airtime_s[tr.node] = msg.airtime_s.get(tr.node, 0.0) + (t_s - start_k)
@@ -682,17 +671,7 @@ class BurstEngine(PlannedEngine[NodeQueue, Train, Part]):
             bits = float(tr.bits[k])
             w0 = tr.head_work0 if first else bits
             a0 = tr.head_attempts0 if first else 1
-            done = (t_s - start_k) * tr.rate_bps
-            if done < w0:
-                attempts, work_left = a0, w0 - done
-            else:
-                extra_bits = done - w0
-                more = int(extra_bits // bits)
-                attempts = a0 + 1 + more
-                work_left = bits - (extra_bits - more * bits)
-                if attempts > self._max_attempts:
-                    attempts, work_left = self._max_attempts, min(work_left, bits)
-            work_left = min(max(work_left, 0.0), bits)
+            attempts, work_left = head_progress((t_s - start_k) * tr.rate_bps, w0, a0, bits, self._max_attempts)
             if msg is not None:
                 msg.airtime_s[node] = msg.airtime_s.get(node, 0.0) + (t_s - start_k)
                 booked.append((msg, t_s - start_k))

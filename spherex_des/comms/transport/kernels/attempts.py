@@ -52,3 +52,43 @@ def retried_packets(rng: np.random.Generator, per: float, n: int) -> tuple[IntAr
     index = index[:int(np.searchsorted(index, n))]
     attempts = 1 + rng.geometric(1.0 - per, size=index.size).astype(np.int64)
     return index, attempts
+
+
+def head_progress(done_bits: float, first_work_bits: float, first_attempt: int, bits: float,
+                  max_attempts: int) -> tuple[int, float]:
+    """The attempt a packet on the air is at, and the bits left of it, after ``done_bits`` were sent.
+
+    The packet's current attempt had ``first_work_bits`` left when its transmission (re)started, at attempt
+    ``first_attempt``; every later attempt sends all ``bits``.  Once the attempts run out the count stays at
+    ``max_attempts`` (the engine's horizon drops the message there).
+
+    Parameters
+    ----------
+    done_bits : float
+        Bits sent since the transmission (re)started, bit.
+    first_work_bits : float
+        Bits left of the attempt in progress when it (re)started, bit.
+    first_attempt : int
+        Number of that attempt (1 for the first transmission).
+    bits : float
+        Size of the packet, bit.
+    max_attempts : int
+        Attempts a packet may take (``1 + arq_max_retries``).
+
+    Returns
+    -------
+    attempts : int
+        The attempt in progress.
+    work_left_bits : float
+        Bits left of it, bit, within ``[0, bits]``.
+    """
+    if done_bits < first_work_bits:
+        attempts, work_left = first_attempt, first_work_bits - done_bits
+    else:
+        extra = done_bits - first_work_bits
+        more = int(extra // bits)
+        attempts = first_attempt + 1 + more
+        work_left = bits - (extra - more * bits)
+        if attempts > max_attempts:
+            attempts, work_left = max_attempts, min(work_left, bits)
+    return attempts, min(max(work_left, 0.0), bits)
