@@ -144,12 +144,9 @@ def test_the_scalar_commit_of_one_message_gives_the_same_log(monkeypatch: pytest
     assert not scalar and all(m == -1 for m in general)   # the reference took the general commit only
 
 
-@pytest.mark.parametrize("lossy", [False, True], ids=["lossless", "retries"])
-def test_deliveries_found_from_counts_give_the_same_log(monkeypatch: pytest.MonkeyPatch, lossy: bool) -> None:
-    """Deliveries found from the packets counted into the destination, against every message's arrival times."""
-    if lossy:
-        lossy_draws(monkeypatch, [])
-    found = []
+def completions_counted(monkeypatch: pytest.MonkeyPatch) -> list[int]:
+    """The number of messages each plan finds complete in the destination, appended as the plans make them."""
+    found: list[int] = []
     complete = BurstEngine._complete_arrivals
 
     def counted(self: BurstEngine, into_sink: Any) -> Any:
@@ -158,6 +155,15 @@ def test_deliveries_found_from_counts_give_the_same_log(monkeypatch: pytest.Monk
         return out
 
     monkeypatch.setattr(BurstEngine, "_complete_arrivals", counted)
+    return found
+
+
+@pytest.mark.parametrize("lossy", [False, True], ids=["lossless", "retries"])
+def test_deliveries_found_from_counts_give_the_same_log(monkeypatch: pytest.MonkeyPatch, lossy: bool) -> None:
+    """Deliveries found from the packets counted into the destination, against every message's arrival times."""
+    if lossy:
+        lossy_draws(monkeypatch, [])
+    found = completions_counted(monkeypatch)
     fast = digest()
     assert len(found) > 50 and sum(found) > 20   # many plans into the destination, messages delivered in them
     n_fast = len(found)
@@ -172,15 +178,7 @@ def test_arrival_times_picked_for_the_complete_messages_give_the_same_log(monkey
     """The arrival times of the complete messages picked one by one, against the whole train grouped by message."""
     if lossy:
         lossy_draws(monkeypatch, [])
-    found = []
-    complete = BurstEngine._complete_arrivals
-
-    def counted(self: BurstEngine, into_sink: Any) -> Any:
-        out = complete(self, into_sink)
-        found.append(len(out))
-        return out
-
-    monkeypatch.setattr(BurstEngine, "_complete_arrivals", counted)
+    found = completions_counted(monkeypatch)
     fast = digest()
     assert len(found) > 50 and sum(found) > 20   # many plans into the destination, messages delivered in them
     monkeypatch.setattr(BurstEngine, "picked_arrivals", False)
