@@ -27,6 +27,7 @@ from spherex_des.cave.start import start_positions
 from spherex_des.comms.radio.tx_power import RadioDraw, RadioPower
 from spherex_des.comms.transport import Mesh
 from spherex_des.comms.transport.cable import Backbone
+from spherex_des.comms.transport.mesh import radio_power_for
 from spherex_des.counting_env import CountingEnvironment
 from spherex_des.events import EventLog
 from spherex_des.planning.connectivity import Adjacency, BudgetModel, OpticalAdjacency, disk_model, disk_rock_model
@@ -150,11 +151,10 @@ def build_world(scenario: Scenario, seed: int, log: EventLog) -> World:
 
 def radio_power_of(scenario: Scenario) -> RadioPower:
     """The robots' radio power draws and the energy model that charges them (``comms.tx_energy_model``)."""
-    r, relays = scenario.robots, scenario.relays
+    relays = scenario.relays
     optical_w = (relays.optical_tx_power_w / relays.optical_tx_efficiency if relays.optical_energy == "terminal"
                  else None)
-    return RadioPower(scenario.comms.tx_energy_model, r.radio_tx_power_w, r.radio_tx_fixed_power_w, r.radio_rx_power_w,
-                      optical_w)
+    return radio_power_for(scenario.comms, scenario.robots, optical_w)
 
 
 def optical_adjacency(trail: MirrorTrail, mesh: Mesh, team: Team, radio: Adjacency,

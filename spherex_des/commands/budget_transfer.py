@@ -114,12 +114,10 @@ def _bundled_rate(hop_m: float) -> tuple[float, str]:
 
 def _bundled_radio_power() -> Any:
     """The bundled robots' radio draws and transmit-energy model (``robots.radio_*``, ``comms.tx_energy_model``)."""
-    from spherex_des.comms.radio.tx_power import RadioPower
+    from spherex_des.comms.transport.mesh import radio_power_for
     from spherex_des.scenario.comms import Comms
-    from spherex_des.scenario.robots import Robots
 
-    r = Robots()
-    return RadioPower(Comms().tx_energy_model, r.radio_tx_power_w, r.radio_tx_fixed_power_w, r.radio_rx_power_w)
+    return radio_power_for(Comms())
 
 
 def _energy_text(row: dict[str, Any]) -> str:

@@ -58,6 +58,14 @@ Node = Hashable
 __all__ = ["Mesh", "Message", "robot_of"]
 
 
+def radio_power_for(comms: Comms, robots: Robots | None = None, optical_tx_w: float | None = None) -> RadioPower:
+    """The robots' radio draws (``robots.radio_*``; the schema's defaults when ``robots`` is not given) under
+    ``comms.tx_energy_model``, and a laser terminal's draw, W (``None``: optical senders draw the radio's)."""
+    r = robots if robots is not None else Robots()
+    return RadioPower(comms.tx_energy_model, r.radio_tx_power_w, r.radio_tx_fixed_power_w, r.radio_rx_power_w,
+                      optical_tx_w)
+
+
 def robot_of(node: Node) -> int | None:
     """The robot id of a mesh node (robots are ints; bases are named strings)."""
     return node if isinstance(node, int) and not isinstance(node, bool) else None
@@ -112,11 +120,7 @@ class Mesh:
         self.fixed_links = fixed_links
         self.draw_energy = draw_energy
         self.draw_rx_energy = draw_rx_energy
-        if radio_power is None:
-            robots = Robots()
-            radio_power = RadioPower(config.tx_energy_model, robots.radio_tx_power_w, robots.radio_tx_fixed_power_w,
-                                     robots.radio_rx_power_w)
-        self.radio_power = radio_power
+        self.radio_power = radio_power if radio_power is not None else radio_power_for(config)
         self.optical = optical
         self.backbone = backbone
         #: the relay base each message's last packet reached (the cable takes it from there)
