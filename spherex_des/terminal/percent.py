@@ -10,8 +10,9 @@ def percent_text(fraction: float, digits: int = 1) -> str:
     """``fraction`` (0..1) as a percentage with ``digits`` decimals, more where they would hide a gap.
 
     A fraction short of 1 is never printed as ``100.0`` (nor one above 0 as ``0.0``): the decimals grow, up to
-    :data:`MAX_DIGITS`, until the figure differs from the whole, so 0.99998 reads ``99.998`` and a run that
-    stopped with 2 cells unmapped does not claim it mapped all of them.  No ``%`` sign (callers add it).
+    :data:`MAX_DIGITS` (or ``digits`` if more), until the figure differs from the whole, so 0.99998 reads
+    ``99.998`` and a run that stopped with 2 cells unmapped does not claim it mapped all of them.  No ``%`` sign
+    (callers add it).
 
     Parameters
     ----------
@@ -21,9 +22,9 @@ def percent_text(fraction: float, digits: int = 1) -> str:
         Decimals of the percentage when they do not hide a gap.
     """
     pct = 100.0 * fraction
-    for d in range(digits, MAX_DIGITS + 1):
+    d = digits
+    text = f"{pct:.{d}f}"
+    while d < MAX_DIGITS and ((float(text) == 100.0 and fraction < 1.0) or (float(text) == 0.0 and fraction > 0.0)):
+        d += 1
         text = f"{pct:.{d}f}"
-        whole = float(text)
-        if not ((whole == 100.0 and fraction < 1.0) or (whole == 0.0 and fraction > 0.0)):
-            return text
     return text

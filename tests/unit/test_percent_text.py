@@ -18,6 +18,7 @@ def test_a_gap_is_never_rounded_away(fraction: float, text: str) -> None:
 def test_more_decimals_when_asked() -> None:
     assert percent_text(0.12345, 2) == "12.35"
     assert percent_text(0.99999, 2) == "99.999"
+    assert percent_text(0.5, 8) == "50.00000000"   # more than the most added: as asked
 
 
 def test_the_run_summary_does_not_claim_a_whole_floor_it_did_not_map() -> None:
